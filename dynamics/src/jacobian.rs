@@ -1,0 +1,113 @@
+//! Frame Jacobians and their drift `J̇ v`. The reference frame is always named:
+//! - [`ReferenceFrame::World`]: spatial velocity at the world origin, world axes;
+//! - [`ReferenceFrame::Local`]: the frame's own twist in its own axes;
+//! - [`ReferenceFrame::LocalWorldAligned`]: velocity of the frame origin and angular velocity, in
+//!   world axes (the default of the controller: `[ṗ; ω] = J v`).
+
+use crate::data::Data;
+use crate::kinematics::{frame_acceleration_local, frame_placement_of, frame_velocity_local};
+use crate::model::Model;
+use crate::spatial::Motion;
+use nalgebra::{Matrix6xX, Vector3, Vector6};
+
+/// In which frame a Jacobian or a frame velocity/acceleration is expressed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReferenceFrame {
+    /// World axes, at the world origin.
+    World,
+    /// The frame's own axes, at its origin.
+    Local,
+    /// World axes, at the frame's origin.
+    LocalWorldAligned,
+}
+
+/// Writes the 6 × nv Jacobian of `frame` in `reference` into `out` (rows [linear; angular]).
+/// Needs the WORLD joint Jacobian columns of [`compute_joint_jacobians`] (or any algorithm that fills
+/// `data.j`: CRBA, [`crate::compute_all_terms`]).
+pub fn frame_jacobian(
+    model: &Model,
+    data: &Data,
+    frame: usize,
+    reference: ReferenceFrame,
+    out: &mut Matrix6xX<f64>,
+) {
+    out.fill(0.0);
+    let Some(body) = model.frames[frame].parent else {
+        return;
+    };
+    let o_m_f = frame_placement_of(model, data, frame);
+    let p = o_m_f.translation;
+    let r = o_m_f.rotation;
+    for &d in &model.supports[body] {
+        let c = data.j.column(d);
+        let lin = Vector3::new(c[0], c[1], c[2]);
+        let ang = Vector3::new(c[3], c[4], c[5]);
+        let col = match reference {
+            ReferenceFrame::World => Motion::new(lin, ang),
+            ReferenceFrame::LocalWorldAligned => Motion::new(lin - p.cross(&ang), ang),
+            ReferenceFrame::Local => Motion::new(r.tr_mul(&(lin - p.cross(&ang))), r.tr_mul(&ang)),
+        };
+        out.set_column(d, &col.to_vector());
+    }
+}
+
+/// `J v` of a frame in `reference` (its velocity), from the body twists of forward kinematics.
+pub fn frame_velocity(
+    model: &Model,
+    data: &Data,
+    frame: usize,
+    reference: ReferenceFrame,
+) -> Motion {
+    let v = frame_velocity_local(model, data, frame);
+    express(model, data, frame, reference, &v)
+}
+
+fn express(
+    model: &Model,
+    data: &Data,
+    frame: usize,
+    reference: ReferenceFrame,
+    local: &Motion,
+) -> Motion {
+    let m = frame_placement_of(model, data, frame);
+    match reference {
+        ReferenceFrame::Local => *local,
+        ReferenceFrame::World => m.act_motion(local),
+        ReferenceFrame::LocalWorldAligned => {
+            Motion::new(m.rotation * local.linear, m.rotation * local.angular)
+        }
+    }
+}
+
+/// The drift `J̇ v` of a frame in `reference`: its acceleration when q̈ = 0. Needs forward kinematics
+/// with a = 0 (`data.v`, `data.a`). For LOCAL and WORLD this is the spatial acceleration; for
+/// LOCAL_WORLD_ALIGNED the classical one, `[R (a_lin + ω × v_lin); R a_ang]`, so that
+/// `[p̈; ω̇] = J q̈ + J̇ v` holds exactly.
+pub fn frame_drift(model: &Model, data: &Data, frame: usize, reference: ReferenceFrame) -> Motion {
+    let a = frame_acceleration_local(model, data, frame);
+    match reference {
+        ReferenceFrame::LocalWorldAligned => {
+            let v = frame_velocity_local(model, data, frame);
+            let r = frame_placement_of(model, data, frame).rotation;
+            Motion::new(r * (a.linear + v.angular.cross(&v.linear)), r * a.angular)
+        }
+        _ => express(model, data, frame, reference, &a),
+    }
+}
+
+/// Classical acceleration `[p̈; ω̇]` (world axes) of a frame from `data.v` and `data.a`.
+pub fn frame_classical_acceleration(model: &Model, data: &Data, frame: usize) -> Motion {
+    frame_drift(model, data, frame, ReferenceFrame::LocalWorldAligned)
+}
+
+/// Fills the WORLD joint Jacobian columns `data.j` and the body placements for q.
+pub fn compute_joint_jacobians(model: &Model, data: &mut Data, q: &[f64]) -> crate::Result<()> {
+    crate::kinematics::update_placements(model, data, q)?;
+    crate::crba::joint_jacobian_columns(model, data);
+    Ok(())
+}
+
+/// The 6-vector of a WORLD-frame Jacobian column `d`.
+pub fn joint_jacobian_column(data: &Data, d: usize) -> Vector6<f64> {
+    data.j.column(d).into()
+}
