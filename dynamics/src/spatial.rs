@@ -164,7 +164,10 @@ impl Se3 {
 
     /// The rotation as a unit quaternion.
     pub fn quaternion(&self) -> UnitQuaternion<f64> {
-        UnitQuaternion::from_matrix(&self.rotation)
+        // Shepperd's method on the (orthonormal) matrix; `from_matrix` iterates to a tolerance.
+        UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(
+            self.rotation,
+        ))
     }
 }
 
@@ -535,7 +538,7 @@ pub fn exp6(nu: &Motion) -> Se3 {
 
 /// SE(3) logarithm: the twist `ν` with `exp6(ν) = M`.
 pub fn log6(m: &Se3) -> Motion {
-    let w = UnitQuaternion::from_matrix(&m.rotation).scaled_axis();
+    let w = m.quaternion().scaled_axis();
     let theta2 = w.norm_squared();
     let wx = skew(&w);
     // V⁻¹ = E − ½[ω]× + (1/θ² − (1 + cos θ)/(2 θ sin θ)) [ω]×²
