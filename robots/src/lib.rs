@@ -1,1 +1,429 @@
-//! robots
+//! Built-in robots and the robot-config format (TOML) that names what URDF cannot: contact frames
+//! and their corner points, the nominal posture, gains and weights, torque limits where the URDF has
+//! none. A user URDF plus such a file works exactly like a built-in robot.
+#![warn(missing_docs)]
+
+use dynamics::{BuildOptions, Model, Se3};
+use nalgebra::{DVector, Vector3};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Errors of config loading and validation; each names the offending key or frame.
+#[derive(Debug, Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("cannot read {path}: {reason}")]
+    Io {
+        /// Path.
+        path: String,
+        /// Reason.
+        reason: String,
+    },
+    /// TOML syntax or a wrong/missing key.
+    #[error("robot config {path}: {reason}")]
+    Parse {
+        /// Path.
+        path: String,
+        /// The TOML parser's message (names the key).
+        reason: String,
+    },
+    /// A key whose value is not allowed.
+    #[error("robot config: `{key}` {reason}")]
+    Invalid {
+        /// The key, e.g. `contacts[0].friction`.
+        key: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The URDF failed to build.
+    #[error("URDF {path}: {source}")]
+    Model {
+        /// Path of the URDF.
+        path: String,
+        /// The model error.
+        source: dynamics::Error,
+    },
+    /// No built-in robot of that name.
+    #[error("unknown built-in robot '{0}' (available: biped, solo12)")]
+    UnknownRobot(String),
+}
+
+/// How a contact touches the ground.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ContactKind {
+    /// A rectangle in the frame's x–y plane; its four corners are the contact points.
+    Surface,
+    /// The frame origin is the contact point.
+    Point,
+}
+
+/// One `[[contacts]]` entry.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactConfig {
+    /// Contact name.
+    pub name: String,
+    /// The frame (URDF link or joint).
+    pub frame: String,
+    /// Surface or point.
+    pub kind: ContactKind,
+    /// Surface size `[length along x, width along y]` (m), centred on the frame origin.
+    pub size: Option<[f64; 2]>,
+    /// Friction coefficient μ.
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Minimum normal force per contact point (N).
+    #[serde(default)]
+    pub min_normal_force: f64,
+    /// Maximum normal force per contact point (N).
+    #[serde(default = "default_fmax")]
+    pub max_normal_force: f64,
+}
+
+fn default_friction() -> f64 {
+    0.8
+}
+fn default_fmax() -> f64 {
+    1500.0
+}
+
+impl ContactConfig {
+    /// The contact points in the contact frame: the four corners of a surface (front-left,
+    /// front-right, back-left, back-right) or the origin.
+    pub fn points(&self) -> Vec<Vector3<f64>> {
+        match (self.kind, self.size) {
+            (ContactKind::Surface, Some([l, w])) => {
+                let (a, b) = (l / 2.0, w / 2.0);
+                vec![
+                    Vector3::new(a, b, 0.0),
+                    Vector3::new(a, -b, 0.0),
+                    Vector3::new(-a, b, 0.0),
+                    Vector3::new(-a, -b, 0.0),
+                ]
+            }
+            _ => vec![Vector3::zeros()],
+        }
+    }
+}
+
+/// Gains and weights of the balance controller (`[gains]`), each with a default.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Gains {
+    /// CoM task stiffness (1/s²).
+    pub com_kp: f64,
+    /// CoM task damping (1/s); default `2√kp`.
+    pub com_kd: Option<f64>,
+    /// CoM task weight.
+    pub com_weight: f64,
+    /// Torso orientation stiffness.
+    pub torso_kp: f64,
+    /// Torso orientation weight.
+    pub torso_weight: f64,
+    /// Posture stiffness.
+    pub posture_kp: f64,
+    /// Posture weight.
+    pub posture_weight: f64,
+    /// Centroidal angular momentum damping (1/s).
+    pub angular_momentum_kd: f64,
+    /// Centroidal angular momentum weight.
+    pub angular_momentum_weight: f64,
+    /// Contact force regularisation weight.
+    pub force_weight: f64,
+    /// Contact acceleration stabilisation (Baumgarte) stiffness.
+    pub contact_kp: f64,
+}
+
+impl Default for Gains {
+    fn default() -> Self {
+        Gains {
+            com_kp: 100.0,
+            com_kd: None,
+            com_weight: 1.0,
+            torso_kp: 100.0,
+            torso_weight: 0.5,
+            posture_kp: 30.0,
+            posture_weight: 0.05,
+            angular_momentum_kd: 5.0,
+            angular_momentum_weight: 0.05,
+            force_weight: 1e-5,
+            contact_kp: 0.0,
+        }
+    }
+}
+
+/// A robot config file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotConfig {
+    /// URDF path, relative to the config file.
+    pub urdf: String,
+    /// Whether the root gets a free-flyer joint.
+    #[serde(default = "yes")]
+    pub floating_base: bool,
+    /// Frame pushed by default and whose orientation the torso task regulates.
+    pub torso_frame: String,
+    /// Contacts.
+    pub contacts: Vec<ContactConfig>,
+    /// Nominal joint positions (joints not listed stay at 0).
+    #[serde(default)]
+    pub posture: BTreeMap<String, f64>,
+    /// Effort limits for joints whose URDF has none (or to lower them).
+    #[serde(default)]
+    pub effort_limits: BTreeMap<String, f64>,
+    /// Controller gains and weights.
+    #[serde(default)]
+    pub gains: Gains,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// A loaded robot: model, config and the nominal standing configuration.
+#[derive(Clone, Debug)]
+pub struct Robot {
+    /// Name (built-in name or the URDF's).
+    pub name: String,
+    /// The rigid-body model.
+    pub model: Model,
+    /// The config.
+    pub config: RobotConfig,
+    /// URDF text (for visual geometry in recordings).
+    pub urdf_text: String,
+    /// Folder the URDF lives in (mesh paths resolve from it), if on disk.
+    pub urdf_dir: Option<PathBuf>,
+}
+
+const BIPED_URDF: &str = include_str!("../biped/biped.urdf");
+const BIPED_TOML: &str = include_str!("../biped/biped.toml");
+const SOLO_URDF: &str = include_str!("../solo12/solo12.urdf");
+const SOLO_TOML: &str = include_str!("../solo12/solo12.toml");
+
+impl Robot {
+    /// A built-in robot: `biped` or `solo12`.
+    pub fn builtin(name: &str) -> Result<Robot, ConfigError> {
+        let (urdf, toml) = match name {
+            "biped" => (BIPED_URDF, BIPED_TOML),
+            "solo12" => (SOLO_URDF, SOLO_TOML),
+            other => return Err(ConfigError::UnknownRobot(other.to_string())),
+        };
+        let config = parse_config(toml, name)?;
+        Robot::from_parts(name, urdf, config, None)
+    }
+
+    /// A robot from a config file (its `urdf` key relative to the file), or an explicit URDF path
+    /// that overrides the key.
+    pub fn from_files(
+        config_path: &Path,
+        urdf_override: Option<&Path>,
+    ) -> Result<Robot, ConfigError> {
+        let text = std::fs::read_to_string(config_path).map_err(|e| ConfigError::Io {
+            path: config_path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        let config = parse_config(&text, &config_path.display().to_string())?;
+        let urdf_path = match urdf_override {
+            Some(p) => p.to_path_buf(),
+            None => config_path
+                .parent()
+                .unwrap_or(Path::new("."))
+                .join(&config.urdf),
+        };
+        let urdf = std::fs::read_to_string(&urdf_path).map_err(|e| ConfigError::Io {
+            path: urdf_path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        let name = urdf_path
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_default();
+        Robot::from_parts(
+            &name,
+            &urdf,
+            config,
+            urdf_path.parent().map(Path::to_path_buf),
+        )
+    }
+
+    fn from_parts(
+        name: &str,
+        urdf: &str,
+        config: RobotConfig,
+        dir: Option<PathBuf>,
+    ) -> Result<Robot, ConfigError> {
+        let mut model = Model::from_urdf_str(
+            urdf,
+            BuildOptions {
+                floating_base: config.floating_base,
+            },
+        )
+        .map_err(|source| ConfigError::Model {
+            path: config.urdf.clone(),
+            source,
+        })?;
+        validate(&config, &mut model)?;
+        Ok(Robot {
+            name: name.to_string(),
+            model,
+            config,
+            urdf_text: urdf.to_string(),
+            urdf_dir: dir,
+        })
+    }
+
+    /// The nominal posture as q, with the base placed so that the lowest contact point rests on
+    /// the ground at z = 0 (identity base orientation).
+    pub fn standing_configuration(&self) -> DVector<f64> {
+        let model = &self.model;
+        let mut q = dynamics::neutral(model);
+        for (name, value) in &self.config.posture {
+            if let Ok(j) = model.joint_id(name) {
+                q[model.joints[j].idx_q] = *value;
+            }
+        }
+        let mut data = dynamics::Data::new(model);
+        if dynamics::update_placements(model, &mut data, q.as_slice()).is_ok() {
+            let mut lowest = f64::INFINITY;
+            for c in &self.config.contacts {
+                if let Ok(f) = model.frame_id(&c.frame) {
+                    let m = dynamics::kinematics::frame_placement_of(model, &data, f);
+                    for p in c.points() {
+                        lowest = lowest.min(m.act_point(&p).z);
+                    }
+                }
+            }
+            if model.has_free_flyer() && lowest.is_finite() {
+                q[2] = -lowest;
+            }
+        }
+        q
+    }
+
+    /// Placement of a contact's frame in its body.
+    pub fn contact_frame(&self, contact: &ContactConfig) -> (usize, Se3) {
+        let f = &self.model.frames[self.model.frame_id(&contact.frame).expect("validated")];
+        (f.parent.unwrap_or(0), f.placement)
+    }
+}
+
+/// Parses config text; errors name the key (from the TOML parser).
+pub fn parse_config(text: &str, path: &str) -> Result<RobotConfig, ConfigError> {
+    toml::from_str(text).map_err(|e| ConfigError::Parse {
+        path: path.to_string(),
+        reason: e.to_string(),
+    })
+}
+
+/// Checks a config against its model; applies `effort_limits`.
+pub fn validate(config: &RobotConfig, model: &mut Model) -> Result<(), ConfigError> {
+    let invalid = |key: String, reason: String| Err(ConfigError::Invalid { key, reason });
+    if model.frame_id(&config.torso_frame).is_err() {
+        return invalid(
+            "torso_frame".into(),
+            format!(
+                "names frame '{}' that the URDF does not have",
+                config.torso_frame
+            ),
+        );
+    }
+    if config.contacts.is_empty() {
+        return invalid(
+            "contacts".into(),
+            "is empty: at least one contact is needed to stand".into(),
+        );
+    }
+    for (k, c) in config.contacts.iter().enumerate() {
+        match model.frame_id(&c.frame) {
+            Err(_) => {
+                return invalid(
+                    format!("contacts[{k}].frame"),
+                    format!("names frame '{}' that the URDF does not have", c.frame),
+                )
+            }
+            Ok(f) if model.frames[f].parent.is_none() => {
+                return invalid(
+                    format!("contacts[{k}].frame"),
+                    format!("'{}' is fixed to the world, not on a moving link", c.frame),
+                )
+            }
+            Ok(_) => {}
+        }
+        if !(c.friction.is_finite() && c.friction > 0.0) {
+            return invalid(
+                format!("contacts[{k}].friction"),
+                format!("must be > 0, got {}", c.friction),
+            );
+        }
+        if !(c.min_normal_force >= 0.0 && c.max_normal_force > c.min_normal_force) {
+            return invalid(
+                format!("contacts[{k}].max_normal_force"),
+                "must exceed min_normal_force ≥ 0".into(),
+            );
+        }
+        match (c.kind, c.size) {
+            (ContactKind::Surface, None) => {
+                return invalid(
+                    format!("contacts[{k}].size"),
+                    "is required for kind = \"surface\"".into(),
+                )
+            }
+            (ContactKind::Surface, Some([l, w]))
+                if !(l > 0.0 && w > 0.0 && l.is_finite() && w.is_finite()) =>
+            {
+                return invalid(
+                    format!("contacts[{k}].size"),
+                    format!("must be positive, got [{l}, {w}]"),
+                )
+            }
+            (ContactKind::Point, Some(_)) => {
+                return invalid(
+                    format!("contacts[{k}].size"),
+                    "is not allowed for kind = \"point\"".into(),
+                )
+            }
+            _ => {}
+        }
+    }
+    for (name, v) in &config.posture {
+        if model.joint_id(name).is_err() {
+            return invalid(
+                format!("posture.{name}"),
+                "names a joint that the URDF does not have".into(),
+            );
+        }
+        if !v.is_finite() {
+            return invalid(format!("posture.{name}"), "is not finite".into());
+        }
+    }
+    for (name, v) in &config.effort_limits {
+        let Ok(j) = model.joint_id(name) else {
+            return invalid(
+                format!("effort_limits.{name}"),
+                "names a joint that the URDF does not have".into(),
+            );
+        };
+        if !(*v > 0.0) {
+            return invalid(
+                format!("effort_limits.{name}"),
+                format!("must be > 0, got {v}"),
+            );
+        }
+        model.joints[j].effort_limit = *v;
+    }
+    let g = &config.gains;
+    for (key, v) in [
+        ("gains.com_kp", g.com_kp),
+        ("gains.torso_kp", g.torso_kp),
+        ("gains.posture_kp", g.posture_kp),
+        ("gains.com_weight", g.com_weight),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return invalid(key.into(), format!("must be finite and ≥ 0, got {v}"));
+        }
+    }
+    Ok(())
+}

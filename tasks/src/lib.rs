@@ -1,1 +1,15 @@
-//! tasks
+//! What the controller can be asked for (TSID's `tasks/`, `contacts/`, `trajectories/`).
+//!
+//! A task turns (model, data, state, reference) into affine rows over the joint accelerations,
+//! `A q̈ − b`, with the desired acceleration from a PD law on its reference:
+//! `b = a_ref + K_p (x_ref ⊖ x) + K_d (ẋ_ref − ẋ) − J̇ v`. A contact turns the same inputs into
+//! motion rows (the contact frame does not accelerate) and the points where its forces act.
+#![warn(missing_docs)]
+
+pub mod contact;
+pub mod reference;
+pub mod task;
+
+pub use contact::{Contact, ContactShape, Ramp};
+pub use reference::{MinJerk, VectorReference};
+pub use task::{AngularMomentumTask, ComTask, FrameTask, PostureTask, Task, TaskContext};

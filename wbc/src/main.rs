@@ -27,6 +27,9 @@ enum Command {
         #[arg(long, default_value_t = 1e-8)]
         tol: f64,
     },
+    /// Push-recovery balance run on the built-in biped (or a robot of your own): stand, push, keep
+    /// balance, write a Rerun recording, print a summary.
+    Balance(BalanceArgs),
     /// Describe a URDF: joints, limits, bodies, masses, frames, warnings.
     Info {
         /// The URDF file.
@@ -37,9 +40,154 @@ enum Command {
     },
 }
 
+/// Robot selection flags shared by the experiment commands.
+#[derive(clap::Args, Clone)]
+struct RobotArgs {
+    /// Built-in robot: biped or solo12.
+    #[arg(long, default_value = "biped", conflicts_with = "robot_config")]
+    robot: String,
+    /// URDF of your own robot (with --robot-config; overrides the config's `urdf` key).
+    #[arg(long, requires = "robot_config")]
+    urdf: Option<PathBuf>,
+    /// Robot config TOML (DESIGN.md format).
+    #[arg(long)]
+    robot_config: Option<PathBuf>,
+}
+
+impl RobotArgs {
+    fn load(&self) -> Result<robots::Robot, String> {
+        match &self.robot_config {
+            Some(cfg) => {
+                robots::Robot::from_files(cfg, self.urdf.as_deref()).map_err(|e| e.to_string())
+            }
+            None => robots::Robot::builtin(&self.robot).map_err(|e| e.to_string()),
+        }
+    }
+}
+
+#[derive(clap::Args)]
+struct BalanceArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Push force FX,FY,FZ (N, world frame).
+    #[arg(long, value_delimiter = ',', default_values_t = [0.0, 120.0, 0.0], allow_hyphen_values = true)]
+    push_force: Vec<f64>,
+    /// Push start (s).
+    #[arg(long, default_value_t = 1.0)]
+    push_start: f64,
+    /// Push duration (s).
+    #[arg(long, default_value_t = 0.1)]
+    push_duration: f64,
+    /// Frame the push acts on (default: the config's torso_frame).
+    #[arg(long)]
+    push_link: Option<String>,
+    /// Length of the run (s).
+    #[arg(long, default_value_t = 4.0)]
+    duration: f64,
+    /// Ground friction coefficient (default: the config's per contact).
+    #[arg(long)]
+    friction: Option<f64>,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Sensor noise on.
+    #[arg(long)]
+    noise: bool,
+    /// Actuator delay in control periods.
+    #[arg(long, default_value_t = 0)]
+    delay: usize,
+    /// Recording file.
+    #[arg(long, default_value = "balance.rrd")]
+    save: PathBuf,
+    /// Do not write a recording.
+    #[arg(long, conflicts_with_all = ["spawn", "connect"])]
+    no_save: bool,
+    /// Stream to a newly spawned viewer instead of a file.
+    #[arg(long)]
+    spawn: bool,
+    /// Stream to a running viewer (gRPC URL, loopback by default).
+    #[arg(long, num_args = 0..=1, default_missing_value = "rerun+http://127.0.0.1:9876/proxy")]
+    connect: Option<String>,
+    /// Log every N ticks.
+    #[arg(long, default_value_t = 1)]
+    log_every: usize,
+    /// Print the summary as JSON on stdout (human summary on stderr).
+    #[arg(long)]
+    json: bool,
+}
+
+fn balance(a: BalanceArgs) -> Result<(), String> {
+    let robot = a.robot.load()?;
+    if a.push_force.len() != 3 {
+        return Err(format!(
+            "--push-force takes FX,FY,FZ, got {} values",
+            a.push_force.len()
+        ));
+    }
+    let opts = cli::balance::TrialOptions {
+        push_force: nalgebra::Vector3::new(a.push_force[0], a.push_force[1], a.push_force[2]),
+        push_start: a.push_start,
+        push_duration: a.push_duration,
+        push_link: a.push_link.clone(),
+        duration: a.duration,
+        friction: a.friction,
+        seed: a.seed,
+        noise: a.noise,
+        delay: a.delay,
+        log_every: a.log_every,
+    };
+    let names: Vec<String> = cli::setup::contact_points(&robot)
+        .map_err(|e| e.to_string())?
+        .into_iter()
+        .map(|p| p.name)
+        .collect();
+    let mut recorder = if a.no_save {
+        None
+    } else if a.spawn || a.connect.is_some() {
+        Some(cli::record::Recorder::live(
+            a.spawn,
+            a.connect.as_deref(),
+            &robot.model,
+            &robot.urdf_text,
+            names,
+        )?)
+    } else {
+        Some(cli::record::Recorder::create(
+            &a.save.to_string_lossy(),
+            &robot.model,
+            &robot.urdf_text,
+            names,
+        )?)
+    };
+    cli::install_interrupt_handler();
+    let summary = cli::balance::run_trial(&robot, &opts, recorder.as_mut())?;
+    if let Some(r) = recorder.as_ref() {
+        r.flush();
+    }
+    drop(recorder);
+    let text = cli::balance::describe(&summary);
+    if a.json {
+        eprintln!("{text}");
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?
+        );
+    } else {
+        println!("{text}");
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let args = Args::parse();
     match args.command {
+        Command::Balance(a) => match balance(a) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
         Command::CheckDynamics { files, tol } => {
             let mut failed = false;
             println!(

@@ -1,0 +1,148 @@
+//! Contacts: a rigid surface (6-D motion constraint on the frame, forces at its corner points) or a
+//! point (3-D constraint, one force), each point force in an exact friction cone
+//! `‖f_t‖ ≤ μ f_n` with `f_min ≤ f_n ≤ f_max`, and force ramping at make and break.
+
+use dynamics::{frame_drift, frame_jacobian, Data, Model, ReferenceFrame};
+use nalgebra::{Matrix3, Matrix6xX, Vector3};
+
+/// Where a contact's forces act.
+#[derive(Clone, Debug)]
+pub enum ContactShape {
+    /// Points in the contact frame (a sole's corners); the whole frame is held (6 rows).
+    Surface(Vec<Vector3<f64>>),
+    /// The frame origin; its position is held (3 rows).
+    Point,
+}
+
+/// Linear ramp of the contact's force bounds: `f_max(t) = ramp · f_max` with `ramp ∈ [0, 1]`
+/// changing at `rate` per second (negative while breaking).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ramp {
+    /// Current scale of the normal-force bounds.
+    pub scale: f64,
+    /// Rate of change (1/s).
+    pub rate: f64,
+}
+
+/// A contact between a robot frame and the environment.
+#[derive(Clone, Debug)]
+pub struct Contact {
+    /// Name.
+    pub name: String,
+    /// Frame index.
+    pub frame: usize,
+    /// Shape.
+    pub shape: ContactShape,
+    /// Friction coefficient μ.
+    pub mu: f64,
+    /// Minimum normal force per point (N).
+    pub fmin: f64,
+    /// Maximum normal force per point (N).
+    pub fmax: f64,
+    /// Baumgarte damping of the contact motion rows (1/s): `J q̈ = −J̇ v − k_d J v`.
+    pub kd: f64,
+    /// Force ramp.
+    pub ramp: Ramp,
+    jac: Matrix6xX<f64>,
+}
+
+impl Contact {
+    /// A contact on `frame` of `model`.
+    pub fn new(
+        model: &Model,
+        name: &str,
+        frame: usize,
+        shape: ContactShape,
+        mu: f64,
+        fmin: f64,
+        fmax: f64,
+    ) -> Self {
+        Contact {
+            name: name.to_string(),
+            frame,
+            shape,
+            mu,
+            fmin,
+            fmax,
+            kd: 10.0,
+            ramp: Ramp {
+                scale: 1.0,
+                rate: 0.0,
+            },
+            jac: Matrix6xX::zeros(model.nv),
+        }
+    }
+
+    /// Number of force points.
+    pub fn n_points(&self) -> usize {
+        match &self.shape {
+            ContactShape::Surface(p) => p.len(),
+            ContactShape::Point => 1,
+        }
+    }
+
+    /// Number of motion rows (6 surface, 3 point).
+    pub fn n_motion_rows(&self) -> usize {
+        match self.shape {
+            ContactShape::Surface(_) => 6,
+            ContactShape::Point => 3,
+        }
+    }
+
+    /// The point offsets in the contact frame.
+    pub fn local_points(&self) -> &[Vector3<f64>] {
+        match &self.shape {
+            ContactShape::Surface(p) => p,
+            ContactShape::Point => std::slice::from_ref(&ORIGIN),
+        }
+    }
+
+    /// Writes this tick's frame Jacobian (LOCAL_WORLD_ALIGNED) into the contact's buffer and returns
+    /// the motion rows' right-hand side `−J̇ v − k_d J v` (6 entries; the first 3 for a point).
+    pub fn update(&mut self, model: &Model, data: &Data) -> [f64; 6] {
+        frame_jacobian(
+            model,
+            data,
+            self.frame,
+            ReferenceFrame::LocalWorldAligned,
+            &mut self.jac,
+        );
+        let drift =
+            frame_drift(model, data, self.frame, ReferenceFrame::LocalWorldAligned).to_vector();
+        let vel =
+            dynamics::frame_velocity(model, data, self.frame, ReferenceFrame::LocalWorldAligned)
+                .to_vector();
+        let mut rhs = [0.0; 6];
+        for k in 0..6 {
+            rhs[k] = -drift[k] - self.kd * vel[k];
+        }
+        rhs
+    }
+
+    /// The frame Jacobian of the last [`Contact::update`] (6 × nv, LOCAL_WORLD_ALIGNED).
+    pub fn frame_jacobian(&self) -> &Matrix6xX<f64> {
+        &self.jac
+    }
+
+    /// World position of point k and the contact frame's rotation (after `data` placements).
+    pub fn point_world(
+        &self,
+        model: &Model,
+        data: &Data,
+        k: usize,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
+        let m = dynamics::kinematics::frame_placement_of(model, data, self.frame);
+        (m.act_point(&self.local_points()[k]), m.rotation)
+    }
+
+    /// Advances the ramp by dt; returns true when a breaking contact has reached zero.
+    pub fn advance_ramp(&mut self, dt: f64) -> bool {
+        self.ramp.scale = (self.ramp.scale + self.ramp.rate * dt).clamp(0.0, 1.0);
+        if self.ramp.scale >= 1.0 && self.ramp.rate > 0.0 {
+            self.ramp.rate = 0.0;
+        }
+        self.ramp.rate < 0.0 && self.ramp.scale <= 0.0
+    }
+}
+
+static ORIGIN: Vector3<f64> = Vector3::new(0.0, 0.0, 0.0);

@@ -1,0 +1,310 @@
+//! Motion tasks: rows `A q̈ = b` over the joint accelerations (nv columns), each with PD gains.
+
+use crate::reference::VectorReference;
+use dynamics::{frame_drift, frame_jacobian, Data, Model, ReferenceFrame};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Vector3};
+
+/// What a task sees each tick: the model, the filled [`Data`] (from `compute_all_terms`) and the
+/// state.
+pub struct TaskContext<'a> {
+    /// The model.
+    pub model: &'a Model,
+    /// Data after `dynamics::compute_all_terms(q, v)`.
+    pub data: &'a Data,
+    /// Configuration.
+    pub q: &'a [f64],
+    /// Velocity.
+    pub v: &'a [f64],
+    /// Controller time (s).
+    pub time: f64,
+}
+
+/// A task: `dim()` rows `A q̈ = b` rewritten every tick into preallocated buffers.
+pub trait Task: Send {
+    /// Name, unique within a controller.
+    fn name(&self) -> &str;
+    /// Number of rows.
+    fn dim(&self) -> usize;
+    /// Recomputes `A` and `b` for this tick.
+    fn update(&mut self, ctx: &TaskContext);
+    /// `A` (dim × nv).
+    fn matrix(&self) -> &DMatrix<f64>;
+    /// `b` (dim): the desired acceleration minus the drift.
+    fn vector(&self) -> &DVector<f64>;
+    /// Tracking error of the last update (position-level; the norm is logged).
+    fn error(&self) -> &DVector<f64>;
+}
+
+fn default_kd(kp: f64) -> f64 {
+    2.0 * kp.sqrt()
+}
+
+/// Centre-of-mass task: `J_c q̈ = c̈_ref + K_p (c_ref − c) + K_d (ċ_ref − ċ) − J̇_c v`.
+pub struct ComTask {
+    /// Reference.
+    pub reference: VectorReference,
+    /// Stiffness (1/s²).
+    pub kp: f64,
+    /// Damping (1/s).
+    pub kd: f64,
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    err: DVector<f64>,
+}
+
+impl ComTask {
+    /// A CoM task holding `target` with stiffness `kp` and critical damping.
+    pub fn new(nv: usize, target: Vector3<f64>, kp: f64) -> Self {
+        ComTask {
+            reference: VectorReference::constant(DVector::from_column_slice(target.as_slice())),
+            kp,
+            kd: default_kd(kp),
+            a: DMatrix::zeros(3, nv),
+            b: DVector::zeros(3),
+            err: DVector::zeros(3),
+        }
+    }
+}
+
+impl Task for ComTask {
+    fn name(&self) -> &str {
+        "com"
+    }
+    fn dim(&self) -> usize {
+        3
+    }
+    fn update(&mut self, ctx: &TaskContext) {
+        let d = ctx.data;
+        self.a.copy_from(&d.jcom);
+        for i in 0..3 {
+            let e = self.reference.position[i] - d.com[i];
+            self.err[i] = e;
+            self.b[i] = self.reference.acceleration[i]
+                + self.kp * e
+                + self.kd * (self.reference.velocity[i] - d.vcom[i])
+                - d.acom[i];
+        }
+    }
+    fn matrix(&self) -> &DMatrix<f64> {
+        &self.a
+    }
+    fn vector(&self) -> &DVector<f64> {
+        &self.b
+    }
+    fn error(&self) -> &DVector<f64> {
+        &self.err
+    }
+}
+
+/// SE(3) frame task in LOCAL_WORLD_ALIGNED rows `[p̈; ω̇] = J q̈ + J̇ v` with an axis mask
+/// (`mask[k]` keeps row k: 0–2 position, 3–5 orientation). Desired:
+/// `p̈* = K_p (p_ref − p) − K_d ṗ`, `ω̇* = −K_p log(R R_refᵀ) − K_d ω` (world axes).
+pub struct FrameTask {
+    name: String,
+    frame: usize,
+    /// Reference position (world).
+    pub position: Vector3<f64>,
+    /// Reference orientation (world).
+    pub rotation: Matrix3<f64>,
+    /// Stiffness.
+    pub kp: f64,
+    /// Damping.
+    pub kd: f64,
+    mask: [bool; 6],
+    rows: Vec<usize>,
+    jac: Matrix6xX<f64>,
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    err: DVector<f64>,
+}
+
+impl FrameTask {
+    /// A task on `frame` with axis `mask`, holding the given placement.
+    pub fn new(
+        name: &str,
+        model: &Model,
+        frame: usize,
+        mask: [bool; 6],
+        position: Vector3<f64>,
+        rotation: Matrix3<f64>,
+        kp: f64,
+    ) -> Self {
+        let rows: Vec<usize> = (0..6).filter(|&k| mask[k]).collect();
+        let m = rows.len();
+        FrameTask {
+            name: name.to_string(),
+            frame,
+            position,
+            rotation,
+            kp,
+            kd: default_kd(kp),
+            mask,
+            rows,
+            jac: Matrix6xX::zeros(model.nv),
+            a: DMatrix::zeros(m, model.nv),
+            b: DVector::zeros(m),
+            err: DVector::zeros(m),
+        }
+    }
+
+    /// The axis mask.
+    pub fn mask(&self) -> [bool; 6] {
+        self.mask
+    }
+}
+
+impl Task for FrameTask {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn dim(&self) -> usize {
+        self.rows.len()
+    }
+    fn update(&mut self, ctx: &TaskContext) {
+        let (model, data) = (ctx.model, ctx.data);
+        frame_jacobian(
+            model,
+            data,
+            self.frame,
+            ReferenceFrame::LocalWorldAligned,
+            &mut self.jac,
+        );
+        let drift =
+            frame_drift(model, data, self.frame, ReferenceFrame::LocalWorldAligned).to_vector();
+        let vel =
+            dynamics::frame_velocity(model, data, self.frame, ReferenceFrame::LocalWorldAligned)
+                .to_vector();
+        let m = dynamics::kinematics::frame_placement_of(model, data, self.frame);
+        let ep = self.position - m.translation;
+        let er =
+            -nalgebra::Rotation3::from_matrix_unchecked(m.rotation * self.rotation.transpose())
+                .scaled_axis();
+        let err6 = [ep.x, ep.y, ep.z, er.x, er.y, er.z];
+        for (r, &k) in self.rows.iter().enumerate() {
+            self.a.row_mut(r).copy_from(&self.jac.row(k));
+            self.err[r] = err6[k];
+            self.b[r] = self.kp * err6[k] - self.kd * vel[k] - drift[k];
+        }
+    }
+    fn matrix(&self) -> &DMatrix<f64> {
+        &self.a
+    }
+    fn vector(&self) -> &DVector<f64> {
+        &self.b
+    }
+    fn error(&self) -> &DVector<f64> {
+        &self.err
+    }
+}
+
+/// Joint posture task on the actuated joints: `q̈_j = K_p (q_ref − q) − K_d v_j`.
+pub struct PostureTask {
+    /// Reference joint positions (actuated joints, v order).
+    pub reference: DVector<f64>,
+    /// Stiffness.
+    pub kp: f64,
+    /// Damping.
+    pub kd: f64,
+    qidx: Vec<usize>,
+    offset: usize,
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    err: DVector<f64>,
+}
+
+impl PostureTask {
+    /// A posture task holding the actuated joints of `q_ref`.
+    pub fn new(model: &Model, q_ref: &[f64], kp: f64) -> Self {
+        let off = model.actuated_offset();
+        let na = model.n_actuated();
+        let qidx: Vec<usize> = (0..na)
+            .map(|i| model.joints[model.dof_joint[off + i]].idx_q)
+            .collect();
+        let mut a = DMatrix::zeros(na, model.nv);
+        for i in 0..na {
+            a[(i, off + i)] = 1.0;
+        }
+        PostureTask {
+            reference: DVector::from_fn(na, |i, _| q_ref[qidx[i]]),
+            kp,
+            kd: default_kd(kp),
+            qidx,
+            offset: off,
+            a,
+            b: DVector::zeros(na),
+            err: DVector::zeros(na),
+        }
+    }
+}
+
+impl Task for PostureTask {
+    fn name(&self) -> &str {
+        "posture"
+    }
+    fn dim(&self) -> usize {
+        self.qidx.len()
+    }
+    fn update(&mut self, ctx: &TaskContext) {
+        for (i, &iq) in self.qidx.iter().enumerate() {
+            let e = self.reference[i] - ctx.q[iq];
+            self.err[i] = e;
+            self.b[i] = self.kp * e - self.kd * ctx.v[self.offset + i];
+        }
+    }
+    fn matrix(&self) -> &DMatrix<f64> {
+        &self.a
+    }
+    fn vector(&self) -> &DVector<f64> {
+        &self.b
+    }
+    fn error(&self) -> &DVector<f64> {
+        &self.err
+    }
+}
+
+/// Centroidal angular momentum damping: `A_g,ang q̈ = −K_d k_g − (Ȧ_g v)_ang`.
+pub struct AngularMomentumTask {
+    /// Damping (1/s).
+    pub kd: f64,
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    err: DVector<f64>,
+}
+
+impl AngularMomentumTask {
+    /// A task driving the centroidal angular momentum to zero at rate `kd`.
+    pub fn new(nv: usize, kd: f64) -> Self {
+        AngularMomentumTask {
+            kd,
+            a: DMatrix::zeros(3, nv),
+            b: DVector::zeros(3),
+            err: DVector::zeros(3),
+        }
+    }
+}
+
+impl Task for AngularMomentumTask {
+    fn name(&self) -> &str {
+        "angular_momentum"
+    }
+    fn dim(&self) -> usize {
+        3
+    }
+    fn update(&mut self, ctx: &TaskContext) {
+        let d = ctx.data;
+        for r in 0..3 {
+            self.a.row_mut(r).copy_from(&d.ag.row(3 + r));
+            self.err[r] = -d.hg.angular[r];
+            self.b[r] = -self.kd * d.hg.angular[r] - d.dhg.angular[r];
+        }
+    }
+    fn matrix(&self) -> &DMatrix<f64> {
+        &self.a
+    }
+    fn vector(&self) -> &DVector<f64> {
+        &self.b
+    }
+    fn error(&self) -> &DVector<f64> {
+        &self.err
+    }
+}

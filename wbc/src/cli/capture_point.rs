@@ -1,0 +1,111 @@
+//! The capture-point bound of the linear inverted pendulum (Pratt et al. 2006; Koolen et al. 2012).
+//!
+//! LIP: `ẍ = ω² (x − p)` with `ω = √(g / z)`, CoM height z, CoP p inside the support polygon S.
+//! The instantaneous capture point `ξ = x + ẋ/ω` obeys `ξ̇ = ω (ξ − p)`: the robot can come to rest
+//! without stepping iff ξ ∈ S. An impulse J (N·s) on a robot of mass m changes ẋ by J/m and ξ by
+//! `J/(m ω)`. Starting from ξ₀, the largest impulse in direction u that keeps ξ in S is therefore
+//! `J_max = m ω d`, d the distance from ξ₀ to the boundary of S along u.
+
+use nalgebra::Vector2;
+
+/// Convex hull (counter-clockwise, Andrew's monotone chain) of points in the plane.
+pub fn convex_hull(points: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
+    let mut p: Vec<Vector2<f64>> = points.to_vec();
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    p.dedup_by(|a, b| (*a - *b).norm() < 1e-12);
+    if p.len() < 3 {
+        return p;
+    }
+    let cross = |o: &Vector2<f64>, a: &Vector2<f64>, b: &Vector2<f64>| (a - o).perp(&(b - o));
+    let mut hull: Vec<Vector2<f64>> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &Vector2<f64>>> = if pass == 0 {
+            Box::new(p.iter())
+        } else {
+            Box::new(p.iter().rev())
+        };
+        for q in iter {
+            while hull.len() >= start + 2
+                && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], q) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(*q);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// Distance from `origin` (inside the convex polygon) to its boundary along unit direction `u`;
+/// 0 when the origin is outside.
+pub fn distance_to_boundary(
+    polygon: &[Vector2<f64>],
+    origin: &Vector2<f64>,
+    u: &Vector2<f64>,
+) -> f64 {
+    if polygon.len() < 3 || !inside(polygon, origin) {
+        return 0.0;
+    }
+    let mut best = f64::INFINITY;
+    for k in 0..polygon.len() {
+        let a = polygon[k];
+        let b = polygon[(k + 1) % polygon.len()];
+        let e = b - a;
+        let denom = u.perp(&e);
+        if denom.abs() < 1e-15 {
+            continue;
+        }
+        // origin + t u = a + s e
+        let w = a - origin;
+        let t = w.perp(&e) / denom;
+        let s = w.perp(u) / denom;
+        if t >= 0.0 && (-1e-12..=1.0 + 1e-12).contains(&s) {
+            best = best.min(t);
+        }
+    }
+    if best.is_finite() {
+        best
+    } else {
+        0.0
+    }
+}
+
+/// Whether a point lies inside (or on) a counter-clockwise convex polygon.
+pub fn inside(polygon: &[Vector2<f64>], p: &Vector2<f64>) -> bool {
+    (0..polygon.len()).all(|k| {
+        let a = polygon[k];
+        let b = polygon[(k + 1) % polygon.len()];
+        (b - a).perp(&(p - a)) >= -1e-12
+    })
+}
+
+/// Signed margin of p inside the polygon: distance to the nearest edge (negative outside).
+pub fn margin(polygon: &[Vector2<f64>], p: &Vector2<f64>) -> f64 {
+    (0..polygon.len())
+        .map(|k| {
+            let a = polygon[k];
+            let b = polygon[(k + 1) % polygon.len()];
+            let e = b - a;
+            e.perp(&(p - a)) / e.norm()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// `J_max = m ω d` for a push in direction `u` (any length), CoM height `z`, gravity `g`.
+pub fn impulse_bound(
+    mass: f64,
+    g: f64,
+    z: f64,
+    polygon: &[Vector2<f64>],
+    xi: &Vector2<f64>,
+    u: &Vector2<f64>,
+) -> f64 {
+    let n = u.norm();
+    if n == 0.0 || z <= 0.0 {
+        return 0.0;
+    }
+    let omega = (g / z).sqrt();
+    mass * omega * distance_to_boundary(polygon, xi, &(u / n))
+}

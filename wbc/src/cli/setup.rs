@@ -1,0 +1,127 @@
+//! From a robot (URDF + config) to a controller and a simulator.
+
+use crate::controller::{Controller, Settings};
+use dynamics::Model;
+use nalgebra::Vector3;
+use robots::{ContactKind, Robot};
+use sim::{ContactPoint, SimConfig, Simulator};
+use tasks::{AngularMomentumTask, ComTask, Contact, ContactShape, FrameTask, PostureTask};
+
+/// The balance controller of a robot config: its contacts, and the CoM, torso-orientation,
+/// posture and angular-momentum tasks with the config's gains, holding the standing state.
+pub fn balance_controller(
+    robot: &Robot,
+    q0: &[f64],
+    dt: f64,
+) -> Result<Controller, crate::ControlError> {
+    let model = robot.model.clone();
+    let g = &robot.config.gains;
+    let mut c = Controller::new(
+        model.clone(),
+        Settings {
+            dt,
+            force_weight: g.force_weight,
+            ..Settings::default()
+        },
+    );
+    for cc in &robot.config.contacts {
+        let frame = model.frame_id(&cc.frame)?;
+        let shape = match cc.kind {
+            ContactKind::Surface => ContactShape::Surface(cc.points()),
+            ContactKind::Point => ContactShape::Point,
+        };
+        c.add_contact(
+            Contact::new(
+                &model,
+                &cc.name,
+                frame,
+                shape,
+                cc.friction,
+                cc.min_normal_force,
+                cc.max_normal_force,
+            ),
+            0.0,
+        )?;
+    }
+    let mut data = dynamics::Data::new(&model);
+    let v0 = vec![0.0; model.nv];
+    dynamics::compute_all_terms(&model, &mut data, q0, &v0)?;
+    let mut com = ComTask::new(model.nv, data.com, g.com_kp);
+    if let Some(kd) = g.com_kd {
+        com.kd = kd;
+    }
+    c.add_task(Box::new(com), g.com_weight)?;
+    let torso = model.frame_id(&robot.config.torso_frame)?;
+    let m = dynamics::kinematics::frame_placement_of(&model, &data, torso);
+    let mask = [false, false, false, true, true, true];
+    c.add_task(
+        Box::new(FrameTask::new(
+            "torso",
+            &model,
+            torso,
+            mask,
+            m.translation,
+            m.rotation,
+            g.torso_kp,
+        )),
+        g.torso_weight,
+    )?;
+    c.add_task(
+        Box::new(PostureTask::new(&model, q0, g.posture_kp)),
+        g.posture_weight,
+    )?;
+    c.add_task(
+        Box::new(AngularMomentumTask::new(model.nv, g.angular_momentum_kd)),
+        g.angular_momentum_weight,
+    )?;
+    Ok(c)
+}
+
+/// The simulator's contact points: every point of every contact, in the controller's order.
+pub fn contact_points(robot: &Robot) -> Result<Vec<ContactPoint>, sim::SimError> {
+    let mut pts = Vec::new();
+    for cc in &robot.config.contacts {
+        for (k, p) in cc.points().iter().enumerate() {
+            let mut cp =
+                ContactPoint::at_frame(&robot.model, &format!("{}_{k}", cc.name), &cc.frame, *p)?;
+            cp.friction = Some(cc.friction);
+            pts.push(cp);
+        }
+    }
+    Ok(pts)
+}
+
+/// A simulator of the robot standing at `q0` (zero velocity).
+pub fn simulator(
+    robot: &Robot,
+    q0: &[f64],
+    mut config: SimConfig,
+    friction: Option<f64>,
+) -> Result<Simulator, sim::SimError> {
+    let mut points = contact_points(robot)?;
+    if let Some(mu) = friction {
+        config.ground.friction = mu;
+        for p in &mut points {
+            p.friction = Some(mu);
+        }
+    }
+    config.min_base_height = 0.5 * q0[2];
+    let model: Model = robot.model.clone();
+    let mut s = Simulator::new(model, config, points)?;
+    s.set_state(q0, &vec![0.0; robot.model.nv])?;
+    Ok(s)
+}
+
+/// World positions (x, y) of the contact points currently touching the ground.
+pub fn support_points(sim: &Simulator) -> Vec<nalgebra::Vector2<f64>> {
+    let d = sim.data();
+    sim.contact_points()
+        .iter()
+        .zip(sim.contact_states())
+        .filter(|(_, s)| s.active)
+        .map(|(p, _)| {
+            let w: Vector3<f64> = d.o_m_i[p.body].act_point(&p.point);
+            nalgebra::Vector2::new(w.x, w.y)
+        })
+        .collect()
+}

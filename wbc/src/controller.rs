@@ -1,0 +1,655 @@
+//! The whole-body controller (TSID's inverse-dynamics formulation, solved as a conic program).
+//!
+//! Decision vector `x = [q̈ (nv) | F (3 per contact point, world) | τ (n_actuated)]`. Each tick:
+//!
+//! ```text
+//! minimise   ½ Σ_t w_t ‖A_t q̈ − b_t‖² + ½ w_F ‖F − F_ref‖² + ½ ε ‖q̈‖²
+//! subject to M q̈ − J_cᵀ F − Sᵀ τ = −nle                      (zero cone)
+//!            J_frame q̈ = −J̇ v − k_d J v   for every contact    (zero cone)
+//!            n·f_p ≤ s f_max,  −n·f_p ≤ −s f_min              (nonnegative cone; s the ramp)
+//!            −τ_max ≤ τ ≤ τ_max,  q̈_lo ≤ q̈_j ≤ q̈_hi           (nonnegative cone)
+//!            (μ n·f_p, t₁·f_p, t₂·f_p) ∈ SOC(3)                (exact friction cone per point)
+//! ```
+//!
+//! One sparsity pattern per contact set is built once and cached; values are updated in place.
+
+use crate::qp::{FixedQp, SolveInfo};
+use clarabel::solver::{SolverStatus, SupportedConeT};
+use dynamics::{compute_all_terms, Data, Model};
+use nalgebra::{DMatrix, DVector, Vector3};
+use std::time::Instant;
+use tasks::{Contact, Task, TaskContext};
+use thiserror::Error;
+
+/// Errors of the controller API (bad input, unknown names). A failed solve is not an error: it is
+/// a [`Status`].
+#[derive(Debug, Error)]
+pub enum ControlError {
+    /// Invalid state (wrong length, non-finite, zero quaternion) or unknown frame, from `dynamics`.
+    #[error("{0}")]
+    Dynamics(#[from] dynamics::Error),
+    /// No task or contact of that name.
+    #[error("no task or contact named '{0}'")]
+    UnknownName(String),
+    /// A task or contact name used twice.
+    #[error("name '{0}' is already used")]
+    DuplicateName(String),
+    /// The QP could not be set up.
+    #[error("QP setup failed: {0}")]
+    Setup(String),
+}
+
+/// How the command was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Clarabel solved the problem to the requested tolerance.
+    Solved,
+    /// Clarabel solved it to reduced accuracy (still within the cones to ~1e-5).
+    AlmostSolved,
+    /// The solve failed (infeasible, iteration limit, numerical error): the last good command is
+    /// repeated, torques clamped to their limits.
+    FallbackLastCommand,
+    /// The solve failed and no good command exists yet: zero torques.
+    FallbackZero,
+}
+
+impl Status {
+    /// Whether the command comes from a solved QP.
+    pub fn is_solved(&self) -> bool {
+        matches!(self, Status::Solved | Status::AlmostSolved)
+    }
+}
+
+/// Solver statistics of a tick.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Stats {
+    /// Time to fill data, tasks and the QP (µs).
+    pub assemble_us: f64,
+    /// Time inside clarabel (µs).
+    pub solve_us: f64,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// Primal residual.
+    pub r_prim: f64,
+    /// Dual residual.
+    pub r_dual: f64,
+    /// Objective value.
+    pub objective: f64,
+    /// Clarabel's status of the last solve, as text.
+    pub solver_status: &'static str,
+}
+
+/// The output of a tick.
+#[derive(Clone, Debug)]
+pub struct Command {
+    /// Joint torques (n_actuated), finite and within limits.
+    pub tau: DVector<f64>,
+    /// Predicted accelerations (nv).
+    pub qdd: DVector<f64>,
+    /// Predicted contact forces per point (world), in contact order then point order.
+    pub forces: Vec<Vector3<f64>>,
+    /// How the command was obtained.
+    pub status: Status,
+    /// Statistics.
+    pub stats: Stats,
+}
+
+/// A weighted task.
+pub struct TaskEntry {
+    /// The task.
+    pub task: Box<dyn Task>,
+    /// Weight in the cost.
+    pub weight: f64,
+}
+
+/// Controller settings.
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// Control period (s), for ramps and acceleration bounds.
+    pub dt: f64,
+    /// Weight of the force regulariser.
+    pub force_weight: f64,
+    /// Regularisation of q̈ (keeps the Hessian positive definite).
+    pub qdd_regularization: f64,
+    /// Horizon (s) over which joint position limits are made viable as acceleration bounds.
+    pub limit_horizon: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            dt: 1e-3,
+            force_weight: 1e-5,
+            qdd_regularization: 1e-6,
+            limit_horizon: 0.05,
+        }
+    }
+}
+
+/// The whole-body controller.
+pub struct Controller {
+    model: Model,
+    data: Data,
+    /// Settings.
+    pub settings: Settings,
+    tasks: Vec<TaskEntry>,
+    contacts: Vec<Contact>,
+    cache: Vec<(u64, FixedQp)>,
+    torque_limit: DVector<f64>,
+    time: f64,
+    command: Command,
+    has_good: bool,
+    point_jac: Vec<DMatrix<f64>>,
+}
+
+impl Controller {
+    /// A controller for `model` (torque limits from the URDF effort limits).
+    pub fn new(model: Model, settings: Settings) -> Controller {
+        let off = model.actuated_offset();
+        let na = model.n_actuated();
+        let torque_limit = DVector::from_fn(na, |i, _| {
+            model.joints[model.dof_joint[off + i]].effort_limit
+        });
+        let data = Data::new(&model);
+        let nv = model.nv;
+        Controller {
+            data,
+            settings,
+            tasks: Vec::new(),
+            contacts: Vec::new(),
+            cache: Vec::new(),
+            torque_limit,
+            time: 0.0,
+            command: Command {
+                tau: DVector::zeros(na),
+                qdd: DVector::zeros(nv),
+                forces: Vec::new(),
+                status: Status::FallbackZero,
+                stats: Stats::default(),
+            },
+            has_good: false,
+            point_jac: Vec::new(),
+            model,
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The dynamics data of the last tick.
+    pub fn data(&self) -> &Data {
+        &self.data
+    }
+
+    /// Controller time (s), advanced by `dt` each tick.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Overrides the torque limits (n_actuated).
+    pub fn set_torque_limits(&mut self, limits: &[f64]) {
+        self.torque_limit.copy_from_slice(limits);
+    }
+
+    /// Torque limits.
+    pub fn torque_limits(&self) -> &DVector<f64> {
+        &self.torque_limit
+    }
+
+    /// Adds a weighted task.
+    pub fn add_task(&mut self, task: Box<dyn Task>, weight: f64) -> Result<(), ControlError> {
+        if self.tasks.iter().any(|t| t.task.name() == task.name()) {
+            return Err(ControlError::DuplicateName(task.name().to_string()));
+        }
+        self.tasks.push(TaskEntry { task, weight });
+        Ok(())
+    }
+
+    /// Removes a task by name.
+    pub fn remove_task(&mut self, name: &str) -> Result<(), ControlError> {
+        let i = self
+            .tasks
+            .iter()
+            .position(|t| t.task.name() == name)
+            .ok_or_else(|| ControlError::UnknownName(name.into()))?;
+        self.tasks.remove(i);
+        Ok(())
+    }
+
+    /// A task by name, for changing its reference or gains.
+    pub fn task_mut(&mut self, name: &str) -> Option<&mut TaskEntry> {
+        self.tasks.iter_mut().find(|t| t.task.name() == name)
+    }
+
+    /// The tasks.
+    pub fn tasks(&self) -> &[TaskEntry] {
+        &self.tasks
+    }
+
+    /// Adds a contact; `ramp_time > 0` ramps its force bounds up from zero over that time.
+    pub fn add_contact(
+        &mut self,
+        mut contact: Contact,
+        ramp_time: f64,
+    ) -> Result<(), ControlError> {
+        if self.contacts.iter().any(|c| c.name == contact.name) {
+            return Err(ControlError::DuplicateName(contact.name.clone()));
+        }
+        if self.contacts.len() >= 64 {
+            return Err(ControlError::Setup("at most 64 contacts".into()));
+        }
+        if ramp_time > 0.0 {
+            contact.ramp = tasks::Ramp {
+                scale: 0.0,
+                rate: 1.0 / ramp_time,
+            };
+        }
+        self.contacts.push(contact);
+        Ok(())
+    }
+
+    /// Breaks a contact: its normal-force bound ramps to zero over `ramp_time`, then it is removed.
+    /// With `ramp_time = 0` it is removed at once.
+    pub fn remove_contact(&mut self, name: &str, ramp_time: f64) -> Result<(), ControlError> {
+        let i = self
+            .contacts
+            .iter()
+            .position(|c| c.name == name)
+            .ok_or_else(|| ControlError::UnknownName(name.into()))?;
+        if ramp_time <= 0.0 {
+            self.contacts.remove(i);
+        } else {
+            let c = &mut self.contacts[i];
+            c.ramp.rate = -c.ramp.scale.max(1e-9) / ramp_time;
+        }
+        Ok(())
+    }
+
+    /// Active contacts.
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    /// The last command.
+    pub fn command(&self) -> &Command {
+        &self.command
+    }
+
+    fn key(&self) -> u64 {
+        // The contact set by name hash and shape: the same names in the same order share a pattern.
+        let mut h: u64 = 1469598103934665603;
+        for c in &self.contacts {
+            for b in c.name.bytes() {
+                h = (h ^ b as u64).wrapping_mul(1099511628211);
+            }
+            h = (h ^ c.n_points() as u64).wrapping_mul(1099511628211);
+        }
+        h
+    }
+
+    fn n_points(&self) -> usize {
+        self.contacts.iter().map(|c| c.n_points()).sum()
+    }
+
+    fn build_qp(&self) -> FixedQp {
+        let m = &self.model;
+        let (nv, na, np) = (m.nv, m.n_actuated(), self.n_points());
+        let n = nv + 3 * np + na;
+        let (f0, t0, off) = (nv, nv + 3 * np, m.actuated_offset());
+        let n_motion: usize = self.contacts.iter().map(|c| c.n_motion_rows()).sum();
+        let n_zero = nv + n_motion;
+        let n_nonneg = 2 * np + 4 * na;
+        let rows = n_zero + n_nonneg + 3 * np;
+        let mut a = DMatrix::from_element(rows, n, false);
+        for i in 0..nv {
+            for j in 0..nv {
+                let (bi, bj) = (m.dof_joint[i], m.dof_joint[j]);
+                if m.is_ancestor(bi, bj) || m.is_ancestor(bj, bi) {
+                    a[(i, j)] = true;
+                }
+            }
+        }
+        let mut p_idx = 0;
+        let mut r = nv;
+        for c in &self.contacts {
+            let body = m.frames[c.frame].parent.expect("contact on a moving body");
+            for _ in 0..c.n_points() {
+                for &d in &m.supports[body] {
+                    for k in 0..3 {
+                        a[(d, f0 + 3 * p_idx + k)] = true;
+                    }
+                }
+                p_idx += 1;
+            }
+            for k in 0..c.n_motion_rows() {
+                for &d in &m.supports[body] {
+                    a[(r + k, d)] = true;
+                }
+            }
+            r += c.n_motion_rows();
+        }
+        for i in 0..na {
+            a[(off + i, t0 + i)] = true;
+        }
+        // fmax/fmin rows
+        for p in 0..np {
+            for k in 0..3 {
+                a[(r, f0 + 3 * p + k)] = true;
+                a[(r + 1, f0 + 3 * p + k)] = true;
+            }
+            r += 2;
+        }
+        for i in 0..na {
+            a[(r, t0 + i)] = true;
+            a[(r + 1, t0 + i)] = true;
+            a[(r + 2, off + i)] = true;
+            a[(r + 3, off + i)] = true;
+            r += 4;
+        }
+        for p in 0..np {
+            for k in 0..3 {
+                for l in 0..3 {
+                    a[(r + k, f0 + 3 * p + l)] = true;
+                }
+            }
+            r += 3;
+        }
+        debug_assert_eq!(r, rows);
+        let mut pm = DMatrix::from_element(n, n, false);
+        for i in 0..nv {
+            for j in i..nv {
+                pm[(i, j)] = true;
+            }
+        }
+        for i in nv..n {
+            pm[(i, i)] = true;
+        }
+        let mut cones = vec![
+            SupportedConeT::ZeroConeT(n_zero),
+            SupportedConeT::NonnegativeConeT(n_nonneg),
+        ];
+        cones.extend((0..np).map(|_| SupportedConeT::SecondOrderConeT(3)));
+        FixedQp::new(&pm, &a, cones)
+    }
+
+    /// One control tick: state in, command out. Never panics; a failed solve falls back (see
+    /// [`Status`]); invalid input is an error and leaves the last command untouched.
+    pub fn step(&mut self, q: &[f64], v: &[f64]) -> Result<&Command, ControlError> {
+        let t_start = Instant::now();
+        dynamics::kinematics::check_state(&self.model, q, Some(v), None)?;
+        compute_all_terms(&self.model, &mut self.data, q, v)?;
+        // Ramps: remove contacts whose break ramp has finished.
+        let dt = self.settings.dt;
+        self.contacts.retain_mut(|c| !c.advance_ramp(dt));
+        let key = self.key();
+        let idx = match self.cache.iter().position(|(k, _)| *k == key) {
+            Some(i) => i,
+            None => {
+                let qp = self.build_qp();
+                self.cache.push((key, qp));
+                self.cache.len() - 1
+            }
+        };
+        let np = self.n_points();
+        if self.point_jac.len() < np {
+            self.point_jac.resize(np, DMatrix::zeros(3, self.model.nv));
+        }
+        if self.command.forces.len() != np {
+            self.command.forces.resize(np, Vector3::zeros());
+        }
+        let mut qp = std::mem::replace(
+            &mut self.cache[idx].1,
+            FixedQp::new(
+                &DMatrix::from_element(0, 0, false),
+                &DMatrix::from_element(0, 0, false),
+                vec![],
+            ),
+        );
+        self.assemble(&mut qp, q, v);
+        let assemble_us = t_start.elapsed().as_secs_f64() * 1e6;
+        let t_solve = Instant::now();
+        let result = qp.solve();
+        let solve_us = t_solve.elapsed().as_secs_f64() * 1e6;
+        let (nv, na) = (self.model.nv, self.model.n_actuated());
+        let t0 = nv + 3 * np;
+        let status = match &result {
+            Ok(info)
+                if matches!(
+                    info.status,
+                    SolverStatus::Solved | SolverStatus::AlmostSolved
+                ) =>
+            {
+                let x = qp.solution();
+                if x.iter().all(|v| v.is_finite()) {
+                    self.command.qdd.copy_from_slice(&x[..nv]);
+                    for p in 0..np {
+                        self.command.forces[p] =
+                            Vector3::new(x[nv + 3 * p], x[nv + 3 * p + 1], x[nv + 3 * p + 2]);
+                    }
+                    for i in 0..na {
+                        let lim = self.torque_limit[i];
+                        self.command.tau[i] = x[t0 + i].clamp(-lim, lim);
+                    }
+                    self.has_good = true;
+                    if info.status == SolverStatus::Solved {
+                        Status::Solved
+                    } else {
+                        Status::AlmostSolved
+                    }
+                } else {
+                    self.fallback()
+                }
+            }
+            _ => self.fallback(),
+        };
+        let info = result.as_ref().ok().copied();
+        self.cache[idx].1 = qp;
+        self.command.status = status;
+        self.command.stats = Stats {
+            assemble_us,
+            solve_us,
+            iterations: info.map_or(0, |i| i.iterations),
+            r_prim: info.map_or(f64::NAN, |i| i.r_prim),
+            r_dual: info.map_or(f64::NAN, |i| i.r_dual),
+            objective: info.map_or(f64::NAN, |i| i.objective),
+            solver_status: info.map_or("setup error", |i| status_name(i.status)),
+        };
+        self.time += dt;
+        Ok(&self.command)
+    }
+
+    fn fallback(&mut self) -> Status {
+        if self.has_good {
+            for i in 0..self.command.tau.len() {
+                let lim = self.torque_limit[i];
+                let t = self.command.tau[i];
+                self.command.tau[i] = if t.is_finite() {
+                    t.clamp(-lim, lim)
+                } else {
+                    0.0
+                };
+            }
+            Status::FallbackLastCommand
+        } else {
+            self.command.tau.fill(0.0);
+            self.command.qdd.fill(0.0);
+            self.command
+                .forces
+                .iter_mut()
+                .for_each(|f| *f = Vector3::zeros());
+            Status::FallbackZero
+        }
+    }
+
+    fn assemble(&mut self, qp: &mut FixedQp, q: &[f64], v: &[f64]) {
+        let m = &self.model;
+        let d = &self.data;
+        let (nv, na, np) = (m.nv, m.n_actuated(), self.n_points());
+        let (f0, t0, off) = (nv, nv + 3 * np, m.actuated_offset());
+        let a = &mut qp.a;
+        let b = &mut qp.b;
+        a.fill(0.0);
+        b.fill(0.0);
+        // Dynamics rows.
+        a.view_mut((0, 0), (nv, nv)).copy_from(&d.mass_matrix);
+        for i in 0..nv {
+            b[i] = -d.nle[i];
+        }
+        for i in 0..na {
+            a[(off + i, t0 + i)] = -1.0;
+        }
+        // Contacts: motion rows and point Jacobians.
+        let mut r = nv;
+        let mut p_idx = 0;
+        for c in &mut self.contacts {
+            let rhs = c.update(m, d);
+            let jf = c.frame_jacobian();
+            let rows = c.n_motion_rows();
+            for k in 0..rows {
+                a.view_mut((r + k, 0), (1, nv)).copy_from(&jf.row(k));
+                b[r + k] = rhs[k];
+            }
+            r += rows;
+            let origin = dynamics::kinematics::frame_placement_of(m, d, c.frame).translation;
+            for k in 0..c.n_points() {
+                let (pw, _) = c.point_world(m, d, k);
+                let rr = pw - origin;
+                let jp = &mut self.point_jac[p_idx];
+                for col in 0..nv {
+                    let lin = Vector3::new(jf[(0, col)], jf[(1, col)], jf[(2, col)]);
+                    let ang = Vector3::new(jf[(3, col)], jf[(4, col)], jf[(5, col)]);
+                    let v = lin - rr.cross(&ang);
+                    for l in 0..3 {
+                        jp[(l, col)] = v[l];
+                    }
+                }
+                for col in 0..nv {
+                    for l in 0..3 {
+                        a[(col, f0 + 3 * p_idx + l)] = -jp[(l, col)];
+                    }
+                }
+                p_idx += 1;
+            }
+        }
+        // Force bounds.
+        let mut p_idx = 0;
+        for c in &self.contacts {
+            let rot = dynamics::kinematics::frame_placement_of(m, d, c.frame).rotation;
+            let normal: Vector3<f64> = rot.column(2).into();
+            for _ in 0..c.n_points() {
+                for l in 0..3 {
+                    a[(r, f0 + 3 * p_idx + l)] = normal[l];
+                    a[(r + 1, f0 + 3 * p_idx + l)] = -normal[l];
+                }
+                b[r] = c.fmax * c.ramp.scale;
+                b[r + 1] = -c.fmin * c.ramp.scale;
+                r += 2;
+                p_idx += 1;
+            }
+        }
+        // Torque and acceleration bounds.
+        let h = self.settings.limit_horizon;
+        for i in 0..na {
+            let j = &m.joints[m.dof_joint[off + i]];
+            let (qi, vi) = (q[j.idx_q], v[off + i]);
+            let big: f64 = 1e4;
+            let mut hi = big.min((j.velocity_limit - vi) / h);
+            let mut lo = (-big).max((-j.velocity_limit - vi) / h);
+            if j.upper.is_finite() {
+                hi = hi.min(2.0 * (j.upper - qi - vi * h) / (h * h));
+            }
+            if j.lower.is_finite() {
+                lo = lo.max(2.0 * (j.lower - qi - vi * h) / (h * h));
+            }
+            if lo > hi {
+                std::mem::swap(&mut lo, &mut hi);
+            }
+            a[(r, t0 + i)] = 1.0;
+            b[r] = self.torque_limit[i];
+            a[(r + 1, t0 + i)] = -1.0;
+            b[r + 1] = self.torque_limit[i];
+            a[(r + 2, off + i)] = 1.0;
+            b[r + 2] = hi;
+            a[(r + 3, off + i)] = -1.0;
+            b[r + 3] = -lo;
+            r += 4;
+        }
+        // Friction cones: (μ n·f, t₁·f, t₂·f) ∈ SOC, i.e. A rows = −[μ nᵀ; t₁ᵀ; t₂ᵀ], b = 0.
+        let mut p_idx = 0;
+        for c in &self.contacts {
+            let rot = dynamics::kinematics::frame_placement_of(m, d, c.frame).rotation;
+            let (n, t1, t2): (Vector3<f64>, Vector3<f64>, Vector3<f64>) = (
+                rot.column(2).into(),
+                rot.column(0).into(),
+                rot.column(1).into(),
+            );
+            for _ in 0..c.n_points() {
+                for l in 0..3 {
+                    a[(r, f0 + 3 * p_idx + l)] = -c.mu * n[l];
+                    a[(r + 1, f0 + 3 * p_idx + l)] = -t1[l];
+                    a[(r + 2, f0 + 3 * p_idx + l)] = -t2[l];
+                }
+                r += 3;
+                p_idx += 1;
+            }
+        }
+        // Cost.
+        let p = &mut qp.p;
+        let qv = &mut qp.q;
+        p.fill(0.0);
+        qv.fill(0.0);
+        let ctx = TaskContext {
+            model: m,
+            data: d,
+            q,
+            v,
+            time: self.time,
+        };
+        for entry in &mut self.tasks {
+            entry.task.update(&ctx);
+            let (at, bt) = (entry.task.matrix(), entry.task.vector());
+            p.view_mut((0, 0), (nv, nv))
+                .gemm_tr(entry.weight, at, at, 1.0);
+            qv.rows_mut(0, nv).gemv_tr(-entry.weight, at, bt, 1.0);
+        }
+        for i in 0..nv {
+            p[(i, i)] += self.settings.qdd_regularization;
+        }
+        let wf = self.settings.force_weight;
+        let share = if np > 0 {
+            m.total_mass() * (-m.gravity.z) / np as f64
+        } else {
+            0.0
+        };
+        for k in 0..np {
+            for l in 0..3 {
+                p[(f0 + 3 * k + l, f0 + 3 * k + l)] += wf;
+            }
+            qv[f0 + 3 * k + 2] -= wf * share;
+        }
+        for i in 0..na {
+            p[(t0 + i, t0 + i)] += 1e-9;
+        }
+    }
+}
+
+fn status_name(s: SolverStatus) -> &'static str {
+    match s {
+        SolverStatus::Solved => "solved",
+        SolverStatus::AlmostSolved => "almost solved",
+        SolverStatus::PrimalInfeasible => "primal infeasible",
+        SolverStatus::DualInfeasible => "dual infeasible",
+        SolverStatus::AlmostPrimalInfeasible => "almost primal infeasible",
+        SolverStatus::AlmostDualInfeasible => "almost dual infeasible",
+        SolverStatus::MaxIterations => "max iterations",
+        SolverStatus::MaxTime => "max time",
+        SolverStatus::NumericalError => "numerical error",
+        SolverStatus::InsufficientProgress => "insufficient progress",
+        _ => "unsolved",
+    }
+}
+
+/// Re-export of the solve info for tests.
+pub type QpInfo = SolveInfo;
