@@ -43,6 +43,9 @@ pub struct Contact {
     pub kd: f64,
     /// Force ramp.
     pub ramp: Ramp,
+    /// While breaking: the per-point bound the ramp scales down from (the force at the start of
+    /// the ramp); `None`: `fmax`.
+    pub ramp_from: Option<f64>,
     jac: Matrix6xX<f64>,
 }
 
@@ -69,6 +72,7 @@ impl Contact {
                 scale: 1.0,
                 rate: 0.0,
             },
+            ramp_from: None,
             jac: Matrix6xX::zeros(model.nv),
         }
     }

@@ -21,6 +21,9 @@ use std::time::Instant;
 use tasks::{Contact, Task, TaskContext};
 use thiserror::Error;
 
+/// Most priority levels a controller accepts.
+pub const MAX_LEVELS: usize = 8;
+
 /// Errors of the controller API (bad input, unknown names). A failed solve is not an error: it is
 /// a [`Status`].
 #[derive(Debug, Error)]
@@ -98,8 +101,10 @@ pub struct Command {
 pub struct TaskEntry {
     /// The task.
     pub task: Box<dyn Task>,
-    /// Weight in the cost.
+    /// Weight in the cost of its level.
     pub weight: f64,
+    /// Priority level (0 highest).
+    pub level: usize,
 }
 
 /// Controller settings.
@@ -134,7 +139,9 @@ pub struct Controller {
     pub settings: Settings,
     tasks: Vec<TaskEntry>,
     contacts: Vec<Contact>,
-    cache: Vec<(u64, FixedQp)>,
+    cache: Vec<(u64, usize, Option<FixedQp>)>,
+    level_optimum: [f64; MAX_LEVELS],
+    x_buf: Vec<f64>,
     torque_limit: DVector<f64>,
     time: f64,
     command: Command,
@@ -158,6 +165,8 @@ impl Controller {
             tasks: Vec::new(),
             contacts: Vec::new(),
             cache: Vec::new(),
+            level_optimum: [0.0; MAX_LEVELS],
+            x_buf: Vec::new(),
             torque_limit,
             time: 0.0,
             command: Command {
@@ -198,12 +207,37 @@ impl Controller {
         &self.torque_limit
     }
 
-    /// Adds a weighted task.
+    /// Adds a weighted task at priority level 0.
     pub fn add_task(&mut self, task: Box<dyn Task>, weight: f64) -> Result<(), ControlError> {
+        self.add_task_at_level(task, weight, 0)
+    }
+
+    /// Adds a weighted task at a priority level (0 is the highest; at most 8 levels).
+    pub fn add_task_at_level(
+        &mut self,
+        task: Box<dyn Task>,
+        weight: f64,
+        level: usize,
+    ) -> Result<(), ControlError> {
         if self.tasks.iter().any(|t| t.task.name() == task.name()) {
             return Err(ControlError::DuplicateName(task.name().to_string()));
         }
-        self.tasks.push(TaskEntry { task, weight });
+        if level >= MAX_LEVELS {
+            return Err(ControlError::Setup(format!(
+                "level {level}: at most {MAX_LEVELS} levels"
+            )));
+        }
+        if !(weight.is_finite() && weight > 0.0) {
+            return Err(ControlError::Setup(format!(
+                "task '{}': weight must be > 0",
+                task.name()
+            )));
+        }
+        self.tasks.push(TaskEntry {
+            task,
+            weight,
+            level,
+        });
         Ok(())
     }
 
@@ -261,7 +295,28 @@ impl Controller {
         if ramp_time <= 0.0 {
             self.contacts.remove(i);
         } else {
+            // Ramp the bound down from the largest normal force its points carry now, so that the
+            // force starts decreasing at once and reaches zero at the end of the ramp.
+            let first: usize = self.contacts[..i].iter().map(|c| c.n_points()).sum();
+            let c = &self.contacts[i];
+            let normal = dynamics::kinematics::frame_placement_of(&self.model, &self.data, c.frame)
+                .rotation
+                .column(2)
+                .into_owned();
+            let current = self
+                .command
+                .forces
+                .iter()
+                .skip(first)
+                .take(c.n_points())
+                .map(|f| f.dot(&normal))
+                .fold(0.0, f64::max);
             let c = &mut self.contacts[i];
+            c.ramp_from = Some(if current > 0.0 {
+                current.min(c.fmax)
+            } else {
+                c.fmax
+            });
             c.ramp.rate = -c.ramp.scale.max(1e-9) / ramp_time;
         }
         Ok(())
@@ -293,7 +348,7 @@ impl Controller {
         self.contacts.iter().map(|c| c.n_points()).sum()
     }
 
-    fn build_qp(&self) -> FixedQp {
+    fn build_qp(&self, level: usize) -> FixedQp {
         let m = &self.model;
         let (nv, na, np) = (m.nv, m.n_actuated(), self.n_points());
         let n = nv + 3 * np + na;
@@ -301,7 +356,8 @@ impl Controller {
         let n_motion: usize = self.contacts.iter().map(|c| c.n_motion_rows()).sum();
         let n_zero = nv + n_motion;
         let n_nonneg = 2 * np + 4 * na;
-        let rows = n_zero + n_nonneg + 3 * np;
+        let hier: Vec<usize> = (0..level).map(|j| 1 + self.level_dim(j)).collect();
+        let rows = n_zero + n_nonneg + 3 * np + hier.iter().sum::<usize>();
         let mut a = DMatrix::from_element(rows, n, false);
         for i in 0..nv {
             for j in 0..nv {
@@ -356,6 +412,14 @@ impl Controller {
             }
             r += 3;
         }
+        for &hd in &hier {
+            for k in 1..hd {
+                for c in 0..nv {
+                    a[(r + k, c)] = true;
+                }
+            }
+            r += hd;
+        }
         debug_assert_eq!(r, rows);
         let mut pm = DMatrix::from_element(n, n, false);
         for i in 0..nv {
@@ -371,11 +435,24 @@ impl Controller {
             SupportedConeT::NonnegativeConeT(n_nonneg),
         ];
         cones.extend((0..np).map(|_| SupportedConeT::SecondOrderConeT(3)));
+        cones.extend(hier.iter().map(|&d| SupportedConeT::SecondOrderConeT(d)));
         FixedQp::new(&pm, &a, cones)
+    }
+
+    fn level_dim(&self, level: usize) -> usize {
+        self.tasks
+            .iter()
+            .filter(|t| t.level == level)
+            .map(|t| t.task.dim())
+            .sum()
     }
 
     /// One control tick: state in, command out. Never panics; a failed solve falls back (see
     /// [`Status`]); invalid input is an error and leaves the last command untouched.
+    ///
+    /// With tasks on several priority levels, the levels are solved in order; level k is
+    /// constrained to keep every earlier level j at its optimum through the second-order-cone
+    /// epigraph `‖W_j^{1/2} (A_j q̈ − b_j)‖ ≤ r_j* + ε`, `ε = 1e-6 max(1, r_j*)`.
     pub fn step(&mut self, q: &[f64], v: &[f64]) -> Result<&Command, ControlError> {
         let t_start = Instant::now();
         dynamics::kinematics::check_state(&self.model, q, Some(v), None)?;
@@ -383,15 +460,6 @@ impl Controller {
         // Ramps: remove contacts whose break ramp has finished.
         let dt = self.settings.dt;
         self.contacts.retain_mut(|c| !c.advance_ramp(dt));
-        let key = self.key();
-        let idx = match self.cache.iter().position(|(k, _)| *k == key) {
-            Some(i) => i,
-            None => {
-                let qp = self.build_qp();
-                self.cache.push((key, qp));
-                self.cache.len() - 1
-            }
-        };
         let np = self.n_points();
         if self.point_jac.len() < np {
             self.point_jac.resize(np, DMatrix::zeros(3, self.model.nv));
@@ -399,56 +467,88 @@ impl Controller {
         if self.command.forces.len() != np {
             self.command.forces.resize(np, Vector3::zeros());
         }
-        let mut qp = std::mem::replace(
-            &mut self.cache[idx].1,
-            FixedQp::new(
-                &DMatrix::from_element(0, 0, false),
-                &DMatrix::from_element(0, 0, false),
-                vec![],
-            ),
-        );
-        self.assemble(&mut qp, q, v);
-        let assemble_us = t_start.elapsed().as_secs_f64() * 1e6;
-        let t_solve = Instant::now();
-        let result = qp.solve();
-        let solve_us = t_solve.elapsed().as_secs_f64() * 1e6;
+        let n = self.model.nv + 3 * np + self.model.n_actuated();
+        if self.x_buf.len() != n {
+            self.x_buf.resize(n, 0.0);
+        }
+        {
+            let ctx = TaskContext {
+                model: &self.model,
+                data: &self.data,
+                q,
+                v,
+                time: self.time,
+            };
+            for entry in &mut self.tasks {
+                entry.task.update(&ctx);
+            }
+        }
+        let key = self.key();
+        let levels = self.n_levels();
+        let mut assemble_us = 0.0;
+        let mut solve_us = 0.0;
+        let mut info = None;
+        let mut ok = true;
+        for level in 0..levels {
+            let idx = match self
+                .cache
+                .iter()
+                .position(|(k, l, _)| *k == key && *l == level)
+            {
+                Some(i) => i,
+                None => {
+                    let qp = self.build_qp(level);
+                    self.cache.push((key, level, Some(qp)));
+                    self.cache.len() - 1
+                }
+            };
+            let mut qp = self.cache[idx].2.take().expect("cached problem present");
+            let t_a = Instant::now();
+            self.assemble(&mut qp, level, q, v);
+            assemble_us += t_a.elapsed().as_secs_f64() * 1e6;
+            let t_solve = Instant::now();
+            let result = qp.solve();
+            solve_us += t_solve.elapsed().as_secs_f64() * 1e6;
+            let solved = matches!(&result, Ok(i) if matches!(i.status, SolverStatus::Solved | SolverStatus::AlmostSolved))
+                && qp.solution().iter().all(|x| x.is_finite());
+            info = result.as_ref().ok().copied();
+            if solved {
+                let x = qp.solution();
+                self.level_optimum[level] = self.level_residual(level, &x[..self.model.nv]);
+                self.x_buf.copy_from_slice(x);
+            }
+            self.cache[idx].2 = Some(qp);
+            if !solved {
+                ok = false;
+                break;
+            }
+        }
         let (nv, na) = (self.model.nv, self.model.n_actuated());
         let t0 = nv + 3 * np;
-        let status = match &result {
-            Ok(info)
-                if matches!(
-                    info.status,
-                    SolverStatus::Solved | SolverStatus::AlmostSolved
-                ) =>
-            {
-                let x = qp.solution();
-                if x.iter().all(|v| v.is_finite()) {
-                    self.command.qdd.copy_from_slice(&x[..nv]);
-                    for p in 0..np {
-                        self.command.forces[p] =
-                            Vector3::new(x[nv + 3 * p], x[nv + 3 * p + 1], x[nv + 3 * p + 2]);
-                    }
-                    for i in 0..na {
-                        let lim = self.torque_limit[i];
-                        self.command.tau[i] = x[t0 + i].clamp(-lim, lim);
-                    }
-                    self.has_good = true;
-                    if info.status == SolverStatus::Solved {
-                        Status::Solved
-                    } else {
-                        Status::AlmostSolved
-                    }
-                } else {
-                    self.fallback()
-                }
+        let status = if ok {
+            let x = &self.x_buf;
+            self.command.qdd.copy_from_slice(&x[..nv]);
+            for p in 0..np {
+                self.command.forces[p] =
+                    Vector3::new(x[nv + 3 * p], x[nv + 3 * p + 1], x[nv + 3 * p + 2]);
             }
-            _ => self.fallback(),
+            for i in 0..na {
+                let lim = self.torque_limit[i];
+                self.command.tau[i] = x[t0 + i].clamp(-lim, lim);
+            }
+            self.has_good = true;
+            if info.is_some_and(|i| i.status == SolverStatus::Solved) {
+                Status::Solved
+            } else {
+                Status::AlmostSolved
+            }
+        } else {
+            self.fallback()
         };
-        let info = result.as_ref().ok().copied();
-        self.cache[idx].1 = qp;
         self.command.status = status;
         self.command.stats = Stats {
-            assemble_us,
+            assemble_us: assemble_us
+                + (t_start.elapsed().as_secs_f64() * 1e6 - assemble_us - solve_us),
             solve_us,
             iterations: info.map_or(0, |i| i.iterations),
             r_prim: info.map_or(f64::NAN, |i| i.r_prim),
@@ -458,6 +558,32 @@ impl Controller {
         };
         self.time += dt;
         Ok(&self.command)
+    }
+
+    /// Number of priority levels (1 + the highest level of any task).
+    pub fn n_levels(&self) -> usize {
+        self.tasks.iter().map(|t| t.level + 1).max().unwrap_or(1)
+    }
+
+    /// `‖W^{1/2} (A q̈ − b)‖` of the tasks of one level at q̈.
+    pub fn level_residual(&self, level: usize, qdd: &[f64]) -> f64 {
+        let mut s = 0.0;
+        for t in self.tasks.iter().filter(|t| t.level == level) {
+            let (a, b) = (t.task.matrix(), t.task.vector());
+            for r in 0..a.nrows() {
+                let mut e = -b[r];
+                for c in 0..a.ncols() {
+                    e += a[(r, c)] * qdd[c];
+                }
+                s += t.weight * e * e;
+            }
+        }
+        s.sqrt()
+    }
+
+    /// The optimal residual of each level in the last tick.
+    pub fn level_optima(&self) -> &[f64] {
+        &self.level_optimum[..self.n_levels()]
     }
 
     fn fallback(&mut self) -> Status {
@@ -483,7 +609,7 @@ impl Controller {
         }
     }
 
-    fn assemble(&mut self, qp: &mut FixedQp, q: &[f64], v: &[f64]) {
+    fn assemble(&mut self, qp: &mut FixedQp, level: usize, q: &[f64], v: &[f64]) {
         let m = &self.model;
         let d = &self.data;
         let (nv, na, np) = (m.nv, m.n_actuated(), self.n_points());
@@ -543,7 +669,7 @@ impl Controller {
                     a[(r, f0 + 3 * p_idx + l)] = normal[l];
                     a[(r + 1, f0 + 3 * p_idx + l)] = -normal[l];
                 }
-                b[r] = c.fmax * c.ramp.scale;
+                b[r] = c.ramp_from.unwrap_or(c.fmax) * c.ramp.scale;
                 b[r + 1] = -c.fmin * c.ramp.scale;
                 r += 2;
                 p_idx += 1;
@@ -595,20 +721,31 @@ impl Controller {
                 p_idx += 1;
             }
         }
+        // Earlier levels: (r_j* + ε, √w (b − A q̈)) ∈ SOC, i.e. A rows = √w A_t, b = √w b_t.
+        for j in 0..level {
+            let r_star = self.level_optimum[j];
+            b[r] = r_star + 1e-6 * r_star.max(1.0);
+            let mut k = r + 1;
+            for t in self.tasks.iter().filter(|t| t.level == j) {
+                let sw = t.weight.sqrt();
+                let (at, bt) = (t.task.matrix(), t.task.vector());
+                for row in 0..at.nrows() {
+                    for c in 0..nv {
+                        a[(k, c)] = sw * at[(row, c)];
+                    }
+                    b[k] = sw * bt[row];
+                    k += 1;
+                }
+            }
+            r = k;
+        }
+        debug_assert_eq!(r, a.nrows());
         // Cost.
         let p = &mut qp.p;
         let qv = &mut qp.q;
         p.fill(0.0);
         qv.fill(0.0);
-        let ctx = TaskContext {
-            model: m,
-            data: d,
-            q,
-            v,
-            time: self.time,
-        };
-        for entry in &mut self.tasks {
-            entry.task.update(&ctx);
+        for entry in self.tasks.iter().filter(|t| t.level == level) {
             let (at, bt) = (entry.task.matrix(), entry.task.vector());
             p.view_mut((0, 0), (nv, nv))
                 .gemm_tr(entry.weight, at, at, 1.0);

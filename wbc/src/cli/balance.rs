@@ -81,6 +81,8 @@ pub struct TickTimes {
 pub struct PredictionError {
     /// RMS of the plant's mean acceleration over the period minus the QP's q̈.
     pub qdd_rms: f64,
+    /// The same over the ticks without an active push (the QP cannot know the push).
+    pub qdd_rms_without_push: f64,
     /// RMS of the plant's mean contact force minus the QP's force (N, per point component).
     pub force_rms_n: f64,
 }
@@ -207,6 +209,7 @@ pub fn run_trial(
     let mut tick_times = Vec::with_capacity(ticks);
     let (mut iters, mut solved, mut failures) = (0.0, 0usize, 0usize);
     let (mut qdd_se, mut qdd_n, mut f_se, mut f_n) = (0.0, 0usize, 0.0, 0usize);
+    let (mut quiet_se, mut quiet_n) = (0.0, 0usize);
     let mut fell: Option<(f64, String)> = None;
     let mass = model.total_mass();
     let g = -model.gravity.z;
@@ -240,6 +243,12 @@ pub fn run_trial(
                 f_se += (fp - fq).norm_squared();
                 f_n += 3;
             }
+            if !plant.pushes().iter().any(|p| p.active(plant.time() - dt)) {
+                for i in 0..model.nv {
+                    quiet_se += (rep.qdd_mean[i] - cmd.qdd[i]).powi(2);
+                }
+                quiet_n += model.nv;
+            }
         }
         // Balance metrics from the controller's data (true state: the controller saw q, v).
         let d = ctrl.data();
@@ -252,7 +261,10 @@ pub fn run_trial(
         let support = setup::support_points(&plant);
         let hull = capture_point::convex_hull(&support);
         if hull.len() >= 3 {
-            min_margin = min_margin.min(capture_point::margin(&hull, &xi));
+            if capture_point::area(&hull) > 1e-4 {
+                let mg = capture_point::margin(&hull, &xi);
+                min_margin = min_margin.min(mg);
+            }
         }
         if let Some(rec) = recorder.as_deref_mut() {
             if tick % opts.log_every.max(1) == 0 {
@@ -325,7 +337,7 @@ pub fn describe(s: &TrialSummary) -> String {
         "{robot}: {outcome}\n  push {:.1} N for {:.3} s at {:.2} s = {:.2} N·s; capture-point bound {:.2} N·s (ratio {:.2})\n  \
          peak CoM excursion {:.4} m, peak capture-point excursion {:.4} m, min capture-point margin {:.4} m\n  \
          tick {:.0} µs mean, {:.0} µs p99, {:.0} µs max; {:.1} QP iterations; {} QP failures over {} ticks\n  \
-         plant vs prediction: q̈ RMS {:.3e}, force RMS {:.3} N{}",
+         plant vs prediction: q̈ RMS {:.3e} ({:.3e} without the push), force RMS {:.3} N{}",
         (s.push.force_n[0].powi(2) + s.push.force_n[1].powi(2) + s.push.force_n[2].powi(2)).sqrt(),
         s.push.duration_s,
         s.push.start_s,
@@ -342,6 +354,7 @@ pub fn describe(s: &TrialSummary) -> String {
         s.qp_failures,
         s.ticks,
         s.prediction_error.qdd_rms,
+        s.prediction_error.qdd_rms_without_push,
         s.prediction_error.force_rms_n,
         s.recording.as_ref().map(|r| format!("\n  recording: {r}")).unwrap_or_default(),
         robot = s.robot,

@@ -81,6 +81,15 @@ pub fn inside(polygon: &[Vector2<f64>], p: &Vector2<f64>) -> bool {
     })
 }
 
+/// Area of a counter-clockwise polygon (shoelace formula).
+pub fn area(polygon: &[Vector2<f64>]) -> f64 {
+    let n = polygon.len();
+    (0..n)
+        .map(|k| polygon[k].perp(&polygon[(k + 1) % n]))
+        .sum::<f64>()
+        / 2.0
+}
+
 /// Signed margin of p inside the polygon: distance to the nearest edge (negative outside).
 pub fn margin(polygon: &[Vector2<f64>], p: &Vector2<f64>) -> f64 {
     (0..polygon.len())
@@ -108,4 +117,67 @@ pub fn impulse_bound(
     }
     let omega = (g / z).sqrt();
     mass * omega * distance_to_boundary(polygon, xi, &(u / n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect(cx: f64, cy: f64, l: f64, w: f64) -> Vec<Vector2<f64>> {
+        vec![
+            Vector2::new(cx + l / 2.0, cy + w / 2.0),
+            Vector2::new(cx + l / 2.0, cy - w / 2.0),
+            Vector2::new(cx - l / 2.0, cy + w / 2.0),
+            Vector2::new(cx - l / 2.0, cy - w / 2.0),
+        ]
+    }
+
+    #[test]
+    fn rectangle_bound_matches_hand_computation() {
+        // 0.2 × 0.1 m foot centred at the origin, CoM at 0.8 m, 40 kg, g = 9.81.
+        let hull = convex_hull(&rect(0.0, 0.0, 0.2, 0.1));
+        assert_eq!(hull.len(), 4);
+        let omega = (9.81f64 / 0.8).sqrt();
+        let xi = Vector2::zeros();
+        // Forward: d = 0.1 m; sideways: d = 0.05 m; diagonal towards the corner (0.1, 0.05): d = √(0.1² + 0.05²).
+        let fwd = impulse_bound(40.0, 9.81, 0.8, &hull, &xi, &Vector2::new(1.0, 0.0));
+        assert!((fwd - 40.0 * omega * 0.1).abs() < 1e-12, "{fwd}");
+        let side = impulse_bound(40.0, 9.81, 0.8, &hull, &xi, &Vector2::new(0.0, -3.0));
+        assert!((side - 40.0 * omega * 0.05).abs() < 1e-12, "{side}");
+        let diag = impulse_bound(40.0, 9.81, 0.8, &hull, &xi, &Vector2::new(0.1, 0.05));
+        assert!(
+            (diag - 40.0 * omega * (0.1f64.hypot(0.05))).abs() < 1e-12,
+            "{diag}"
+        );
+        assert!((margin(&hull, &xi) - 0.05).abs() < 1e-12);
+        assert!(inside(&hull, &xi));
+        assert!(!inside(&hull, &Vector2::new(0.2, 0.0)));
+    }
+
+    #[test]
+    fn two_foot_polygon_bound_matches_hand_computation() {
+        // Feet 0.22 × 0.12 m at y = ±0.1: the hull spans y ∈ [−0.16, 0.16], x ∈ [−0.11, 0.11].
+        let mut pts = rect(0.0, 0.1, 0.22, 0.12);
+        pts.extend(rect(0.0, -0.1, 0.22, 0.12));
+        let hull = convex_hull(&pts);
+        assert_eq!(hull.len(), 4, "{hull:?}");
+        let xi = Vector2::new(0.01, 0.0);
+        let omega = (9.81f64 / 0.75).sqrt();
+        let lateral = impulse_bound(49.0, 9.81, 0.75, &hull, &xi, &Vector2::new(0.0, 1.0));
+        assert!((lateral - 49.0 * omega * 0.16).abs() < 1e-12);
+        let back = impulse_bound(49.0, 9.81, 0.75, &hull, &xi, &Vector2::new(-1.0, 0.0));
+        assert!((back - 49.0 * omega * 0.12).abs() < 1e-12);
+        // Outside the polygon there is no margin.
+        assert_eq!(
+            impulse_bound(
+                49.0,
+                9.81,
+                0.75,
+                &hull,
+                &Vector2::new(0.5, 0.0),
+                &Vector2::new(1.0, 0.0)
+            ),
+            0.0
+        );
+    }
 }

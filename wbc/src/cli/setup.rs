@@ -106,22 +106,33 @@ pub fn simulator(
         }
     }
     config.min_base_height = 0.5 * q0[2];
+    // Start at the contact law's static penetration, δ = (m g / (n k))^{2/3}, so that the first
+    // ticks are not a drop onto the ground.
     let model: Model = robot.model.clone();
+    let weight = model.total_mass() * (-model.gravity.z);
+    let delta = (weight / (points.len().max(1) as f64 * config.contact.stiffness)).powf(2.0 / 3.0);
+    let mut q = q0.to_vec();
+    if model.has_free_flyer() {
+        q[2] -= delta;
+    }
     let mut s = Simulator::new(model, config, points)?;
-    s.set_state(q0, &vec![0.0; robot.model.nv])?;
+    s.set_state(&q, &vec![0.0; robot.model.nv])?;
     Ok(s)
 }
 
-/// World positions (x, y) of the contact points currently touching the ground.
+/// Contact points closer than this to the ground count as support (m): a foot that the controller
+/// holds flat but momentarily unloads stays in the support polygon.
+pub const SUPPORT_CLEARANCE: f64 = 2e-3;
+
+/// World positions (x, y) of the contact points touching the ground or within
+/// [`SUPPORT_CLEARANCE`] of it.
 pub fn support_points(sim: &Simulator) -> Vec<nalgebra::Vector2<f64>> {
     let d = sim.data();
+    let ground = sim.config.ground;
     sim.contact_points()
         .iter()
-        .zip(sim.contact_states())
-        .filter(|(_, s)| s.active)
-        .map(|(p, _)| {
-            let w: Vector3<f64> = d.o_m_i[p.body].act_point(&p.point);
-            nalgebra::Vector2::new(w.x, w.y)
-        })
+        .map(|p| d.o_m_i[p.body].act_point(&p.point))
+        .filter(|w: &Vector3<f64>| ground.distance(w) < SUPPORT_CLEARANCE)
+        .map(|w| nalgebra::Vector2::new(w.x, w.y))
         .collect()
 }
