@@ -320,6 +320,7 @@ pub fn run_trial(
         qp_failures: failures,
         prediction_error: PredictionError {
             qdd_rms: (qdd_se / qdd_n.max(1) as f64).sqrt(),
+            qdd_rms_without_push: (quiet_se / quiet_n.max(1) as f64).sqrt(),
             force_rms_n: (f_se / f_n.max(1) as f64).sqrt(),
         },
         recording: recorder.map(|r| r.path().to_string()),
