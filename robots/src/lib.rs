@@ -149,7 +149,7 @@ impl Default for Gains {
             posture_weight: 0.05,
             angular_momentum_kd: 5.0,
             angular_momentum_weight: 0.05,
-            force_weight: 1e-5,
+            force_weight: 1e-6,
             contact_kp: 0.0,
         }
     }

@@ -43,9 +43,9 @@ pub struct Contact {
     pub kd: f64,
     /// Force ramp.
     pub ramp: Ramp,
-    /// While breaking: the per-point bound the ramp scales down from (the force at the start of
-    /// the ramp); `None`: `fmax`.
-    pub ramp_from: Option<f64>,
+    /// While breaking: per point, the normal force the ramp scales its upper bound down from (the
+    /// force at the start of the ramp); empty: `fmax`.
+    pub ramp_from: Vec<f64>,
     jac: Matrix6xX<f64>,
 }
 
@@ -72,7 +72,7 @@ impl Contact {
                 scale: 1.0,
                 rate: 0.0,
             },
-            ramp_from: None,
+            ramp_from: Vec::new(),
             jac: Matrix6xX::zeros(model.nv),
         }
     }
@@ -126,6 +126,24 @@ impl Contact {
     /// The frame Jacobian of the last [`Contact::update`] (6 × nv, LOCAL_WORLD_ALIGNED).
     pub fn frame_jacobian(&self) -> &Matrix6xX<f64> {
         &self.jac
+    }
+
+    /// Upper bound of point k's normal force now: `scale · f_from,k` (`f_from` the force at the start
+    /// of a break ramp, else `fmax`).
+    pub fn max_normal_force(&self, k: usize) -> f64 {
+        self.ramp_from.get(k).copied().unwrap_or(self.fmax) * self.ramp.scale
+    }
+
+    /// The contact normal and two tangents (world): a surface's frame z, x and y axes; for a point
+    /// contact the ground normal (world z, flat ground), since a point foot's frame can point anywhere.
+    pub fn normal_and_tangents(&self, model: &Model, data: &Data) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        match self.shape {
+            ContactShape::Surface(_) => {
+                let r = dynamics::kinematics::frame_placement_of(model, data, self.frame).rotation;
+                (r.column(2).into(), r.column(0).into(), r.column(1).into())
+            }
+            ContactShape::Point => (Vector3::z(), Vector3::x(), Vector3::y()),
+        }
     }
 
     /// World position of point k and the contact frame's rotation (after `data` placements).

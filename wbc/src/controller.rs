@@ -299,24 +299,10 @@ impl Controller {
             // force starts decreasing at once and reaches zero at the end of the ramp.
             let first: usize = self.contacts[..i].iter().map(|c| c.n_points()).sum();
             let c = &self.contacts[i];
-            let normal = dynamics::kinematics::frame_placement_of(&self.model, &self.data, c.frame)
-                .rotation
-                .column(2)
-                .into_owned();
-            let current = self
-                .command
-                .forces
-                .iter()
-                .skip(first)
-                .take(c.n_points())
-                .map(|f| f.dot(&normal))
-                .fold(0.0, f64::max);
+            let (normal, _, _) = c.normal_and_tangents(&self.model, &self.data);
+            let from: Vec<f64> = self.command.forces.iter().skip(first).take(c.n_points()).map(|f| f.dot(&normal).clamp(0.0, c.fmax)).collect();
             let c = &mut self.contacts[i];
-            c.ramp_from = Some(if current > 0.0 {
-                current.min(c.fmax)
-            } else {
-                c.fmax
-            });
+            c.ramp_from = if from.len() == c.n_points() { from } else { Vec::new() };
             c.ramp.rate = -c.ramp.scale.max(1e-9) / ramp_time;
         }
         Ok(())
@@ -662,14 +648,13 @@ impl Controller {
         // Force bounds.
         let mut p_idx = 0;
         for c in &self.contacts {
-            let rot = dynamics::kinematics::frame_placement_of(m, d, c.frame).rotation;
-            let normal: Vector3<f64> = rot.column(2).into();
-            for _ in 0..c.n_points() {
+            let (normal, _, _) = c.normal_and_tangents(m, d);
+            for k in 0..c.n_points() {
                 for l in 0..3 {
                     a[(r, f0 + 3 * p_idx + l)] = normal[l];
                     a[(r + 1, f0 + 3 * p_idx + l)] = -normal[l];
                 }
-                b[r] = c.ramp_from.unwrap_or(c.fmax) * c.ramp.scale;
+                b[r] = c.max_normal_force(k);
                 b[r + 1] = -c.fmin * c.ramp.scale;
                 r += 2;
                 p_idx += 1;
@@ -705,12 +690,7 @@ impl Controller {
         // Friction cones: (μ n·f, t₁·f, t₂·f) ∈ SOC, i.e. A rows = −[μ nᵀ; t₁ᵀ; t₂ᵀ], b = 0.
         let mut p_idx = 0;
         for c in &self.contacts {
-            let rot = dynamics::kinematics::frame_placement_of(m, d, c.frame).rotation;
-            let (n, t1, t2): (Vector3<f64>, Vector3<f64>, Vector3<f64>) = (
-                rot.column(2).into(),
-                rot.column(0).into(),
-                rot.column(1).into(),
-            );
+            let (n, t1, t2) = c.normal_and_tangents(m, d);
             for _ in 0..c.n_points() {
                 for l in 0..3 {
                     a[(r, f0 + 3 * p_idx + l)] = -c.mu * n[l];
