@@ -136,7 +136,11 @@ impl Contact {
 
     /// The contact normal and two tangents (world): a surface's frame z, x and y axes; for a point
     /// contact the ground normal (world z, flat ground), since a point foot's frame can point anywhere.
-    pub fn normal_and_tangents(&self, model: &Model, data: &Data) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    pub fn normal_and_tangents(
+        &self,
+        model: &Model,
+        data: &Data,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         match self.shape {
             ContactShape::Surface(_) => {
                 let r = dynamics::kinematics::frame_placement_of(model, data, self.frame).rotation;

@@ -15,7 +15,10 @@ fn biped() -> Robot {
 
 fn controller(robot: &Robot) -> (Controller, DVector<f64>) {
     let q0 = robot.standing_configuration();
-    (wbc::cli::setup::balance_controller(robot, q0.as_slice(), 1e-3).unwrap(), q0)
+    (
+        wbc::cli::setup::balance_controller(robot, q0.as_slice(), 1e-3).unwrap(),
+        q0,
+    )
 }
 
 /// Checks every constraint of the tick at (q, v) on the returned command.
@@ -34,15 +37,36 @@ fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), Stri
     let mut k = 0;
     let mut jac = nalgebra::Matrix6xX::zeros(model.nv);
     for c in ctrl.contacts() {
-        dynamics::frame_jacobian(model, &data, c.frame, dynamics::ReferenceFrame::LocalWorldAligned, &mut jac);
+        dynamics::frame_jacobian(
+            model,
+            &data,
+            c.frame,
+            dynamics::ReferenceFrame::LocalWorldAligned,
+            &mut jac,
+        );
         let m = dynamics::kinematics::frame_placement_of(model, &data, c.frame);
         // Contact acceleration rows: J q̈ + J̇ v + k_d J v = 0.
-        let drift = dynamics::frame_drift(model, &data, c.frame, dynamics::ReferenceFrame::LocalWorldAligned).to_vector();
-        let vel = dynamics::frame_velocity(model, &data, c.frame, dynamics::ReferenceFrame::LocalWorldAligned).to_vector();
+        let drift = dynamics::frame_drift(
+            model,
+            &data,
+            c.frame,
+            dynamics::ReferenceFrame::LocalWorldAligned,
+        )
+        .to_vector();
+        let vel = dynamics::frame_velocity(
+            model,
+            &data,
+            c.frame,
+            dynamics::ReferenceFrame::LocalWorldAligned,
+        )
+        .to_vector();
         let acc = &jac * &cmd.qdd + drift + vel * c.kd;
         for r in 0..c.n_motion_rows() {
             if acc[r].abs() > 1e-6 * (1.0 + drift.amax()) {
-                return Err(format!("contact {} acceleration row {r}: {:e}", c.name, acc[r]));
+                return Err(format!(
+                    "contact {} acceleration row {r}: {:e}",
+                    c.name, acc[r]
+                ));
             }
         }
         let (n, _, _) = c.normal_and_tangents(model, &data);
@@ -58,18 +82,27 @@ fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), Stri
             let ft = (f - n * fnorm).norm();
             let scale = 1.0 + f.norm();
             if ft > c.mu * fnorm + 1e-7 * scale {
-                return Err(format!("{} point {pk}: friction cone violated {ft} > {} · {fnorm}", c.name, c.mu));
+                return Err(format!(
+                    "{} point {pk}: friction cone violated {ft} > {} · {fnorm}",
+                    c.name, c.mu
+                ));
             }
             let fmax = c.max_normal_force(pk);
             if fnorm > fmax + 1e-7 * scale || fnorm < c.fmin * c.ramp.scale - 1e-7 * scale {
-                return Err(format!("{} point {pk}: normal force {fnorm} outside bounds", c.name));
+                return Err(format!(
+                    "{} point {pk}: normal force {fnorm} outside bounds",
+                    c.name
+                ));
             }
             k += 1;
         }
     }
     let scale = data.nle.amax().max(1.0);
     if rhs.amax() > 1e-6 * scale {
-        return Err(format!("dynamics rows residual {:e} (scale {scale})", rhs.amax()));
+        return Err(format!(
+            "dynamics rows residual {:e} (scale {scale})",
+            rhs.amax()
+        ));
     }
     for (i, t) in cmd.tau.iter().enumerate() {
         if t.abs() > ctrl.torque_limits()[i] * (1.0 + 1e-7) {
@@ -79,7 +112,12 @@ fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), Stri
     Ok(())
 }
 
-fn perturbed_state(robot: &Robot, q0: &DVector<f64>, seed: u64, scale: f64) -> (DVector<f64>, DVector<f64>) {
+fn perturbed_state(
+    robot: &Robot,
+    q0: &DVector<f64>,
+    seed: u64,
+    scale: f64,
+) -> (DVector<f64>, DVector<f64>) {
     let model = &robot.model;
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let dq = DVector::from_fn(model.nv, |_, _| rng.random_range(-scale..scale));
@@ -119,17 +157,33 @@ proptest! {
 
 #[test]
 fn fixed_base_arm_torques_are_rnea_of_the_planned_accelerations() {
-    let model = Model::from_urdf_file(integration_tests::conformance_dir().join("panda.urdf"), false).unwrap();
+    let model = Model::from_urdf_file(
+        integration_tests::conformance_dir().join("panda.urdf"),
+        false,
+    )
+    .unwrap();
     let mut rng = rand::rngs::StdRng::seed_from_u64(3);
     let q = dynamics::random_configuration(&model, &mut rng);
     let v = DVector::from_fn(model.nv, |_, _| rng.random_range(-0.5..0.5));
     let mut ctrl = Controller::new(model.clone(), Settings::default());
     let target = DVector::from_fn(model.nq, |i, _| q[i] + 0.1);
-    ctrl.add_task(Box::new(PostureTask::new(&model, target.as_slice(), 50.0)), 1.0).unwrap();
+    ctrl.add_task(
+        Box::new(PostureTask::new(&model, target.as_slice(), 50.0)),
+        1.0,
+    )
+    .unwrap();
     let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap().clone();
     assert!(cmd.status.is_solved(), "{:?}", cmd.status);
     let mut data = Data::new(&model);
-    dynamics::rnea(&model, &mut data, q.as_slice(), v.as_slice(), cmd.qdd.as_slice(), None).unwrap();
+    dynamics::rnea(
+        &model,
+        &mut data,
+        q.as_slice(),
+        v.as_slice(),
+        cmd.qdd.as_slice(),
+        None,
+    )
+    .unwrap();
     let err = (&data.tau - &cmd.tau).amax() / data.tau.amax().max(1.0);
     assert!(err < 1e-6, "τ − RNEA(q, v, q̈*) = {err:e}");
 }
@@ -145,8 +199,16 @@ fn standing_still_forces_carry_the_weight_and_cops_lie_inside_the_feet() {
     let total: Vector3<f64> = cmd.forces.iter().sum();
     // The force regulariser (weight 1e-5 towards an equal split) trades a CoM acceleration of
     // order 1e-3 m/s² for a more even split: 2e-4 mg bounds that bias.
-    assert!((total.z - weight).abs() < 2e-4 * weight, "ΣFz = {} vs mg = {weight}", total.z);
-    assert!(total.xy().norm() < 2e-4 * weight, "horizontal {}", total.xy());
+    assert!(
+        (total.z - weight).abs() < 2e-4 * weight,
+        "ΣFz = {} vs mg = {weight}",
+        total.z
+    );
+    assert!(
+        total.xy().norm() < 2e-4 * weight,
+        "horizontal {}",
+        total.xy()
+    );
     let mut data = Data::new(&robot.model);
     dynamics::compute_all_terms(&robot.model, &mut data, q0.as_slice(), v.as_slice()).unwrap();
     for (ci, c) in ctrl.contacts().iter().enumerate() {
@@ -155,9 +217,18 @@ fn standing_still_forces_carry_the_weight_and_cops_lie_inside_the_feet() {
         let forces = &cmd.forces[4 * ci..4 * ci + 4];
         let fz: f64 = forces.iter().map(|f| f.z).sum();
         // CoP in the sole frame: Σ p f_z / Σ f_z.
-        let cop: Vector3<f64> = pts.iter().zip(forces).map(|(p, f)| p * f.z).sum::<Vector3<f64>>() / fz;
+        let cop: Vector3<f64> = pts
+            .iter()
+            .zip(forces)
+            .map(|(p, f)| p * f.z)
+            .sum::<Vector3<f64>>()
+            / fz;
         let size = robot.config.contacts[ci].size.unwrap();
-        assert!(cop.x.abs() < size[0] / 2.0 && cop.y.abs() < size[1] / 2.0, "CoP {cop} outside {}", c.name);
+        assert!(
+            cop.x.abs() < size[0] / 2.0 && cop.y.abs() < size[1] / 2.0,
+            "CoP {cop} outside {}",
+            c.name
+        );
         let _ = m;
     }
 }
@@ -177,7 +248,11 @@ fn exact_friction_cone_binds_on_a_diagonal_demand() {
     let v = DVector::zeros(robot.model.nv);
     dynamics::compute_all_terms(&robot.model, &mut data, q0.as_slice(), v.as_slice()).unwrap();
     ctrl.remove_task("com").unwrap();
-    let mut com = ComTask::new(robot.model.nv, data.com + Vector3::new(0.3, 0.3, 0.0), 400.0);
+    let mut com = ComTask::new(
+        robot.model.nv,
+        data.com + Vector3::new(0.3, 0.3, 0.0),
+        400.0,
+    );
     com.kd = 0.0;
     ctrl.add_task(Box::new(com), 100.0).unwrap();
     let mu = 0.3;
@@ -187,10 +262,19 @@ fn exact_friction_cone_binds_on_a_diagonal_demand() {
         c2.mu = mu;
         rebuilt.add_contact(c2, 0.0).unwrap();
     }
-    let mut com = ComTask::new(robot.model.nv, data.com + Vector3::new(0.3, 0.3, 0.0), 400.0);
+    let mut com = ComTask::new(
+        robot.model.nv,
+        data.com + Vector3::new(0.3, 0.3, 0.0),
+        400.0,
+    );
     com.kd = 0.0;
     rebuilt.add_task(Box::new(com), 100.0).unwrap();
-    rebuilt.add_task(Box::new(PostureTask::new(&robot.model, q0.as_slice(), 10.0)), 1e-3).unwrap();
+    rebuilt
+        .add_task(
+            Box::new(PostureTask::new(&robot.model, q0.as_slice(), 10.0)),
+            1e-3,
+        )
+        .unwrap();
     let cmd = rebuilt.step(q0.as_slice(), v.as_slice()).unwrap().clone();
     assert!(cmd.status.is_solved());
     let mut max_ratio = 0.0f64;
@@ -211,7 +295,15 @@ fn panda_tasks(ctrl: &mut Controller, model: &Model, q: &DVector<f64>, levels: &
     dynamics::compute_all_terms(model, &mut data, q.as_slice(), &vec![0.0; model.nv]).unwrap();
     let m = dynamics::kinematics::frame_placement_of(model, &data, ee);
     // Level 0: hand position 10 cm away; level 1: CoM elsewhere; level 2: posture. They conflict.
-    let task0 = FrameTask::new("hand", model, ee, [true, true, true, false, false, false], m.translation + Vector3::new(0.1, -0.05, 0.05), m.rotation, 100.0);
+    let task0 = FrameTask::new(
+        "hand",
+        model,
+        ee,
+        [true, true, true, false, false, false],
+        m.translation + Vector3::new(0.1, -0.05, 0.05),
+        m.rotation,
+        100.0,
+    );
     let task1 = ComTask::new(model.nv, data.com + Vector3::new(-0.1, 0.1, 0.0), 100.0);
     let target = DVector::from_fn(model.nq, |i, _| q[i] - 0.3);
     let task2 = PostureTask::new(model, target.as_slice(), 100.0);
@@ -225,7 +317,11 @@ fn panda_tasks(ctrl: &mut Controller, model: &Model, q: &DVector<f64>, levels: &
 
 #[test]
 fn strict_hierarchy_keeps_each_level_at_its_optimum() {
-    let model = Model::from_urdf_file(integration_tests::conformance_dir().join("panda.urdf"), false).unwrap();
+    let model = Model::from_urdf_file(
+        integration_tests::conformance_dir().join("panda.urdf"),
+        false,
+    )
+    .unwrap();
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
     let q = dynamics::random_configuration(&model, &mut rng);
     let v = DVector::zeros(model.nv);
@@ -234,18 +330,31 @@ fn strict_hierarchy_keeps_each_level_at_its_optimum() {
         panda_tasks(&mut c, &model, &q, levels);
         let cmd = c.step(q.as_slice(), v.as_slice()).unwrap().clone();
         assert!(cmd.status.is_solved(), "{:?}", cmd.stats);
-        let finals: Vec<f64> = (0..c.n_levels()).map(|l| c.level_residual(l, cmd.qdd.as_slice())).collect();
+        let finals: Vec<f64> = (0..c.n_levels())
+            .map(|l| c.level_residual(l, cmd.qdd.as_slice()))
+            .collect();
         (c.level_optima().to_vec(), finals)
     };
     let (o3, f3) = optima(&[0, 1, 2]);
     let (o2, _) = optima(&[0, 1]);
     let (o1, _) = optima(&[0]);
     // Each level's optimum equals the one it has when the levels below it are removed.
-    assert!((o3[0] - o1[0]).abs() < 1e-6 * o1[0].max(1.0), "{o3:?} vs {o1:?}");
-    assert!((o3[1] - o2[1]).abs() < 1e-6 * o2[1].max(1.0), "{o3:?} vs {o2:?}");
+    assert!(
+        (o3[0] - o1[0]).abs() < 1e-6 * o1[0].max(1.0),
+        "{o3:?} vs {o1:?}"
+    );
+    assert!(
+        (o3[1] - o2[1]).abs() < 1e-6 * o2[1].max(1.0),
+        "{o3:?} vs {o2:?}"
+    );
     // Later levels only use the remaining freedom: the final q̈ keeps every level at its optimum.
     for l in 0..3 {
-        assert!(f3[l] <= o3[l] + 1e-5 * o3[l].max(1.0), "level {l}: {} > {}", f3[l], o3[l]);
+        assert!(
+            f3[l] <= o3[l] + 1e-5 * o3[l].max(1.0),
+            "level {l}: {} > {}",
+            f3[l],
+            o3[l]
+        );
     }
     // And the levels really conflict: putting all tasks on one level costs level 0.
     let (_, flat) = optima(&[0, 0, 0]);
@@ -279,22 +388,37 @@ fn breaking_a_contact_ramps_its_force_down_linearly() {
         let left: Vec<f64> = cmd.forces[..4].iter().map(|f| f.z).collect();
         for (k, f) in left.iter().enumerate() {
             let bound = c.max_normal_force(k);
-            assert!(*f <= bound + 1e-6 * start[k], "left force {f} above the ramp bound {bound}");
+            assert!(
+                *f <= bound + 1e-6 * start[k],
+                "left force {f} above the ramp bound {bound}"
+            );
         }
         if let Some(p) = &prev {
             for (k, (a, b)) in p.iter().zip(&left).enumerate() {
                 let max_step = start[k] * 1e-3 / ramp;
                 // Forces are solved to clarabel's 1e-6 tolerances on a problem of scale ~500 N:
                 // 0.01 N absolute slack.
-                assert!((a - b).abs() <= max_step + 1e-2, "force jump {} > {max_step}", (a - b).abs());
+                assert!(
+                    (a - b).abs() <= max_step + 1e-2,
+                    "force jump {} > {max_step}",
+                    (a - b).abs()
+                );
             }
         }
         prev = Some(left);
         assert!(ticks < 400);
     }
-    assert!((ticks as f64 - ramp / 1e-3).abs() <= 2.0, "removed after {ticks} ticks");
+    assert!(
+        (ticks as f64 - ramp / 1e-3).abs() <= 2.0,
+        "removed after {ticks} ticks"
+    );
     let last = prev.unwrap();
-    assert!(last.iter().zip(&start).all(|(f, s)| *f < 2.0 * s * 1e-3 / ramp + 1e-2), "not ramped to zero: {last:?}");
+    assert!(
+        last.iter()
+            .zip(&start)
+            .all(|(f, s)| *f < 2.0 * s * 1e-3 / ramp + 1e-2),
+        "not ramped to zero: {last:?}"
+    );
 }
 
 #[test]
@@ -306,7 +430,11 @@ fn impossible_problems_fall_back_with_finite_torques() {
     let na = robot.model.n_actuated();
     ctrl.set_torque_limits(&vec![1.0; na]);
     let cmd = ctrl.step(q0.as_slice(), v.as_slice()).unwrap().clone();
-    assert!(cmd.tau.iter().all(|t| t.is_finite() && t.abs() <= 1.0), "{:?}", cmd.tau);
+    assert!(
+        cmd.tau.iter().all(|t| t.is_finite() && t.abs() <= 1.0),
+        "{:?}",
+        cmd.tau
+    );
     // Contradictory force bounds (f_min > f_max): infeasible; no good command yet → zero torques.
     let robot = biped();
     let (mut ctrl, q0) = controller(&robot);
@@ -317,7 +445,11 @@ fn impossible_problems_fall_back_with_finite_torques() {
         c2.fmax = 1000.0;
         bad.add_contact(c2, 0.0).unwrap();
     }
-    bad.add_task(Box::new(PostureTask::new(&robot.model, q0.as_slice(), 10.0)), 1.0).unwrap();
+    bad.add_task(
+        Box::new(PostureTask::new(&robot.model, q0.as_slice(), 10.0)),
+        1.0,
+    )
+    .unwrap();
     let cmd = bad.step(q0.as_slice(), v.as_slice()).unwrap().clone();
     assert_eq!(cmd.status, Status::FallbackZero, "{:?}", cmd.stats);
     assert!(cmd.tau.iter().all(|t| *t == 0.0));
@@ -327,7 +459,11 @@ fn impossible_problems_fall_back_with_finite_torques() {
     let mut nan_q = q0.clone();
     nan_q[7] = f64::NAN;
     assert!(ctrl.step(nan_q.as_slice(), v.as_slice()).is_err());
-    assert_eq!(ctrl.command().tau, good.tau, "an invalid state must leave the last command untouched");
+    assert_eq!(
+        ctrl.command().tau,
+        good.tau,
+        "an invalid state must leave the last command untouched"
+    );
 }
 
 #[test]

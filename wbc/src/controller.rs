@@ -300,9 +300,20 @@ impl Controller {
             let first: usize = self.contacts[..i].iter().map(|c| c.n_points()).sum();
             let c = &self.contacts[i];
             let (normal, _, _) = c.normal_and_tangents(&self.model, &self.data);
-            let from: Vec<f64> = self.command.forces.iter().skip(first).take(c.n_points()).map(|f| f.dot(&normal).clamp(0.0, c.fmax)).collect();
+            let from: Vec<f64> = self
+                .command
+                .forces
+                .iter()
+                .skip(first)
+                .take(c.n_points())
+                .map(|f| f.dot(&normal).clamp(0.0, c.fmax))
+                .collect();
             let c = &mut self.contacts[i];
-            c.ramp_from = if from.len() == c.n_points() { from } else { Vec::new() };
+            c.ramp_from = if from.len() == c.n_points() {
+                from
+            } else {
+                Vec::new()
+            };
             c.ramp.rate = -c.ramp.scale.max(1e-9) / ramp_time;
         }
         Ok(())

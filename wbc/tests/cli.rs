@@ -93,3 +93,217 @@ fn info_lists_joints_masses_and_warnings() {
     assert!(text.contains("nq = 39, nv = 38"), "{text}");
     assert!(text.contains("total mass = 90.272192"), "{text}");
 }
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("wbc-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
+    let rrd = tmp("default.rrd");
+    let out = wbc()
+        .args(["balance", "--json", "--duration", "2.0", "--save"])
+        .arg(&rrd)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
+    for key in [
+        "survived",
+        "fell_at_s",
+        "duration_s",
+        "push",
+        "capture_point_bound_ns",
+        "peak_com_error_m",
+        "tick_us",
+        "qp_iterations_mean",
+        "qp_failures",
+        "prediction_error",
+        "recording",
+    ] {
+        assert!(j.get(key).is_some(), "missing key {key}");
+    }
+    assert_eq!(j["survived"], true);
+    assert!(j["fell_at_s"].is_null());
+    assert!((j["push"]["impulse_ns"].as_f64().unwrap() - 12.0).abs() < 1e-9);
+    assert!(j["capture_point_bound_ns"].as_f64().unwrap() > 12.0);
+    for k in ["mean", "p99", "max"] {
+        assert!(j["tick_us"][k].as_f64().unwrap() > 0.0);
+    }
+    // The recording: expected entity paths, one row per tick for a scalar series.
+    let rows = wbc::cli::rrd::entity_rows(&rrd.to_string_lossy()).unwrap();
+    let ticks = j["ticks"].as_u64().unwrap() as usize;
+    assert_eq!(ticks, 2000);
+    for path in [
+        "/world/com",
+        "/world/capture_point",
+        "/world/support_polygon",
+        "/world/robot/pelvis",
+        "/world/contacts/left_foot_0",
+        "/world/contacts_sim/right_foot_3",
+        "/plots/qp/solve_time_us",
+        "/plots/qp/iterations",
+    ] {
+        assert!(
+            rows.contains_key(path),
+            "{path} missing; have {:?}",
+            rows.keys().take(20).collect::<Vec<_>>()
+        );
+    }
+    assert_eq!(
+        rows["/plots/qp/solve_time_us"], ticks,
+        "one solve-time value per logged tick"
+    );
+    assert!(rows.keys().any(|k| k.starts_with("/plots/torque/l_knee")));
+}
+
+#[test]
+fn a_push_far_above_the_bound_is_reported_as_a_fall_not_a_crash() {
+    let out = wbc()
+        .args([
+            "balance",
+            "--json",
+            "--no-save",
+            "--push-force",
+            "0,900,0",
+            "--duration",
+            "3",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "exit status 0 whatever the outcome: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["survived"], false);
+    let t = j["fell_at_s"].as_f64().expect("fall time");
+    assert!(t > 1.0 && t < 3.0, "fell at {t}");
+    assert!(
+        j["push"]["impulse_ns"].as_f64().unwrap()
+            > 2.0 * j["capture_point_bound_ns"].as_f64().unwrap()
+    );
+}
+
+#[test]
+fn an_unwritable_recording_path_fails_before_the_run() {
+    let out = wbc()
+        .args(["balance", "--save", "/nonexistent-dir/x.rrd"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("cannot write recording"), "{err}");
+}
+
+#[test]
+fn an_interrupted_run_leaves_a_readable_recording() {
+    let rrd = tmp("interrupted.rrd");
+    let child = wbc()
+        .args(["balance", "--duration", "60", "--save"])
+        .arg(&rrd)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "the run stops cleanly on SIGINT");
+    let rows = wbc::cli::rrd::entity_rows(&rrd.to_string_lossy())
+        .expect("the interrupted recording decodes");
+    let n = rows.get("/plots/qp/solve_time_us").copied().unwrap_or(0);
+    assert!(n > 100, "ticks logged before the interrupt: {n}");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("biped"), "summary printed: {text}");
+}
+
+#[test]
+fn bad_robot_configs_name_the_key() {
+    let dir = tmp("cfg");
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../robots/biped/biped.urdf");
+    let base = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../robots/biped/biped.toml"),
+    )
+    .unwrap();
+    let cases = [
+        (
+            base.replace("frame = \"l_sole\"", "frame = \"l_nope\""),
+            "contacts[0].frame",
+        ),
+        (
+            base.replace("friction = 0.8", "friction = 0.0"),
+            "contacts[0].friction",
+        ),
+        (
+            base.replace("kind = \"surface\"", "kind = \"blob\""),
+            "kind",
+        ),
+        (
+            base.replace("torso_frame = \"torso\"", "torso_frame = \"chest\""),
+            "torso_frame",
+        ),
+        (
+            base.replace("l_knee = 0.7", "l_kneee = 0.7"),
+            "posture.l_kneee",
+        ),
+        (
+            base.replace("size = [0.22, 0.12]", "size = [0.22, -0.12]"),
+            "contacts[0].size",
+        ),
+    ];
+    for (k, (text, key)) in cases.iter().enumerate() {
+        let cfg = dir.join(format!("bad{k}.toml"));
+        std::fs::write(&cfg, text).unwrap();
+        let out = wbc()
+            .args(["balance", "--no-save", "--duration", "0.01", "--urdf"])
+            .arg(&urdf)
+            .arg("--robot-config")
+            .arg(&cfg)
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "case {k} accepted");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(key),
+            "case {k}: error does not name `{key}`: {err}"
+        );
+    }
+}
+
+#[test]
+fn solo12_config_works_with_the_same_commands() {
+    let out = wbc()
+        .args([
+            "balance",
+            "--robot",
+            "solo12",
+            "--json",
+            "--no-save",
+            "--push-force",
+            "3,0,0",
+            "--duration",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["survived"], true, "{j}");
+}

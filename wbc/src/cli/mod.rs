@@ -5,6 +5,7 @@ pub mod capture_point;
 pub mod conformance;
 pub mod info;
 pub mod record;
+pub mod rrd;
 pub mod setup;
 
 use std::sync::atomic::{AtomicBool, Ordering};
