@@ -54,11 +54,11 @@ fn check_dynamics_passes_on_every_reference_at_1e9() {
 
 #[test]
 fn check_dynamics_fails_when_tolerance_is_impossible() {
-    // Round-off alone is ~1e-16; a negative tolerance can never be met.
+    // Round-off alone leaves ~1e-16 on Talos; 1e-30 cannot be met.
     let out = wbc()
         .arg("check-dynamics")
         .arg(data("talos.json"))
-        .args(["--tol", "-1"])
+        .args(["--tol", "1e-30"])
         .output()
         .unwrap();
     assert!(!out.status.success());
