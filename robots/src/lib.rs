@@ -406,7 +406,7 @@ pub fn validate(config: &RobotConfig, model: &mut Model) -> Result<(), ConfigErr
                 "names a joint that the URDF does not have".into(),
             );
         };
-        if !(*v > 0.0) {
+        if v.is_nan() || *v <= 0.0 {
             return invalid(
                 format!("effort_limits.{name}"),
                 format!("must be > 0, got {v}"),

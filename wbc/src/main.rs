@@ -29,7 +29,7 @@ enum Command {
     },
     /// Push-recovery balance run on the built-in biped (or a robot of your own): stand, push, keep
     /// balance, write a Rerun recording, print a summary.
-    Balance(BalanceArgs),
+    Balance(Box<BalanceArgs>),
     /// Describe a URDF: joints, limits, bodies, masses, frames, warnings.
     Info {
         /// The URDF file.
@@ -181,7 +181,7 @@ fn balance(a: BalanceArgs) -> Result<(), String> {
 fn main() -> ExitCode {
     let args = Args::parse();
     match args.command {
-        Command::Balance(a) => match balance(a) {
+        Command::Balance(a) => match balance(*a) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -191,8 +191,8 @@ fn main() -> ExitCode {
         Command::CheckDynamics { files, tol } => {
             let mut failed = false;
             println!(
-                "{:<28} {:<16} {:>12} {:>12}  {}",
-                "robot", "quantity", "max abs", "max rel", "verdict"
+                "{:<28} {:<16} {:>12} {:>12}  verdict",
+                "robot", "quantity", "max abs", "max rel"
             );
             for f in &files {
                 match cli::conformance::check_file(f) {

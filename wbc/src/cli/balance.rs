@@ -260,11 +260,8 @@ pub fn run_trial(
         peak_xi = peak_xi.max((xi - x0).norm());
         let support = setup::support_points(&plant);
         let hull = capture_point::convex_hull(&support);
-        if hull.len() >= 3 {
-            if capture_point::area(&hull) > 1e-4 {
-                let mg = capture_point::margin(&hull, &xi);
-                min_margin = min_margin.min(mg);
-            }
+        if hull.len() >= 3 && capture_point::area(&hull) > 1e-4 {
+            min_margin = min_margin.min(capture_point::margin(&hull, &xi));
         }
         if let Some(rec) = recorder.as_deref_mut() {
             if tick % opts.log_every.max(1) == 0 {

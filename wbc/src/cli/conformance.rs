@@ -132,12 +132,11 @@ pub fn load_model(path: &Path) -> Result<(Model, Value), String> {
     Ok((model, doc))
 }
 
+/// q, v and the map from the file's dof order to ours.
+pub type CaseState = (DVector<f64>, DVector<f64>, Vec<usize>);
+
 /// Builds q and v of a case in the model's order (joints mapped by name).
-pub fn case_state(
-    model: &Model,
-    doc: &Value,
-    case: &Value,
-) -> Result<(DVector<f64>, DVector<f64>, Vec<usize>), String> {
+pub fn case_state(model: &Model, doc: &Value, case: &Value) -> Result<CaseState, String> {
     let mut q = dynamics::neutral(model);
     let mut v = DVector::zeros(model.nv);
     let names: Vec<&str> = doc["joints"]
