@@ -16,6 +16,9 @@
 //! | frame Jacobian, drift | [`frame_jacobian`], [`frame_drift`] | — |
 //! | CoM, `J_c`, drift | [`compute_all_terms`] | `data.com`, `data.jcom`, `data.acom` |
 //! | centroidal `A_g`, `Ȧ_g v` | [`compute_all_terms`] | `data.ag`, `data.dhg` |
+//!
+//! The course's formulations live in [`statics`] (τ = JᵀF, wrench estimation, ellipsoids),
+//! [`lagrange`] (energy-based M and G, Christoffel symbols) and [`ik`] (damped least squares).
 #![warn(missing_docs)]
 
 pub mod aba;
@@ -27,12 +30,15 @@ pub mod coriolis;
 pub mod crba;
 pub mod data;
 pub mod error;
+pub mod ik;
 pub mod jacobian;
 pub mod joint;
 pub mod kinematics;
+pub mod lagrange;
 pub mod model;
 pub mod rnea;
 pub mod spatial;
+pub mod statics;
 
 pub use aba::aba;
 pub use all_terms::compute_all_terms;

@@ -513,6 +513,19 @@ pub fn exp3(w: &Vector3<f64>) -> Matrix3<f64> {
         .into_inner()
 }
 
+/// SO(3) logarithm `log(R)` as a rotation vector (axis · angle, angle ∈ [0, π]). Robust to a matrix
+/// that is orthonormal only to round-off (Shepperd's quaternion extraction, then `2 atan2(‖v‖, w)`).
+pub fn log3(r: &Matrix3<f64>) -> Vector3<f64> {
+    let q = UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(*r));
+    let (w, v) = (q.w, q.imag());
+    let (w, v) = if w < 0.0 { (-w, -v) } else { (w, v) };
+    let n = v.norm();
+    if n < 1e-300 {
+        return Vector3::zeros();
+    }
+    v * (2.0 * n.atan2(w) / n)
+}
+
 /// SE(3) exponential of a twist `ν = [v; ω]` integrated over unit time: `(exp([ω]×), V(ω) v)` with
 /// `V = E + (1 − cos θ)/θ² [ω]× + (θ − sin θ)/θ³ [ω]×²`.
 pub fn exp6(nu: &Motion) -> Se3 {
@@ -538,7 +551,7 @@ pub fn exp6(nu: &Motion) -> Se3 {
 
 /// SE(3) logarithm: the twist `ν` with `exp6(ν) = M`.
 pub fn log6(m: &Se3) -> Motion {
-    let w = m.quaternion().scaled_axis();
+    let w = log3(&m.rotation);
     let theta2 = w.norm_squared();
     let wx = skew(&w);
     // V⁻¹ = E − ½[ω]× + (1/θ² − (1 + cos θ)/(2 θ sin θ)) [ω]×²

@@ -427,3 +427,16 @@ pub fn validate(config: &RobotConfig, model: &mut Model) -> Result<(), ConfigErr
     }
     Ok(())
 }
+
+/// The course's worked-example robots (fixed base, no contacts).
+pub mod course {
+    /// Planar 2R arm with unit links (joints about z, ee frame `ee` at the tip of link 2).
+    pub const ARM_2R_URDF: &str = include_str!("../arms/arm_2r.urdf");
+    /// Revolute + prismatic arm: joint `theta1` about z, joint `d2` sliding along link 1; link
+    /// parameters `m1 = 2, l1 = 0.5, Izz1 = 0.1, m2 = 1.5, Izz2 = 0.05`; gravity along −y.
+    pub const RP_ARM_URDF: &str = include_str!("../arms/rp_arm.urdf");
+    /// Parameters of [`RP_ARM_URDF`]: (m1, l1, Izz1, m2, Izz2).
+    pub const RP_ARM_PARAMETERS: (f64, f64, f64, f64, f64) = (2.0, 0.5, 0.1, 1.5, 0.05);
+    /// A 7-DoF arm in the spirit of the Barrett WAM (tool frame `tool`).
+    pub const ARM_7DOF_URDF: &str = include_str!("../arms/arm_7dof.urdf");
+}

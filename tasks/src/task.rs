@@ -176,9 +176,7 @@ impl Task for FrameTask {
                 .to_vector();
         let m = dynamics::kinematics::frame_placement_of(model, data, self.frame);
         let ep = self.position - m.translation;
-        let er =
-            -nalgebra::Rotation3::from_matrix_unchecked(m.rotation * self.rotation.transpose())
-                .scaled_axis();
+        let er = -dynamics::spatial::log3(&(m.rotation * self.rotation.transpose()));
         let err6 = [ep.x, ep.y, ep.z, er.x, er.y, er.z];
         for (r, &k) in self.rows.iter().enumerate() {
             self.a.row_mut(r).copy_from(&self.jac.row(k));
