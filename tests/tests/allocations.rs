@@ -1,0 +1,85 @@
+//! The control tick allocates nothing after the first tick with a given contact set (a counting
+//! global allocator; this file is its own test binary so nothing else runs concurrently in it).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+struct Counting;
+
+static COUNT: AtomicUsize = AtomicUsize::new(0);
+static ARMED: AtomicBool = AtomicBool::new(false);
+static TRACE: AtomicBool = AtomicBool::new(false);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if ARMED.load(Ordering::Relaxed) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+            if TRACE.load(Ordering::Relaxed) && COUNT.load(Ordering::Relaxed) == 1 {
+                ARMED.store(false, Ordering::Relaxed);
+                eprintln!("{}", std::backtrace::Backtrace::force_capture());
+                ARMED.store(true, Ordering::Relaxed);
+            }
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if ARMED.load(Ordering::Relaxed) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn control_tick_does_not_allocate_after_the_first() {
+    let robot = robots::Robot::builtin("biped").unwrap();
+    let q0 = robot.standing_configuration();
+    let mut ctrl = wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    let mut q = q0.clone();
+    let v = nalgebra::DVector::from_element(robot.model.nv, 0.01);
+    // First tick builds the QP (allocates); a second one warms any lazily sized buffer.
+    ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+    ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+    TRACE.store(std::env::var_os("ALLOC_TRACE").is_some(), Ordering::SeqCst);
+    COUNT.store(0, Ordering::SeqCst);
+    ARMED.store(true, Ordering::SeqCst);
+    for k in 0..200 {
+        q[7] = q0[7] + 1e-4 * k as f64;
+        let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+        assert!(cmd.status.is_solved());
+    }
+    ARMED.store(false, Ordering::SeqCst);
+    let n = COUNT.load(Ordering::SeqCst);
+    // clarabel 0.11 itself allocates in every `solve()`: its internal timers drop and rebuild a
+    // nested hash map (clarabel/src/timers: `InnerTimer::reset` clears child timers). Measure that
+    // floor on a bare clarabel re-solve and require the tick to add nothing on top of it.
+    let floor = bare_clarabel_allocations_per_solve();
+    assert!(floor <= 1, "clarabel's own allocations per solve: {floor}");
+    assert_eq!(n, 200 * floor, "{n} allocations in 200 ticks; clarabel alone makes {floor} per solve");
+}
+
+fn bare_clarabel_allocations_per_solve() -> usize {
+    use clarabel::algebra::CscMatrix;
+    use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+    let p = CscMatrix::new(2, 2, vec![0, 1, 2], vec![0, 1], vec![1.0, 1.0]);
+    let a = CscMatrix::new(2, 2, vec![0, 1, 2], vec![0, 1], vec![1.0, 1.0]);
+    let settings = wbc::qp::control_settings();
+    let mut s = DefaultSolver::new(&p, &[1.0, -1.0], &a, &[1.0, 1.0], &[SupportedConeT::NonnegativeConeT(2)], settings).unwrap();
+    s.solve();
+    s.solve();
+    let q = vec![0.5, -0.5];
+    COUNT.store(0, Ordering::SeqCst);
+    ARMED.store(true, Ordering::SeqCst);
+    for _ in 0..200 {
+        s.update_q(&q).unwrap();
+        s.solve();
+    }
+    ARMED.store(false, Ordering::SeqCst);
+    COUNT.load(Ordering::SeqCst) / 200
+}
