@@ -78,6 +78,16 @@ pub enum Error {
         /// Which field.
         field: &'static str,
     },
+    /// Joint limits with lower above upper.
+    #[error("joint '{joint}' has lower limit {lower} above upper limit {upper}")]
+    InvalidLimits {
+        /// The joint.
+        joint: String,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
     /// A negative or non-finite mass.
     #[error("link '{link}' has invalid mass {mass}")]
     InvalidMass {

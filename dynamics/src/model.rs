@@ -440,9 +440,10 @@ impl<'a> Builder<'a> {
                 effort_limit = l.effort;
             }
             if lower > upper {
-                return Err(Error::NonFiniteJoint {
+                return Err(Error::InvalidLimits {
                     joint: j.name.clone(),
-                    field: "limit (lower > upper)",
+                    lower,
+                    upper,
                 });
             }
             if j.mimic.is_some() {

@@ -61,7 +61,11 @@ fn control_tick_does_not_allocate_after_the_first() {
     // floor on a bare clarabel re-solve and require the tick to add nothing on top of it.
     let floor = bare_clarabel_allocations_per_solve();
     assert!(floor <= 1, "clarabel's own allocations per solve: {floor}");
-    assert_eq!(n, 200 * floor, "{n} allocations in 200 ticks; clarabel alone makes {floor} per solve");
+    assert_eq!(
+        n,
+        200 * floor,
+        "{n} allocations in 200 ticks; clarabel alone makes {floor} per solve"
+    );
 }
 
 fn bare_clarabel_allocations_per_solve() -> usize {
@@ -70,7 +74,15 @@ fn bare_clarabel_allocations_per_solve() -> usize {
     let p = CscMatrix::new(2, 2, vec![0, 1, 2], vec![0, 1], vec![1.0, 1.0]);
     let a = CscMatrix::new(2, 2, vec![0, 1, 2], vec![0, 1], vec![1.0, 1.0]);
     let settings = wbc::qp::control_settings();
-    let mut s = DefaultSolver::new(&p, &[1.0, -1.0], &a, &[1.0, 1.0], &[SupportedConeT::NonnegativeConeT(2)], settings).unwrap();
+    let mut s = DefaultSolver::new(
+        &p,
+        &[1.0, -1.0],
+        &a,
+        &[1.0, 1.0],
+        &[SupportedConeT::NonnegativeConeT(2)],
+        settings,
+    )
+    .unwrap();
     s.solve();
     s.solve();
     let q = vec![0.5, -0.5];
