@@ -30,6 +30,24 @@ enum Command {
     /// Push-recovery balance run on the built-in biped (or a robot of your own): stand, push, keep
     /// balance, write a Rerun recording, print a summary.
     Balance(Box<BalanceArgs>),
+    /// Largest survived impulse per push direction (bisection, parallel), with CSV, JSON and a
+    /// polar recovery map beside the capture-point bound.
+    PushSweep(Box<SweepArgs>),
+    /// Median nanoseconds per dynamics algorithm over random states.
+    BenchDynamics {
+        /// The URDF file.
+        #[arg(long)]
+        urdf: PathBuf,
+        /// Add a free-flyer root joint.
+        #[arg(long)]
+        free_flyer: bool,
+        /// Number of random states.
+        #[arg(long, default_value_t = 100)]
+        states: usize,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Describe a URDF: joints, limits, bodies, masses, frames, warnings.
     Info {
         /// The URDF file.
@@ -114,6 +132,82 @@ struct BalanceArgs {
     /// Print the summary as JSON on stdout (human summary on stderr).
     #[arg(long)]
     json: bool,
+}
+
+#[derive(clap::Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Number of push directions.
+    #[arg(long, default_value_t = 16)]
+    directions: usize,
+    /// Push duration (s).
+    #[arg(long, default_value_t = 0.1)]
+    push_duration: f64,
+    /// Bisection steps per direction.
+    #[arg(long, default_value_t = 8)]
+    steps: usize,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run shard I of N (directions k with k mod N = I), e.g. `--shard 0/4`.
+    #[arg(long, default_value = "0/1")]
+    shard: String,
+    /// Trial length (s); the push starts at 0.5 s.
+    #[arg(long, default_value_t = 2.5)]
+    trial_duration: f64,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+fn push_sweep(a: SweepArgs) -> Result<(), String> {
+    let robot = a.robot.load()?;
+    let shard = a
+        .shard
+        .split_once('/')
+        .and_then(|(i, n)| Some((i.parse::<usize>().ok()?, n.parse::<usize>().ok()?)))
+        .filter(|(i, n)| *n > 0 && i < n)
+        .ok_or_else(|| format!("--shard must be I/N with 0 ≤ I < N, got '{}'", a.shard))?;
+    if let Some(j) = a.jobs {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(j.max(1))
+            .build_global()
+            .map_err(|e| e.to_string())?;
+    }
+    let opts = cli::sweep::SweepOptions {
+        directions: a.directions.max(1),
+        push_duration: a.push_duration,
+        steps: a.steps,
+        shard,
+        trial_duration: a.trial_duration,
+        progress: true,
+    };
+    let t = std::time::Instant::now();
+    let result = cli::sweep::run_sweep(&robot, &opts);
+    cli::sweep::write_outputs(&result, &a.out)?;
+    println!(
+        "{:>9} {:>12} {:>10} {:>7}",
+        "angle", "survived", "bound", "ratio"
+    );
+    for d in &result.directions {
+        println!(
+            "{:>8.1}° {:>9.2} N·s {:>6.2} N·s {:>7.2}",
+            d.angle_deg, d.survived_ns, d.bound_ns, d.ratio
+        );
+    }
+    let worst = result
+        .directions
+        .iter()
+        .map(|d| d.ratio)
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "worst ratio {worst:.2}; {} directions in {:.1} s; wrote {}",
+        result.directions.len(),
+        t.elapsed().as_secs_f64(),
+        a.out.display()
+    );
+    Ok(())
 }
 
 fn balance(a: BalanceArgs) -> Result<(), String> {
@@ -222,6 +316,35 @@ fn main() -> ExitCode {
                 ExitCode::SUCCESS
             }
         }
+        Command::PushSweep(a) => match push_sweep(*a) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Command::BenchDynamics {
+            urdf,
+            free_flyer,
+            states,
+            json,
+        } => match dynamics::Model::from_urdf_file(&urdf, free_flyer) {
+            Ok(m) => {
+                let r = cli::bench::bench_dynamics(&m, states.max(1));
+                if json {
+                    println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default());
+                } else {
+                    for (k, v) in &r {
+                        println!("{k:<26} {v:>10.0}");
+                    }
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {}: {e}", urdf.display());
+                ExitCode::FAILURE
+            }
+        },
         Command::Info { file, free_flyer } => {
             match dynamics::Model::from_urdf_file(&file, free_flyer) {
                 Ok(m) => {

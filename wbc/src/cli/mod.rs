@@ -1,12 +1,14 @@
 //! The `wbc` command-line tool and the experiment runner (feature `cli`).
 
 pub mod balance;
+pub mod bench;
 pub mod capture_point;
 pub mod conformance;
 pub mod info;
 pub mod record;
 pub mod rrd;
 pub mod setup;
+pub mod sweep;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
