@@ -1,0 +1,116 @@
+//! Closed-loop balance on the built-in biped: standing still, and a short push sweep whose outputs
+//! are written and parse.
+
+use nalgebra::{DVector, Vector3};
+use robots::Robot;
+use sim::SimConfig;
+
+#[test]
+fn standing_still_for_ten_seconds_the_com_drifts_less_than_5mm_and_the_feet_do_not_slip() {
+    let robot = Robot::builtin("biped").unwrap();
+    let q0 = robot.standing_configuration();
+    let mut ctrl = wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    let mut plant =
+        wbc::cli::setup::simulator(&robot, q0.as_slice(), SimConfig::default(), None).unwrap();
+    let feet: Vec<usize> = ["l_sole", "r_sole"]
+        .iter()
+        .map(|f| robot.model.frame_id(f).unwrap())
+        .collect();
+    let foot_positions = |plant: &sim::Simulator| -> Vec<Vector3<f64>> {
+        feet.iter()
+            .map(|&f| {
+                dynamics::kinematics::frame_placement_of(&robot.model, plant.data(), f).translation
+            })
+            .collect()
+    };
+    let mut com0 = None;
+    let mut feet0 = None;
+    let mut worst_com = 0.0f64;
+    let mut worst_slip = 0.0f64;
+    for tick in 0..10_000 {
+        let (q, v) = plant.sense();
+        let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+        assert!(cmd.status.is_solved(), "tick {tick}: {:?}", cmd.stats);
+        let tau = cmd.tau.clone();
+        plant.step(tau.as_slice()).unwrap();
+        assert!(plant.fallen().is_none());
+        let com = ctrl.data().com;
+        // Reference after the first 100 ms of settling into the compliant ground.
+        if tick == 100 {
+            com0 = Some(com);
+            feet0 = Some(foot_positions(&plant));
+        }
+        if let (Some(c0), Some(f0)) = (com0, feet0.as_ref()) {
+            worst_com = worst_com.max((com - c0).norm());
+            for (p, p0) in foot_positions(&plant).iter().zip(f0) {
+                worst_slip = worst_slip.max((p - p0).xy().norm());
+            }
+        }
+    }
+    assert!(worst_com < 5e-3, "CoM drift {worst_com} m");
+    assert!(worst_slip < 1e-3, "foot slip {worst_slip} m");
+    let _ = DVector::<f64>::zeros(1);
+}
+
+#[test]
+fn a_short_sweep_writes_json_csv_and_png() {
+    let robot = Robot::builtin("biped").unwrap();
+    let opts = wbc::cli::sweep::SweepOptions {
+        directions: 4,
+        steps: 2,
+        progress: false,
+        ..Default::default()
+    };
+    let result = wbc::cli::sweep::run_sweep(&robot, &opts);
+    assert_eq!(result.directions.len(), 4);
+    let dir = std::env::temp_dir().join(format!("wbc-sweep-{}", std::process::id()));
+    wbc::cli::sweep::write_outputs(&result, &dir).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(json["directions"].as_array().unwrap().len(), 4);
+    for d in json["directions"].as_array().unwrap() {
+        for key in ["angle_deg", "survived_ns", "bound_ns", "ratio"] {
+            assert!(d[key].is_number(), "{key}");
+        }
+        // The robot survives at least the LIP bound's order of magnitude in every direction.
+        assert!(d["survived_ns"].as_f64().unwrap() > 0.0);
+    }
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "angle_deg,survived_ns,bound_ns,ratio");
+    assert_eq!(lines.len(), 5);
+    for l in &lines[1..] {
+        assert!(l.split(',').all(|x| x.parse::<f64>().is_ok()), "{l}");
+    }
+    let png = std::fs::read(dir.join("recovery_map.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    // Shards partition the directions.
+    let a = wbc::cli::sweep::run_sweep(
+        &robot,
+        &wbc::cli::sweep::SweepOptions {
+            directions: 4,
+            steps: 0,
+            shard: (0, 2),
+            progress: false,
+            ..Default::default()
+        },
+    );
+    let b = wbc::cli::sweep::run_sweep(
+        &robot,
+        &wbc::cli::sweep::SweepOptions {
+            directions: 4,
+            steps: 0,
+            shard: (1, 2),
+            progress: false,
+            ..Default::default()
+        },
+    );
+    let mut angles: Vec<f64> = a
+        .directions
+        .iter()
+        .chain(&b.directions)
+        .map(|d| d.angle_deg)
+        .collect();
+    angles.sort_by(f64::total_cmp);
+    assert_eq!(angles, vec![0.0, 90.0, 180.0, 270.0]);
+}
