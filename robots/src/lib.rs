@@ -46,7 +46,7 @@ pub enum ConfigError {
         source: dynamics::Error,
     },
     /// No built-in robot of that name.
-    #[error("unknown built-in robot '{0}' (available: biped, solo12)")]
+    #[error("unknown built-in robot '{0}' (available: biped, solo12, talos)")]
     UnknownRobot(String),
 }
 
@@ -202,13 +202,16 @@ const BIPED_URDF: &str = include_str!("../biped/biped.urdf");
 const BIPED_TOML: &str = include_str!("../biped/biped.toml");
 const SOLO_URDF: &str = include_str!("../solo12/solo12.urdf");
 const SOLO_TOML: &str = include_str!("../solo12/solo12.toml");
+const TALOS_URDF: &str = include_str!("../talos/talos.urdf");
+const TALOS_TOML: &str = include_str!("../talos/talos.toml");
 
 impl Robot {
-    /// A built-in robot: `biped` or `solo12`.
+    /// A built-in robot: `biped`, `solo12` or `talos`.
     pub fn builtin(name: &str) -> Result<Robot, ConfigError> {
         let (urdf, toml) = match name {
             "biped" => (BIPED_URDF, BIPED_TOML),
             "solo12" => (SOLO_URDF, SOLO_TOML),
+            "talos" => (TALOS_URDF, TALOS_TOML),
             other => return Err(ConfigError::UnknownRobot(other.to_string())),
         };
         let config = parse_config(toml, name)?;

@@ -118,6 +118,10 @@ pub struct Settings {
     pub qdd_regularization: f64,
     /// Horizon (s) over which joint position limits are made viable as acceleration bounds.
     pub limit_horizon: f64,
+    /// Whether joint position/velocity limits enter the QP as acceleration bounds.
+    pub joint_limits: bool,
+    /// Clarabel options.
+    pub solver: crate::qp::SolverOptions,
 }
 
 impl Default for Settings {
@@ -127,6 +131,8 @@ impl Default for Settings {
             force_weight: 1e-5,
             qdd_regularization: 1e-6,
             limit_horizon: 0.05,
+            joint_limits: true,
+            solver: Default::default(),
         }
     }
 }
@@ -352,7 +358,8 @@ impl Controller {
         let (f0, t0, off) = (nv, nv + 3 * np, m.actuated_offset());
         let n_motion: usize = self.contacts.iter().map(|c| c.n_motion_rows()).sum();
         let n_zero = nv + n_motion;
-        let n_nonneg = 2 * np + 4 * na;
+        let per_joint = if self.settings.joint_limits { 4 } else { 2 };
+        let n_nonneg = 2 * np + per_joint * na;
         let hier: Vec<usize> = (0..level).map(|j| 1 + self.level_dim(j)).collect();
         let rows = n_zero + n_nonneg + 3 * np + hier.iter().sum::<usize>();
         let mut a = DMatrix::from_element(rows, n, false);
@@ -397,9 +404,11 @@ impl Controller {
         for i in 0..na {
             a[(r, t0 + i)] = true;
             a[(r + 1, t0 + i)] = true;
-            a[(r + 2, off + i)] = true;
-            a[(r + 3, off + i)] = true;
-            r += 4;
+            if self.settings.joint_limits {
+                a[(r + 2, off + i)] = true;
+                a[(r + 3, off + i)] = true;
+            }
+            r += per_joint;
         }
         for p in 0..np {
             for k in 0..3 {
@@ -433,7 +442,7 @@ impl Controller {
         ];
         cones.extend((0..np).map(|_| SupportedConeT::SecondOrderConeT(3)));
         cones.extend(hier.iter().map(|&d| SupportedConeT::SecondOrderConeT(d)));
-        FixedQp::new(&pm, &a, cones)
+        FixedQp::new(&pm, &a, cones, self.settings.solver)
     }
 
     fn level_dim(&self, level: usize) -> usize {
@@ -692,11 +701,15 @@ impl Controller {
             b[r] = self.torque_limit[i];
             a[(r + 1, t0 + i)] = -1.0;
             b[r + 1] = self.torque_limit[i];
-            a[(r + 2, off + i)] = 1.0;
-            b[r + 2] = hi;
-            a[(r + 3, off + i)] = -1.0;
-            b[r + 3] = -lo;
-            r += 4;
+            if self.settings.joint_limits {
+                a[(r + 2, off + i)] = 1.0;
+                b[r + 2] = hi;
+                a[(r + 3, off + i)] = -1.0;
+                b[r + 3] = -lo;
+                r += 4;
+            } else {
+                r += 2;
+            }
         }
         // Friction cones: (μ n·f, t₁·f, t₂·f) ∈ SOC, i.e. A rows = −[μ nᵀ; t₁ᵀ; t₂ᵀ], b = 0.
         let mut p_idx = 0;

@@ -8,22 +8,53 @@ use clarabel::solver::{
 };
 use nalgebra::{DMatrix, DVector};
 
-/// Clarabel settings tuned for control: tolerances 1e-6 (an accuracy the plant cannot tell from
-/// exact), no presolve and no zero dropping (so values can be updated), iterative refinement off.
-pub fn control_settings() -> DefaultSettings<f64> {
+/// The solver options the controller exposes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverOptions {
+    /// Gap and feasibility tolerance (absolute and relative).
+    pub tolerance: f64,
+    /// Ruiz equilibration of the problem data.
+    pub equilibrate: bool,
+    /// Iterative refinement of the KKT solves.
+    pub iterative_refinement: bool,
+    /// Interior-point iteration limit.
+    pub max_iter: u32,
+}
+
+impl Default for SolverOptions {
+    /// Tuned for control (each choice measured, see the README): tolerances 1e-6 (an accuracy the
+    /// plant cannot tell from exact), equilibration on, iterative refinement off.
+    fn default() -> Self {
+        SolverOptions {
+            tolerance: 1e-6,
+            equilibrate: true,
+            iterative_refinement: false,
+            max_iter: 60,
+        }
+    }
+}
+
+/// Clarabel settings from the options: no presolve and no zero dropping, so that values can be
+/// updated in place.
+pub fn clarabel_settings(o: &SolverOptions) -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
         .presolve_enable(false)
         .input_sparse_dropzeros(false)
-        .tol_gap_abs(1e-6)
-        .tol_gap_rel(1e-6)
-        .tol_feas(1e-6)
-        .tol_ktratio(1e-4)
-        .iterative_refinement_enable(false)
-        .equilibrate_enable(true)
-        .max_iter(60)
+        .tol_gap_abs(o.tolerance)
+        .tol_gap_rel(o.tolerance)
+        .tol_feas(o.tolerance)
+        .tol_ktratio(o.tolerance.sqrt() * 0.1)
+        .iterative_refinement_enable(o.iterative_refinement)
+        .equilibrate_enable(o.equilibrate)
+        .max_iter(o.max_iter)
         .build()
         .expect("valid settings")
+}
+
+/// The default control settings (see [`SolverOptions::default`]).
+pub fn control_settings() -> DefaultSettings<f64> {
+    clarabel_settings(&SolverOptions::default())
 }
 
 /// One structural pattern: `(row, col)` of every entry in CSC order.
@@ -102,6 +133,7 @@ pub struct FixedQp {
     b_vals: Vec<f64>,
     cones: Vec<SupportedConeT<f64>>,
     solver: Option<DefaultSolver<f64>>,
+    options: SolverOptions,
 }
 
 /// The outcome of one solve.
@@ -125,6 +157,7 @@ impl FixedQp {
         p_mask: &DMatrix<bool>,
         a_mask: &DMatrix<bool>,
         cones: Vec<SupportedConeT<f64>>,
+        options: SolverOptions,
     ) -> FixedQp {
         let (m, n) = a_mask.shape();
         let p_pattern = Pattern::from_mask(p_mask, true);
@@ -142,6 +175,7 @@ impl FixedQp {
             a_pattern,
             cones,
             solver: None,
+            options,
         }
     }
 
@@ -172,7 +206,7 @@ impl FixedQp {
                     &a,
                     self.b.as_slice(),
                     &self.cones,
-                    control_settings(),
+                    clarabel_settings(&self.options),
                 )
                 .map_err(|e| format!("clarabel setup: {e:?}"))?;
                 self.solver = Some(s);

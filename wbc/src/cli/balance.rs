@@ -116,6 +116,10 @@ pub struct TrialSummary {
     pub tick_us: TickTimes,
     /// Mean QP iterations.
     pub qp_iterations_mean: f64,
+    /// Mean time in clarabel per tick (µs).
+    pub qp_solve_us_mean: f64,
+    /// Mean time filling dynamics, tasks and the QP per tick (µs).
+    pub assemble_us_mean: f64,
     /// Ticks whose QP did not solve (fallbacks).
     pub qp_failures: usize,
     /// Plant versus prediction.
@@ -208,6 +212,7 @@ pub fn run_trial(
     let ticks = (opts.duration / dt).round() as usize;
     let mut tick_times = Vec::with_capacity(ticks);
     let (mut iters, mut solved, mut failures) = (0.0, 0usize, 0usize);
+    let (mut solve_sum, mut assemble_sum) = (0.0, 0.0);
     let (mut qdd_se, mut qdd_n, mut f_se, mut f_n) = (0.0, 0usize, 0.0, 0usize);
     let (mut quiet_se, mut quiet_n) = (0.0, 0usize);
     let mut fell: Option<(f64, String)> = None;
@@ -224,6 +229,8 @@ pub fn run_trial(
             .map_err(|e| e.to_string())?;
         tick_times.push(t0.elapsed().as_secs_f64() * 1e6);
         let cmd = cmd.clone();
+        solve_sum += cmd.stats.solve_us;
+        assemble_sum += cmd.stats.assemble_us;
         if cmd.status.is_solved() {
             iters += cmd.stats.iterations as f64;
             solved += 1;
@@ -314,6 +321,8 @@ pub fn run_trial(
         } else {
             0.0
         },
+        qp_solve_us_mean: solve_sum / ran.max(1) as f64,
+        assemble_us_mean: assemble_sum / ran.max(1) as f64,
         qp_failures: failures,
         prediction_error: PredictionError {
             qdd_rms: (qdd_se / qdd_n.max(1) as f64).sqrt(),
@@ -334,7 +343,7 @@ pub fn describe(s: &TrialSummary) -> String {
     format!(
         "{robot}: {outcome}\n  push {:.1} N for {:.3} s at {:.2} s = {:.2} N·s; capture-point bound {:.2} N·s (ratio {:.2})\n  \
          peak CoM excursion {:.4} m, peak capture-point excursion {:.4} m, min capture-point margin {:.4} m\n  \
-         tick {:.0} µs mean, {:.0} µs p99, {:.0} µs max; {:.1} QP iterations; {} QP failures over {} ticks\n  \
+         tick {:.0} µs mean ({:.0} assembly + {:.0} clarabel), {:.0} µs p99, {:.0} µs max; {:.1} QP iterations; {} QP failures over {} ticks\n  \
          plant vs prediction: q̈ RMS {:.3e} ({:.3e} without the push), force RMS {:.3} N{}",
         (s.push.force_n[0].powi(2) + s.push.force_n[1].powi(2) + s.push.force_n[2].powi(2)).sqrt(),
         s.push.duration_s,
@@ -346,6 +355,8 @@ pub fn describe(s: &TrialSummary) -> String {
         s.peak_capture_point_excursion_m,
         s.min_capture_point_margin_m,
         s.tick_us.mean,
+        s.assemble_us_mean,
+        s.qp_solve_us_mean,
         s.tick_us.p99,
         s.tick_us.max,
         s.qp_iterations_mean,
