@@ -48,6 +48,15 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Record the 2R arm's velocity and force ellipsoids across its workspace (Rerun file).
+    Ellipsoids {
+        /// Recording file.
+        #[arg(long, default_value = "ellipsoids.rrd")]
+        save: PathBuf,
+        /// Number of elbow angles.
+        #[arg(long, default_value_t = 200)]
+        steps: usize,
+    },
     /// Describe a URDF: joints, limits, bodies, masses, frames, warnings.
     Info {
         /// The URDF file.
@@ -159,6 +168,10 @@ struct SweepArgs {
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
+    /// Also write the recordings of the worst survived and the first failed trial per direction
+    /// (into OUT/recordings).
+    #[arg(long)]
+    record_worst: bool,
 }
 
 fn push_sweep(a: SweepArgs) -> Result<(), String> {
@@ -182,6 +195,7 @@ fn push_sweep(a: SweepArgs) -> Result<(), String> {
         shard,
         trial_duration: a.trial_duration,
         progress: true,
+        record_dir: a.record_worst.then(|| a.out.join("recordings")),
     };
     let t = std::time::Instant::now();
     let result = cli::sweep::run_sweep(&robot, &opts);
@@ -345,6 +359,18 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
+        Command::Ellipsoids { save, steps } => {
+            match cli::ellipsoids::record_2r_ellipsoids(&save.to_string_lossy(), steps) {
+                Ok(()) => {
+                    println!("wrote {}", save.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         Command::Info { file, free_flyer } => {
             match dynamics::Model::from_urdf_file(&file, free_flyer) {
                 Ok(m) => {

@@ -307,3 +307,57 @@ fn solo12_config_works_with_the_same_commands() {
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(j["survived"], true, "{j}");
 }
+
+#[test]
+fn ellipsoids_recording_has_one_pair_of_ellipsoids_per_step() {
+    let rrd = tmp("ellipsoids.rrd");
+    let out = wbc()
+        .args(["ellipsoids", "--steps", "30", "--save"])
+        .arg(&rrd)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows = wbc::cli::rrd::entity_rows(&rrd.to_string_lossy()).unwrap();
+    assert_eq!(rows["/world/velocity_ellipsoid"], 30);
+    assert_eq!(rows["/world/force_ellipsoid"], 30);
+    assert_eq!(rows["/plots/manipulability"], 30);
+}
+
+#[test]
+fn push_sweep_record_worst_writes_readable_recordings() {
+    let dir = tmp("sweep_rec");
+    let out = wbc()
+        .args([
+            "push-sweep",
+            "--directions",
+            "1",
+            "--steps",
+            "1",
+            "--trial-duration",
+            "1.5",
+            "--record-worst",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for tag in ["survived", "fell"] {
+        let f = dir.join(format!("recordings/dir_000.0_{tag}.rrd"));
+        let rows = wbc::cli::rrd::entity_rows(&f.to_string_lossy()).unwrap();
+        assert!(rows["/plots/qp/solve_time_us"] > 100, "{tag}");
+    }
+    assert!(
+        dir.join("sweep.json").exists()
+            && dir.join("sweep.csv").exists()
+            && dir.join("recovery_map.png").exists()
+    );
+}

@@ -4,6 +4,7 @@ pub mod balance;
 pub mod bench;
 pub mod capture_point;
 pub mod conformance;
+pub mod ellipsoids;
 pub mod info;
 pub mod record;
 pub mod rrd;

@@ -26,6 +26,8 @@ pub struct SweepOptions {
     pub trial_duration: f64,
     /// Show a progress bar.
     pub progress: bool,
+    /// Write the recordings of the worst survived and the first failed trial per direction here.
+    pub record_dir: Option<std::path::PathBuf>,
 }
 
 impl Default for SweepOptions {
@@ -37,6 +39,7 @@ impl Default for SweepOptions {
             shard: (0, 1),
             trial_duration: 2.5,
             progress: true,
+            record_dir: None,
         }
     }
 }
@@ -65,18 +68,43 @@ pub struct SweepResult {
     pub directions: Vec<DirectionResult>,
 }
 
-fn survives(robot: &Robot, angle: f64, impulse: f64, opts: &SweepOptions) -> bool {
+fn trial(angle: f64, impulse: f64, opts: &SweepOptions) -> TrialOptions {
     let f = impulse / opts.push_duration;
-    let trial = TrialOptions {
+    TrialOptions {
         push_force: Vector3::new(f * angle.cos(), f * angle.sin(), 0.0),
         push_start: 0.5,
         push_duration: opts.push_duration,
         duration: opts.trial_duration,
         ..TrialOptions::default()
-    };
-    run_trial(robot, &trial, None)
+    }
+}
+
+fn survives(robot: &Robot, angle: f64, impulse: f64, opts: &SweepOptions) -> bool {
+    run_trial(robot, &trial(angle, impulse, opts), None)
         .map(|s| s.survived)
         .unwrap_or(false)
+}
+
+/// Re-runs one trial with a recording at `path`.
+fn record(
+    robot: &Robot,
+    angle: f64,
+    impulse: f64,
+    opts: &SweepOptions,
+    path: &Path,
+) -> Result<(), String> {
+    let names = super::setup::contact_points(robot)
+        .map_err(|e| e.to_string())?
+        .into_iter()
+        .map(|p| p.name)
+        .collect();
+    let mut rec = super::record::Recorder::create(
+        &path.to_string_lossy(),
+        &robot.model,
+        &robot.urdf_text,
+        names,
+    )?;
+    run_trial(robot, &trial(angle, impulse, opts), Some(&mut rec)).map(|_| ())
 }
 
 /// Runs the sweep (this shard's directions).
@@ -115,6 +143,21 @@ pub fn run_sweep(robot: &Robot, opts: &SweepOptions) -> SweepResult {
                 }
                 steps += 1;
                 bar.inc(1);
+            }
+            if let Some(dir) = &opts.record_dir {
+                let deg = angle.to_degrees();
+                let _ = std::fs::create_dir_all(dir);
+                for (tag, j) in [("survived", lo), ("fell", hi)] {
+                    if let Err(e) = record(
+                        robot,
+                        angle,
+                        j,
+                        opts,
+                        &dir.join(format!("dir_{deg:05.1}_{tag}.rrd")),
+                    ) {
+                        eprintln!("recording {deg:.1}° {tag}: {e}");
+                    }
+                }
             }
             DirectionResult {
                 angle_deg: angle.to_degrees(),
