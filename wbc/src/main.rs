@@ -57,6 +57,18 @@ enum Command {
         #[arg(long, default_value_t = 200)]
         steps: usize,
     },
+    /// Long run with random pushes and sensor noise: non-finite outputs, QP failures, memory, tick
+    /// percentiles.
+    Soak {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Number of control ticks.
+        #[arg(long, default_value_t = 100_000)]
+        ticks: u64,
+        /// Seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
     /// Describe a URDF: joints, limits, bodies, masses, frames, warnings.
     Info {
         /// The URDF file.
@@ -363,6 +375,19 @@ fn main() -> ExitCode {
             match cli::ellipsoids::record_2r_ellipsoids(&save.to_string_lossy(), steps) {
                 Ok(()) => {
                     println!("wrote {}", save.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
+        Command::Soak { robot, ticks, seed } => {
+            cli::install_interrupt_handler();
+            match robot.load().and_then(|r| cli::soak::soak(&r, ticks, seed)) {
+                Ok(rep) => {
+                    println!("{}", serde_json::to_string_pretty(&rep).unwrap_or_default());
                     ExitCode::SUCCESS
                 }
                 Err(e) => {

@@ -9,6 +9,7 @@ pub mod info;
 pub mod record;
 pub mod rrd;
 pub mod setup;
+pub mod soak;
 pub mod sweep;
 
 use std::sync::atomic::{AtomicBool, Ordering};
