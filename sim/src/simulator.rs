@@ -388,6 +388,13 @@ impl Simulator {
         &self.mean_forces
     }
 
+    /// Changes the friction coefficient under one contact point (a low-friction patch).
+    pub fn set_point_friction(&mut self, index: usize, mu: Option<f64>) {
+        if let Some(p) = self.points.get_mut(index) {
+            p.friction = mu;
+        }
+    }
+
     /// Schedules a push.
     pub fn add_push(&mut self, push: Push) {
         self.pushes.push(push);

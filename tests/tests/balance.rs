@@ -114,3 +114,37 @@ fn a_short_sweep_writes_json_csv_and_png() {
     angles.sort_by(f64::total_cmp);
     assert_eq!(angles, vec![0.0, 90.0, 180.0, 270.0]);
 }
+
+#[test]
+fn trials_with_plant_faults_run_and_name_bad_patches() {
+    let robot = Robot::builtin("biped").unwrap();
+    let base = wbc::cli::balance::TrialOptions {
+        push_force: Vector3::new(0.0, 60.0, 0.0),
+        duration: 1.5,
+        push_start: 0.5,
+        ..Default::default()
+    };
+    let patched = wbc::cli::balance::TrialOptions {
+        patch: Some(("left_foot".into(), 0.2)),
+        ..base.clone()
+    };
+    assert!(
+        wbc::cli::balance::run_trial(&robot, &patched, None)
+            .unwrap()
+            .survived
+    );
+    let delayed = wbc::cli::balance::TrialOptions {
+        delay: 2,
+        effort_scale: 0.5,
+        noise: true,
+        ..base.clone()
+    };
+    let s = wbc::cli::balance::run_trial(&robot, &delayed, None).unwrap();
+    assert!(s.survived, "{s:?}");
+    let bad = wbc::cli::balance::TrialOptions {
+        patch: Some(("nope".into(), 0.2)),
+        ..base
+    };
+    let err = wbc::cli::balance::run_trial(&robot, &bad, None).unwrap_err();
+    assert!(err.contains("nope"), "{err}");
+}

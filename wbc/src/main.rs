@@ -69,6 +69,17 @@ enum Command {
         #[arg(long, default_value_t = 0)]
         seed: u64,
     },
+    /// Survival rates under plant faults (noise, delay, saturation, low friction) at a fixed push.
+    Faults {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Push directions (trials per fault).
+        #[arg(long, default_value_t = 8)]
+        directions: usize,
+        /// Push impulse as a fraction of the capture-point bound.
+        #[arg(long, default_value_t = 0.6)]
+        fraction: f64,
+    },
     /// Describe a URDF: joints, limits, bodies, masses, frames, warnings.
     Info {
         /// The URDF file.
@@ -255,6 +266,7 @@ fn balance(a: BalanceArgs) -> Result<(), String> {
         noise: a.noise,
         delay: a.delay,
         log_every: a.log_every,
+        ..Default::default()
     };
     let names: Vec<String> = cli::setup::contact_points(&robot)
         .map_err(|e| e.to_string())?
@@ -396,6 +408,21 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Command::Faults {
+            robot,
+            directions,
+            fraction,
+        } => match robot.load() {
+            Ok(r) => {
+                let res = cli::faults::campaign(&r, directions.max(1), fraction);
+                println!("{}", serde_json::to_string_pretty(&res).unwrap_or_default());
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
         Command::Info { file, free_flyer } => {
             match dynamics::Model::from_urdf_file(&file, free_flyer) {
                 Ok(m) => {

@@ -33,6 +33,10 @@ pub struct TrialOptions {
     pub delay: usize,
     /// Log every N ticks to the recording.
     pub log_every: usize,
+    /// Scale of the actuators' effort limits in the plant (torque saturation fault).
+    pub effort_scale: f64,
+    /// A low-friction patch: the named contact's points get this friction coefficient.
+    pub patch: Option<(String, f64)>,
 }
 
 impl Default for TrialOptions {
@@ -48,6 +52,8 @@ impl Default for TrialOptions {
             noise: false,
             delay: 0,
             log_every: 1,
+            effort_scale: 1.0,
+            patch: None,
         }
     }
 }
@@ -185,8 +191,33 @@ pub fn run_trial(
         };
     }
     config.actuators.delay_periods = opts.delay;
+    if opts.effort_scale != 1.0 {
+        let m = &robot.model;
+        let off = m.actuated_offset();
+        config.actuators.effort_limits = Some(
+            (0..m.n_actuated())
+                .map(|i| m.joints[m.dof_joint[off + i]].effort_limit * opts.effort_scale)
+                .collect(),
+        );
+    }
     let mut plant =
         setup::simulator(robot, q0.as_slice(), config, opts.friction).map_err(|e| e.to_string())?;
+    if let Some((name, mu)) = &opts.patch {
+        let prefix = format!("{name}_");
+        let idx: Vec<usize> = plant
+            .contact_points()
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.name.starts_with(&prefix))
+            .map(|(i, _)| i)
+            .collect();
+        if idx.is_empty() {
+            return Err(format!("low-friction patch: no contact named '{name}'"));
+        }
+        for i in idx {
+            plant.set_point_friction(i, Some(*mu));
+        }
+    }
     let model = robot.model.clone();
     let push_frame = opts
         .push_link

@@ -5,6 +5,7 @@ pub mod bench;
 pub mod capture_point;
 pub mod conformance;
 pub mod ellipsoids;
+pub mod faults;
 pub mod info;
 pub mod record;
 pub mod rrd;
