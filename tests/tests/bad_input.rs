@@ -261,3 +261,24 @@ fn the_controller_rejects_or_survives_bad_states_without_nan_torques() {
     let short = DVector::zeros(nv - 1);
     assert!(ctrl.step(q0.as_slice(), short.as_slice()).is_err());
 }
+
+#[test]
+fn the_ill_posed_controller_campaign_never_emits_non_finite_torques() {
+    let robot = robots::Robot::builtin("biped").unwrap();
+    let res = wbc::cli::faults::controller_campaign(&robot, 20, 7);
+    assert_eq!(res.len(), 6);
+    for r in &res {
+        assert_eq!(r.non_finite_torques, 0, "{r:?}");
+        assert_eq!(
+            r.rejected + r.solved + r.almost_solved + r.fallback_last + r.fallback_zero,
+            r.ticks
+        );
+    }
+    assert_eq!(
+        res[0].solved + res[0].almost_solved,
+        res[0].ticks,
+        "nominal: {:?}",
+        res[0]
+    );
+    assert!(res[5].rejected > 0, "bad states are rejected: {:?}", res[5]);
+}

@@ -79,6 +79,9 @@ enum Command {
         /// Push impulse as a fraction of the capture-point bound.
         #[arg(long, default_value_t = 0.6)]
         fraction: f64,
+        /// Also run the controller campaign with this many random states per scenario.
+        #[arg(long, default_value_t = 0)]
+        qp_states: usize,
     },
     /// Describe a URDF: joints, limits, bodies, masses, frames, warnings.
     Info {
@@ -412,8 +415,13 @@ fn main() -> ExitCode {
             robot,
             directions,
             fraction,
+            qp_states,
         } => match robot.load() {
             Ok(r) => {
+                if qp_states > 0 {
+                    let res = cli::faults::controller_campaign(&r, qp_states, 0);
+                    println!("{}", serde_json::to_string_pretty(&res).unwrap_or_default());
+                }
                 let res = cli::faults::campaign(&r, directions.max(1), fraction);
                 println!("{}", serde_json::to_string_pretty(&res).unwrap_or_default());
                 ExitCode::SUCCESS

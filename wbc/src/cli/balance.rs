@@ -126,6 +126,9 @@ pub struct TrialSummary {
     pub qp_solve_us_mean: f64,
     /// Mean time filling dynamics, tasks and the QP per tick (µs).
     pub assemble_us_mean: f64,
+    /// Mean time spent logging to the recording per tick (µs; after the controller returned, so
+    /// outside the tick time).
+    pub log_us_mean: f64,
     /// Ticks whose QP did not solve (fallbacks).
     pub qp_failures: usize,
     /// Plant versus prediction.
@@ -243,7 +246,7 @@ pub fn run_trial(
     let ticks = (opts.duration / dt).round() as usize;
     let mut tick_times = Vec::with_capacity(ticks);
     let (mut iters, mut solved, mut failures) = (0.0, 0usize, 0usize);
-    let (mut solve_sum, mut assemble_sum) = (0.0, 0.0);
+    let (mut solve_sum, mut assemble_sum, mut log_sum) = (0.0, 0.0, 0.0);
     let (mut qdd_se, mut qdd_n, mut f_se, mut f_n) = (0.0, 0usize, 0.0, 0usize);
     let (mut quiet_se, mut quiet_n) = (0.0, 0usize);
     let mut fell: Option<(f64, String)> = None;
@@ -303,7 +306,9 @@ pub fn run_trial(
         }
         if let Some(rec) = recorder.as_deref_mut() {
             if tick % opts.log_every.max(1) == 0 {
+                let t_log = Instant::now();
                 rec.log_tick(tick, plant.time(), &ctrl, &cmd, &plant, &hull, &xi, mass);
+                log_sum += t_log.elapsed().as_secs_f64() * 1e6;
             }
         }
         if let Some(reason) = plant.fallen() {
@@ -354,6 +359,7 @@ pub fn run_trial(
         },
         qp_solve_us_mean: solve_sum / ran.max(1) as f64,
         assemble_us_mean: assemble_sum / ran.max(1) as f64,
+        log_us_mean: log_sum / ran.max(1) as f64,
         qp_failures: failures,
         prediction_error: PredictionError {
             qdd_rms: (qdd_se / qdd_n.max(1) as f64).sqrt(),
@@ -396,7 +402,7 @@ pub fn describe(s: &TrialSummary) -> String {
         s.prediction_error.qdd_rms,
         s.prediction_error.qdd_rms_without_push,
         s.prediction_error.force_rms_n,
-        s.recording.as_ref().map(|r| format!("\n  recording: {r}")).unwrap_or_default(),
+        s.recording.as_ref().map(|r| format!("\n  recording: {r} (logging {:.0} µs per tick, outside the tick)", s.log_us_mean)).unwrap_or_default(),
         robot = s.robot,
     )
 }

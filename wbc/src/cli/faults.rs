@@ -104,3 +104,138 @@ pub fn campaign(robot: &Robot, directions: usize, fraction: f64) -> Vec<FaultRes
         })
         .collect()
 }
+
+/// Status counts of one controller scenario.
+#[derive(Clone, Debug, Serialize)]
+pub struct ScenarioResult {
+    /// Scenario name.
+    pub scenario: String,
+    /// Ticks tried.
+    pub ticks: usize,
+    /// Ticks rejected as invalid input (an error, last command kept).
+    pub rejected: usize,
+    /// Solved.
+    pub solved: usize,
+    /// Solved to reduced accuracy.
+    pub almost_solved: usize,
+    /// Fell back to the last good command.
+    pub fallback_last: usize,
+    /// Fell back to zero torques.
+    pub fallback_zero: usize,
+    /// Outputs with a non-finite torque (must be 0).
+    pub non_finite_torques: usize,
+}
+
+/// A seeded random campaign of single ticks of the balance controller on perturbed states under
+/// ill-posed settings: tiny torque limits, μ = 0.05, contradictory tasks, straight (singular)
+/// knees, and bad states (NaN, inf, non-unit quaternions, far outside limits, upside down).
+pub fn controller_campaign(robot: &Robot, states: usize, seed: u64) -> Vec<ScenarioResult> {
+    use crate::Status;
+    use nalgebra::DVector;
+    use rand::{Rng, SeedableRng};
+    let q0 = robot.standing_configuration();
+    let model = &robot.model;
+    let mut out = Vec::new();
+    let scenarios = [
+        "nominal",
+        "torque limits at 5 %",
+        "friction 0.05",
+        "contradictory tasks",
+        "straight knees (singular legs)",
+        "bad states",
+    ];
+    for (si, name) in scenarios.iter().enumerate() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(seed + si as u64);
+        let mut r = ScenarioResult {
+            scenario: name.to_string(),
+            ticks: 0,
+            rejected: 0,
+            solved: 0,
+            almost_solved: 0,
+            fallback_last: 0,
+            fallback_zero: 0,
+            non_finite_torques: 0,
+        };
+        let mut robot_s = robot.clone();
+        if *name == "friction 0.05" {
+            for c in &mut robot_s.config.contacts {
+                c.friction = 0.05;
+            }
+        }
+        let mut base_q = q0.clone();
+        if name.starts_with("straight knees") {
+            for j in [
+                "l_knee",
+                "r_knee",
+                "l_hip_pitch",
+                "r_hip_pitch",
+                "l_ankle_pitch",
+                "r_ankle_pitch",
+            ] {
+                if let Ok(id) = model.joint_id(j) {
+                    base_q[model.joints[id].idx_q] = 0.0;
+                }
+            }
+        }
+        let Ok(mut ctrl) = super::setup::balance_controller(&robot_s, base_q.as_slice(), 1e-3)
+        else {
+            continue;
+        };
+        if *name == "torque limits at 5 %" {
+            let l: Vec<f64> = ctrl.torque_limits().iter().map(|x| x * 0.05).collect();
+            ctrl.set_torque_limits(&l);
+        }
+        if *name == "contradictory tasks" {
+            let mut data = dynamics::Data::new(model);
+            let _ = dynamics::compute_all_terms(
+                model,
+                &mut data,
+                base_q.as_slice(),
+                &vec![0.0; model.nv],
+            );
+            let _ = ctrl.remove_task("com");
+            let far = tasks::ComTask::new(
+                model.nv,
+                data.com + nalgebra::Vector3::new(2.0, -2.0, 1.0),
+                400.0,
+            );
+            let _ = ctrl.add_task(Box::new(far), 10.0);
+        }
+        for _ in 0..states {
+            let dq = DVector::from_fn(model.nv, |_, _| rng.random_range(-0.1..0.1));
+            let mut q = base_q.clone();
+            let _ = dynamics::integrate(model, base_q.as_slice(), dq.as_slice(), q.as_mut_slice());
+            let mut v = DVector::from_fn(model.nv, |_, _| rng.random_range(-0.5..0.5));
+            if *name == "bad states" {
+                match rng.random_range(0..6) {
+                    0 => q[rng.random_range(0..model.nq)] = f64::NAN,
+                    1 => v[rng.random_range(0..model.nv)] = f64::INFINITY,
+                    2 => q[6] *= 5.0,
+                    3 => (7..model.nq).for_each(|i| q[i] = 20.0),
+                    4 => {
+                        q[3] = 1.0;
+                        q[6] = 0.0;
+                    }
+                    _ => q.as_mut_slice()[3..7].fill(0.0),
+                }
+            }
+            r.ticks += 1;
+            match ctrl.step(q.as_slice(), v.as_slice()) {
+                Err(_) => r.rejected += 1,
+                Ok(cmd) => {
+                    if !cmd.tau.iter().all(|t| t.is_finite()) {
+                        r.non_finite_torques += 1;
+                    }
+                    match cmd.status {
+                        Status::Solved => r.solved += 1,
+                        Status::AlmostSolved => r.almost_solved += 1,
+                        Status::FallbackLastCommand => r.fallback_last += 1,
+                        Status::FallbackZero => r.fallback_zero += 1,
+                    }
+                }
+            }
+        }
+        out.push(r);
+    }
+    out
+}
