@@ -148,7 +148,7 @@ fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
         "/world/robot/pelvis",
         "/world/contacts/left_foot_0",
         "/world/contacts_sim/right_foot_3",
-        "/plots/qp/solve_time_us",
+        "/plots/qp/time_us",
         "/plots/qp/iterations",
     ] {
         assert!(
@@ -157,11 +157,17 @@ fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
             rows.keys().take(20).collect::<Vec<_>>()
         );
     }
+    // One value per logged tick (time_us also holds its static series names).
     assert_eq!(
-        rows["/plots/qp/solve_time_us"], ticks,
-        "one solve-time value per logged tick"
+        rows["/plots/qp/iterations"], ticks,
+        "one value per logged tick"
     );
-    assert!(rows.keys().any(|k| k.starts_with("/plots/torque/l_knee")));
+    assert_eq!(
+        rows["/plots/qp/time_us"],
+        ticks + 1,
+        "one solve-time value per logged tick + names"
+    );
+    assert!(rows.contains_key("/plots/torque/applied") && rows.contains_key("/plots/tracking"));
 }
 
 #[test]
@@ -223,7 +229,7 @@ fn an_interrupted_run_leaves_a_readable_recording() {
     assert!(out.status.success(), "the run stops cleanly on SIGINT");
     let rows = wbc::cli::rrd::entity_rows(&rrd.to_string_lossy())
         .expect("the interrupted recording decodes");
-    let n = rows.get("/plots/qp/solve_time_us").copied().unwrap_or(0);
+    let n = rows.get("/plots/qp/time_us").copied().unwrap_or(0);
     assert!(n > 100, "ticks logged before the interrupt: {n}");
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("biped"), "summary printed: {text}");
@@ -353,7 +359,7 @@ fn push_sweep_record_worst_writes_readable_recordings() {
     for tag in ["survived", "fell"] {
         let f = dir.join(format!("recordings/dir_000.0_{tag}.rrd"));
         let rows = wbc::cli::rrd::entity_rows(&f.to_string_lossy()).unwrap();
-        assert!(rows["/plots/qp/solve_time_us"] > 100, "{tag}");
+        assert!(rows["/plots/qp/time_us"] > 100, "{tag}");
     }
     assert!(
         dir.join("sweep.json").exists()

@@ -17,6 +17,7 @@ pub struct Recorder {
     path: String,
     link_frames: Vec<(usize, String)>,
     point_names: Vec<String>,
+    tracking_named: bool,
 }
 
 fn quat(r: &nalgebra::Matrix3<f64>) -> rerun::Quaternion {
@@ -149,11 +150,36 @@ impl Recorder {
             }
             link_frames.push((fid, base));
         }
+        let series = |ent: &str, names: Vec<String>| {
+            rec.log_static(ent, &rerun::SeriesLines::new().with_names(names))
+        };
+        let joints: Vec<String> = model
+            .actuated_joint_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        log(series(
+            "plots/torque/applied",
+            joints.iter().map(|j| format!("{j} (N·m)")).collect(),
+        ))?;
+        log(series(
+            "plots/torque/utilisation",
+            joints.iter().map(|j| format!("{j} |τ|/limit")).collect(),
+        ))?;
+        log(series(
+            "plots/qp/time_us",
+            vec!["clarabel solve (µs)".into(), "assembly (µs)".into()],
+        ))?;
+        log(series(
+            "plots/prediction",
+            vec!["‖q̈_plant − q̈_QP‖".into(), "‖F_plant − F_QP‖ (N)".into()],
+        ))?;
         Ok(Recorder {
             rec,
             path,
             link_frames,
             point_names,
+            tracking_named: false,
         })
     }
 
@@ -245,12 +271,8 @@ impl Recorder {
         }
         let s = &cmd.stats;
         let _ = rec.log(
-            "plots/qp/solve_time_us",
-            &rerun::Scalars::single(s.solve_us),
-        );
-        let _ = rec.log(
-            "plots/qp/assemble_time_us",
-            &rerun::Scalars::single(s.assemble_us),
+            "plots/qp/time_us",
+            &rerun::Scalars::new([s.solve_us, s.assemble_us]),
         );
         let _ = rec.log(
             "plots/qp/iterations",
@@ -261,24 +283,31 @@ impl Recorder {
             "plots/qp/status",
             &rerun::Scalars::single(if cmd.status.is_solved() { 0.0 } else { 1.0 }),
         );
-        let names = model.actuated_joint_names();
+        // One entity per plot, several series each (the viewer draws one view per entity).
+        let tau = plant.last_report().tau_applied.as_slice();
+        let _ = rec.log(
+            "plots/torque/applied",
+            &rerun::Scalars::new(tau.iter().copied()),
+        );
         let lim = ctrl.torque_limits();
-        for (i, name) in names.iter().enumerate() {
-            let _ = rec.log(
-                format!("plots/torque/{name}/tau"),
-                &rerun::Scalars::single(plant.last_report().tau_applied[i]),
+        let _ = rec.log(
+            "plots/torque/utilisation",
+            &rerun::Scalars::new(tau.iter().zip(lim.iter()).map(|(t, l)| t.abs() / l)),
+        );
+        if !self.tracking_named {
+            let names: Vec<String> = ctrl
+                .tasks()
+                .iter()
+                .map(|e| format!("{} error", e.task.name()))
+                .collect();
+            let _ = rec.log_static(
+                "plots/tracking",
+                &rerun::SeriesLines::new().with_names(names),
             );
-            let _ = rec.log(
-                format!("plots/torque/{name}/limit"),
-                &rerun::Scalars::single(lim[i]),
-            );
+            self.tracking_named = true;
         }
-        for entry in ctrl.tasks() {
-            let _ = rec.log(
-                format!("plots/tracking/{}", entry.task.name()),
-                &rerun::Scalars::single(entry.task.error().norm()),
-            );
-        }
+        let errs: Vec<f64> = ctrl.tasks().iter().map(|e| e.task.error().norm()).collect();
+        let _ = rec.log("plots/tracking", &rerun::Scalars::new(errs));
         let rep = plant.last_report();
         let e_qdd = (&rep.qdd_mean - &cmd.qdd).norm();
         let e_f: f64 = plant
@@ -288,11 +317,7 @@ impl Recorder {
             .map(|(a, b)| (a - b).norm_squared())
             .sum::<f64>()
             .sqrt();
-        let _ = rec.log("plots/prediction/qdd_error", &rerun::Scalars::single(e_qdd));
-        let _ = rec.log(
-            "plots/prediction/force_error_n",
-            &rerun::Scalars::single(e_f),
-        );
+        let _ = rec.log("plots/prediction", &rerun::Scalars::new([e_qdd, e_f]));
     }
 
     /// Flushes everything written so far to the sink.
