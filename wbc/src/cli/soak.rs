@@ -23,7 +23,8 @@ pub struct SoakReport {
     pub falls: u64,
     /// Pushes applied.
     pub pushes: u64,
-    /// Resident memory after set-up, at the peak and at the end (kB, from /proc/self/status).
+    /// Resident memory after the first 10 % of the ticks, at the peak and at the end (kB, from
+    /// /proc/self/status). Tick times go into a fixed histogram, so nothing grows with N.
     pub rss_kb: [u64; 3],
     /// Tick-time percentiles p50, p99, p99.9 and max (µs).
     pub tick_us: [f64; 4],
@@ -64,11 +65,17 @@ pub fn soak(robot: &Robot, ticks: u64, seed: u64) -> Result<SoakReport, String> 
         .map_err(|e| e.to_string())?;
     let body = robot.model.frames[torso].parent.unwrap_or(0);
     let bound = super::balance::standing_bound(robot, &Vector2::new(0.0, 1.0));
-    let rss0 = rss_kb("VmRSS:");
-    let mut times: Vec<f32> = Vec::with_capacity(ticks.min(20_000_000) as usize);
+    let mut rss0 = rss_kb("VmRSS:");
+    // Tick-time histogram: 1 µs bins up to 50 ms, the last bin collects the rest.
+    let mut hist = vec![0u64; 50_001];
+    let mut max_us = 0.0f64;
+    let mut n = 0u64;
     let (mut non_finite, mut failures, mut falls, mut pushes) = (0, 0, 0, 0);
     let mut next_push = 1.0;
-    for _ in 0..ticks {
+    for tick in 0..ticks {
+        if tick == ticks / 10 {
+            rss0 = rss_kb("VmRSS:");
+        }
         let t = plant.time();
         if t >= next_push {
             let angle: f64 = rng.random_range(0.0..std::f64::consts::TAU);
@@ -89,7 +96,10 @@ pub fn soak(robot: &Robot, ticks: u64, seed: u64) -> Result<SoakReport, String> 
         let cmd = ctrl
             .step(q.as_slice(), v.as_slice())
             .map_err(|e| e.to_string())?;
-        times.push(start.elapsed().as_secs_f64() as f32 * 1e6);
+        let us = start.elapsed().as_secs_f64() * 1e6;
+        hist[(us as usize).min(hist.len() - 1)] += 1;
+        max_us = max_us.max(us);
+        n += 1;
         if !cmd.tau.iter().all(|x| x.is_finite()) {
             non_finite += 1;
         }
@@ -113,20 +123,24 @@ pub fn soak(robot: &Robot, ticks: u64, seed: u64) -> Result<SoakReport, String> 
             break;
         }
     }
-    times.sort_by(f32::total_cmp);
     let pct = |p: f64| {
-        times
-            .get(((times.len() as f64 - 1.0) * p) as usize)
-            .copied()
-            .unwrap_or(0.0) as f64
+        let target = ((n as f64 * p).ceil() as u64).max(1);
+        let mut acc = 0;
+        for (us, c) in hist.iter().enumerate() {
+            acc += c;
+            if acc >= target {
+                return us as f64 + 0.5;
+            }
+        }
+        max_us
     };
     Ok(SoakReport {
-        ticks: times.len() as u64,
+        ticks: n,
         non_finite_outputs: non_finite,
         qp_failures: failures,
         falls,
         pushes,
         rss_kb: [rss0, rss_kb("VmHWM:"), rss_kb("VmRSS:")],
-        tick_us: [pct(0.5), pct(0.99), pct(0.999), pct(1.0)],
+        tick_us: [pct(0.5), pct(0.99), pct(0.999), max_us],
     })
 }
