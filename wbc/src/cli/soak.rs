@@ -97,7 +97,8 @@ pub fn soak(robot: &Robot, ticks: u64, seed: u64) -> Result<SoakReport, String> 
             .step(q.as_slice(), v.as_slice())
             .map_err(|e| e.to_string())?;
         let us = start.elapsed().as_secs_f64() * 1e6;
-        hist[(us as usize).min(hist.len() - 1)] += 1;
+        let bin = (us as usize).min(hist.len() - 1);
+        hist[bin] += 1;
         max_us = max_us.max(us);
         n += 1;
         if !cmd.tau.iter().all(|x| x.is_finite()) {
