@@ -42,14 +42,21 @@ pub fn crba(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
 pub(crate) fn crba_from_placements(model: &Model, data: &mut Data) {
     joint_jacobian_columns(model, data);
     composite_inertias(model, data);
-    for (i, j) in model.joints.iter().enumerate() {
+    let nv = model.nv;
+    let j = data.j.as_slice();
+    let m = data.mass_matrix.as_mut_slice();
+    for (i, jm) in model.joints.iter().enumerate() {
         let support = &model.supports[i];
-        for k in j.idx_v..j.idx_v + j.kind.nv() {
-            let f = data.o_ycrb[i] * data.j.column(k);
+        let y = &data.o_ycrb[i];
+        for k in jm.idx_v..jm.idx_v + jm.kind.nv() {
+            let col: &[f64; 6] = j[6 * k..6 * k + 6].try_into().expect("6 rows");
+            let f = y * nalgebra::Vector6::from_column_slice(col);
             for &d in support.iter().take_while(|&&d| d <= k) {
-                let m = data.j.column(d).dot(&f);
-                data.mass_matrix[(d, k)] = m;
-                data.mass_matrix[(k, d)] = m;
+                let jd = &j[6 * d..6 * d + 6];
+                let v = jd[0] * f[0] + jd[1] * f[1] + jd[2] * f[2] + jd[3] * f[3] + jd[4] * f[4] + jd[5] * f[5];
+                // Column-major: (d, k) at k·nv + d.
+                m[k * nv + d] = v;
+                m[d * nv + k] = v;
             }
         }
     }

@@ -24,30 +24,26 @@ pub enum ReferenceFrame {
 /// Writes the 6 × nv Jacobian of `frame` in `reference` into `out` (rows [linear; angular]).
 /// Needs the WORLD joint Jacobian columns of [`compute_joint_jacobians`] (or any algorithm that fills
 /// `data.j`: CRBA, [`crate::compute_all_terms`]).
-pub fn frame_jacobian(
-    model: &Model,
-    data: &Data,
-    frame: usize,
-    reference: ReferenceFrame,
-    out: &mut Matrix6xX<f64>,
-) {
+pub fn frame_jacobian(model: &Model, data: &Data, frame: usize, reference: ReferenceFrame, out: &mut Matrix6xX<f64>) {
     out.fill(0.0);
-    let Some(body) = model.frames[frame].parent else {
-        return;
-    };
+    let Some(body) = model.frames[frame].parent else { return };
     let o_m_f = frame_placement_of(model, data, frame);
     let p = o_m_f.translation;
     let r = o_m_f.rotation;
+    let j = data.j.as_slice();
+    let o = out.as_mut_slice();
     for &d in &model.supports[body] {
-        let c = data.j.column(d);
+        let c = &j[6 * d..6 * d + 6];
         let lin = Vector3::new(c[0], c[1], c[2]);
         let ang = Vector3::new(c[3], c[4], c[5]);
-        let col = match reference {
-            ReferenceFrame::World => Motion::new(lin, ang),
-            ReferenceFrame::LocalWorldAligned => Motion::new(lin - p.cross(&ang), ang),
-            ReferenceFrame::Local => Motion::new(r.tr_mul(&(lin - p.cross(&ang))), r.tr_mul(&ang)),
+        let (l, a) = match reference {
+            ReferenceFrame::World => (lin, ang),
+            ReferenceFrame::LocalWorldAligned => (lin - p.cross(&ang), ang),
+            ReferenceFrame::Local => (r.tr_mul(&(lin - p.cross(&ang))), r.tr_mul(&ang)),
         };
-        out.set_column(d, &col.to_vector());
+        let dst = &mut o[6 * d..6 * d + 6];
+        dst[..3].copy_from_slice(l.as_slice());
+        dst[3..].copy_from_slice(a.as_slice());
     }
 }
 
