@@ -53,7 +53,12 @@ pub(crate) fn crba_from_placements(model: &Model, data: &mut Data) {
             let f = y * nalgebra::Vector6::from_column_slice(col);
             for &d in support.iter().take_while(|&&d| d <= k) {
                 let jd = &j[6 * d..6 * d + 6];
-                let v = jd[0] * f[0] + jd[1] * f[1] + jd[2] * f[2] + jd[3] * f[3] + jd[4] * f[4] + jd[5] * f[5];
+                let v = jd[0] * f[0]
+                    + jd[1] * f[1]
+                    + jd[2] * f[2]
+                    + jd[3] * f[3]
+                    + jd[4] * f[4]
+                    + jd[5] * f[5];
                 // Column-major: (d, k) at k·nv + d.
                 m[k * nv + d] = v;
                 m[d * nv + k] = v;

@@ -24,9 +24,17 @@ pub enum ReferenceFrame {
 /// Writes the 6 × nv Jacobian of `frame` in `reference` into `out` (rows [linear; angular]).
 /// Needs the WORLD joint Jacobian columns of [`compute_joint_jacobians`] (or any algorithm that fills
 /// `data.j`: CRBA, [`crate::compute_all_terms`]).
-pub fn frame_jacobian(model: &Model, data: &Data, frame: usize, reference: ReferenceFrame, out: &mut Matrix6xX<f64>) {
+pub fn frame_jacobian(
+    model: &Model,
+    data: &Data,
+    frame: usize,
+    reference: ReferenceFrame,
+    out: &mut Matrix6xX<f64>,
+) {
     out.fill(0.0);
-    let Some(body) = model.frames[frame].parent else { return };
+    let Some(body) = model.frames[frame].parent else {
+        return;
+    };
     let o_m_f = frame_placement_of(model, data, frame);
     let p = o_m_f.translation;
     let r = o_m_f.rotation;

@@ -127,6 +127,9 @@ pub struct SimConfig {
     pub substeps: usize,
     /// The time integrator.
     pub integrator: Integrator,
+    /// Recompute the contact points' effective masses (the contact law's stability caps) every
+    /// this many control periods; they change with the configuration only slowly.
+    pub stability_update_every: usize,
     /// The ground.
     pub ground: Ground,
     /// Contact law parameters.
@@ -147,8 +150,9 @@ impl Default for SimConfig {
     fn default() -> Self {
         SimConfig {
             control_period: 1e-3,
-            substeps: 2,
+            substeps: 1,
             integrator: Integrator::RungeKutta4,
+            stability_update_every: 20,
             ground: Ground::default(),
             contact: ContactParams::default(),
             actuators: Actuators::default(),
@@ -221,6 +225,7 @@ pub struct Simulator {
     limits: Vec<StabilityLimits>,
     ws: Workspace,
     steps: u64,
+    periods: u64,
 }
 
 /// Runge–Kutta–Munthe-Kaas correction of the free-flyer's stage velocity: with `M(t) = M₀ exp(Θ(t))`
@@ -335,6 +340,7 @@ impl Simulator {
                 dv: DVector::zeros(nv),
             },
             steps: 0,
+            periods: 0,
             model,
             config,
         })
@@ -354,6 +360,7 @@ impl Simulator {
         for s in &mut self.states {
             *s = ContactState::default();
         }
+        self.periods = 0;
         Ok(())
     }
 
@@ -459,7 +466,10 @@ impl Simulator {
             *f = Vector3::zeros();
         }
         let h = self.config.control_period / self.config.substeps as f64;
-        self.update_stability_limits(h)?;
+        if self.periods % self.config.stability_update_every.max(1) as u64 == 0 {
+            self.update_stability_limits(h)?;
+        }
+        self.periods += 1;
         for _ in 0..self.config.substeps {
             self.substep(h)?;
             for (m, s) in self.mean_forces.iter_mut().zip(&self.states) {
