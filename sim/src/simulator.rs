@@ -466,7 +466,10 @@ impl Simulator {
             *f = Vector3::zeros();
         }
         let h = self.config.control_period / self.config.substeps as f64;
-        if self.periods % self.config.stability_update_every.max(1) as u64 == 0 {
+        if self
+            .periods
+            .is_multiple_of(self.config.stability_update_every.max(1) as u64)
+        {
             self.update_stability_limits(h)?;
         }
         self.periods += 1;

@@ -5,11 +5,14 @@
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
+/// A named change to the controller settings.
+type Variant = (&'static str, Box<dyn Fn(&mut wbc::Settings)>);
+
 fn main() {
     let name = std::env::args().nth(1).unwrap_or("biped".into());
     let robot = robots::Robot::builtin(&name).unwrap();
     let q0 = robot.standing_configuration();
-    let variants: Vec<(&str, Box<dyn Fn(&mut wbc::Settings)>)> = vec![
+    let variants: Vec<Variant> = vec![
         ("default", Box::new(|_s| {})),
         (
             "no equilibration",
