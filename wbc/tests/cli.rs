@@ -367,3 +367,20 @@ fn push_sweep_record_worst_writes_readable_recordings() {
             && dir.join("recovery_map.png").exists()
     );
 }
+
+#[test]
+fn spawn_without_a_viewer_installed_says_so() {
+    // An empty PATH: no `rerun` executable can be found.
+    let out = wbc()
+        .args(["balance", "--spawn", "--duration", "0.01"])
+        .env("PATH", "")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("cannot spawn the Rerun viewer")
+            && err.contains("pip install rerun-sdk==0.36.3"),
+        "{err}"
+    );
+}
