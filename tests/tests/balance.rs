@@ -148,3 +148,14 @@ fn trials_with_plant_faults_run_and_name_bad_patches() {
     let err = wbc::cli::balance::run_trial(&robot, &bad, None).unwrap_err();
     assert!(err.contains("nope"), "{err}");
 }
+
+#[test]
+fn a_short_soak_with_random_pushes_and_noise_has_no_failures() {
+    let robot = Robot::builtin("biped").unwrap();
+    let rep = wbc::cli::soak::soak(&robot, 6000, 3).unwrap();
+    assert_eq!(rep.ticks, 6000);
+    assert_eq!(rep.non_finite_outputs, 0);
+    assert_eq!(rep.qp_failures, 0, "{rep:?}");
+    assert_eq!(rep.falls, 0, "{rep:?}");
+    assert!(rep.pushes >= 2);
+}
