@@ -12,4 +12,4 @@ pub mod task;
 
 pub use contact::{Contact, ContactShape, Ramp};
 pub use reference::{MinJerk, VectorReference};
-pub use task::{AngularMomentumTask, ComTask, FrameTask, PostureTask, Task, TaskContext};
+pub use task::{AngularMomentumTask, ComTask, FrameTask, PostureTask, Task, TaskContext, TaskRows};

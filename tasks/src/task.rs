@@ -27,12 +27,42 @@ pub trait Task: Send {
     fn dim(&self) -> usize;
     /// Recomputes `A` and `b` for this tick.
     fn update(&mut self, ctx: &TaskContext);
+    /// The rows written by the last [`Task::update`].
+    fn rows(&self) -> &TaskRows;
     /// `A` (dim × nv).
-    fn matrix(&self) -> &DMatrix<f64>;
+    fn matrix(&self) -> &DMatrix<f64> {
+        &self.rows().a
+    }
     /// `b` (dim): the desired acceleration minus the drift.
-    fn vector(&self) -> &DVector<f64>;
+    fn vector(&self) -> &DVector<f64> {
+        &self.rows().b
+    }
     /// Tracking error of the last update (position-level; the norm is logged).
-    fn error(&self) -> &DVector<f64>;
+    fn error(&self) -> &DVector<f64> {
+        &self.rows().error
+    }
+}
+
+/// A task's rows `A q̈ = b` and its tracking error, preallocated.
+#[derive(Clone, Debug)]
+pub struct TaskRows {
+    /// `A` (dim × nv).
+    pub a: DMatrix<f64>,
+    /// `b` (dim).
+    pub b: DVector<f64>,
+    /// Position-level tracking error (dim).
+    pub error: DVector<f64>,
+}
+
+impl TaskRows {
+    /// Zeroed rows of dimension `dim` over `nv` columns.
+    pub fn zeros(dim: usize, nv: usize) -> Self {
+        TaskRows {
+            a: DMatrix::zeros(dim, nv),
+            b: DVector::zeros(dim),
+            error: DVector::zeros(dim),
+        }
+    }
 }
 
 fn default_kd(kp: f64) -> f64 {
@@ -47,9 +77,7 @@ pub struct ComTask {
     pub kp: f64,
     /// Damping (1/s).
     pub kd: f64,
-    a: DMatrix<f64>,
-    b: DVector<f64>,
-    err: DVector<f64>,
+    rows: TaskRows,
 }
 
 impl ComTask {
@@ -59,9 +87,7 @@ impl ComTask {
             reference: VectorReference::constant(DVector::from_column_slice(target.as_slice())),
             kp,
             kd: default_kd(kp),
-            a: DMatrix::zeros(3, nv),
-            b: DVector::zeros(3),
-            err: DVector::zeros(3),
+            rows: TaskRows::zeros(3, nv),
         }
     }
 }
@@ -75,24 +101,18 @@ impl Task for ComTask {
     }
     fn update(&mut self, ctx: &TaskContext) {
         let d = ctx.data;
-        self.a.copy_from(&d.jcom);
+        self.rows.a.copy_from(&d.jcom);
         for i in 0..3 {
             let e = self.reference.position[i] - d.com[i];
-            self.err[i] = e;
-            self.b[i] = self.reference.acceleration[i]
+            self.rows.error[i] = e;
+            self.rows.b[i] = self.reference.acceleration[i]
                 + self.kp * e
                 + self.kd * (self.reference.velocity[i] - d.vcom[i])
                 - d.acom[i];
         }
     }
-    fn matrix(&self) -> &DMatrix<f64> {
-        &self.a
-    }
-    fn vector(&self) -> &DVector<f64> {
-        &self.b
-    }
-    fn error(&self) -> &DVector<f64> {
-        &self.err
+    fn rows(&self) -> &TaskRows {
+        &self.rows
     }
 }
 
@@ -111,11 +131,9 @@ pub struct FrameTask {
     /// Damping.
     pub kd: f64,
     mask: [bool; 6],
-    rows: Vec<usize>,
+    axes: Vec<usize>,
     jac: Matrix6xX<f64>,
-    a: DMatrix<f64>,
-    b: DVector<f64>,
-    err: DVector<f64>,
+    rows: TaskRows,
 }
 
 impl FrameTask {
@@ -139,11 +157,9 @@ impl FrameTask {
             kp,
             kd: default_kd(kp),
             mask,
-            rows,
+            axes: rows,
             jac: Matrix6xX::zeros(model.nv),
-            a: DMatrix::zeros(m, model.nv),
-            b: DVector::zeros(m),
-            err: DVector::zeros(m),
+            rows: TaskRows::zeros(m, model.nv),
         }
     }
 
@@ -158,7 +174,7 @@ impl Task for FrameTask {
         &self.name
     }
     fn dim(&self) -> usize {
-        self.rows.len()
+        self.axes.len()
     }
     fn update(&mut self, ctx: &TaskContext) {
         let (model, data) = (ctx.model, ctx.data);
@@ -178,20 +194,14 @@ impl Task for FrameTask {
         let ep = self.position - m.translation;
         let er = -dynamics::spatial::log3(&(m.rotation * self.rotation.transpose()));
         let err6 = [ep.x, ep.y, ep.z, er.x, er.y, er.z];
-        for (r, &k) in self.rows.iter().enumerate() {
-            self.a.row_mut(r).copy_from(&self.jac.row(k));
-            self.err[r] = err6[k];
-            self.b[r] = self.kp * err6[k] - self.kd * vel[k] - drift[k];
+        for (r, &k) in self.axes.iter().enumerate() {
+            self.rows.a.row_mut(r).copy_from(&self.jac.row(k));
+            self.rows.error[r] = err6[k];
+            self.rows.b[r] = self.kp * err6[k] - self.kd * vel[k] - drift[k];
         }
     }
-    fn matrix(&self) -> &DMatrix<f64> {
-        &self.a
-    }
-    fn vector(&self) -> &DVector<f64> {
-        &self.b
-    }
-    fn error(&self) -> &DVector<f64> {
-        &self.err
+    fn rows(&self) -> &TaskRows {
+        &self.rows
     }
 }
 
@@ -205,9 +215,7 @@ pub struct PostureTask {
     pub kd: f64,
     qidx: Vec<usize>,
     offset: usize,
-    a: DMatrix<f64>,
-    b: DVector<f64>,
-    err: DVector<f64>,
+    rows: TaskRows,
 }
 
 impl PostureTask {
@@ -218,9 +226,9 @@ impl PostureTask {
         let qidx: Vec<usize> = (0..na)
             .map(|i| model.joints[model.dof_joint[off + i]].idx_q)
             .collect();
-        let mut a = DMatrix::zeros(na, model.nv);
+        let mut rows = TaskRows::zeros(na, model.nv);
         for i in 0..na {
-            a[(i, off + i)] = 1.0;
+            rows.a[(i, off + i)] = 1.0;
         }
         PostureTask {
             reference: DVector::from_fn(na, |i, _| q_ref[qidx[i]]),
@@ -228,9 +236,7 @@ impl PostureTask {
             kd: default_kd(kp),
             qidx,
             offset: off,
-            a,
-            b: DVector::zeros(na),
-            err: DVector::zeros(na),
+            rows,
         }
     }
 }
@@ -245,18 +251,12 @@ impl Task for PostureTask {
     fn update(&mut self, ctx: &TaskContext) {
         for (i, &iq) in self.qidx.iter().enumerate() {
             let e = self.reference[i] - ctx.q[iq];
-            self.err[i] = e;
-            self.b[i] = self.kp * e - self.kd * ctx.v[self.offset + i];
+            self.rows.error[i] = e;
+            self.rows.b[i] = self.kp * e - self.kd * ctx.v[self.offset + i];
         }
     }
-    fn matrix(&self) -> &DMatrix<f64> {
-        &self.a
-    }
-    fn vector(&self) -> &DVector<f64> {
-        &self.b
-    }
-    fn error(&self) -> &DVector<f64> {
-        &self.err
+    fn rows(&self) -> &TaskRows {
+        &self.rows
     }
 }
 
@@ -264,9 +264,7 @@ impl Task for PostureTask {
 pub struct AngularMomentumTask {
     /// Damping (1/s).
     pub kd: f64,
-    a: DMatrix<f64>,
-    b: DVector<f64>,
-    err: DVector<f64>,
+    rows: TaskRows,
 }
 
 impl AngularMomentumTask {
@@ -274,9 +272,7 @@ impl AngularMomentumTask {
     pub fn new(nv: usize, kd: f64) -> Self {
         AngularMomentumTask {
             kd,
-            a: DMatrix::zeros(3, nv),
-            b: DVector::zeros(3),
-            err: DVector::zeros(3),
+            rows: TaskRows::zeros(3, nv),
         }
     }
 }
@@ -291,18 +287,12 @@ impl Task for AngularMomentumTask {
     fn update(&mut self, ctx: &TaskContext) {
         let d = ctx.data;
         for r in 0..3 {
-            self.a.row_mut(r).copy_from(&d.ag.row(3 + r));
-            self.err[r] = -d.hg.angular[r];
-            self.b[r] = -self.kd * d.hg.angular[r] - d.dhg.angular[r];
+            self.rows.a.row_mut(r).copy_from(&d.ag.row(3 + r));
+            self.rows.error[r] = -d.hg.angular[r];
+            self.rows.b[r] = -self.kd * d.hg.angular[r] - d.dhg.angular[r];
         }
     }
-    fn matrix(&self) -> &DMatrix<f64> {
-        &self.a
-    }
-    fn vector(&self) -> &DVector<f64> {
-        &self.b
-    }
-    fn error(&self) -> &DVector<f64> {
-        &self.err
+    fn rows(&self) -> &TaskRows {
+        &self.rows
     }
 }
