@@ -171,6 +171,10 @@ impl Recorder {
             vec!["clarabel solve (µs)".into(), "assembly (µs)".into()],
         ))?;
         log(series(
+            "plots/energy",
+            vec!["kinetic (J)".into(), "potential (J)".into()],
+        ))?;
+        log(series(
             "plots/prediction",
             vec!["‖q̈_plant − q̈_QP‖".into(), "‖F_plant − F_QP‖ (N)".into()],
         ))?;
@@ -318,6 +322,11 @@ impl Recorder {
             .sum::<f64>()
             .sqrt();
         let _ = rec.log("plots/prediction", &rerun::Scalars::new([e_qdd, e_f]));
+        let (ke, pe) = (
+            dynamics::kinetic_energy(model, d),
+            dynamics::potential_energy(model, d),
+        );
+        let _ = rec.log("plots/energy", &rerun::Scalars::new([ke, pe]));
     }
 
     /// Flushes everything written so far to the sink.
