@@ -29,6 +29,13 @@ pub trait Task: Send {
     fn update(&mut self, ctx: &TaskContext);
     /// The rows written by the last [`Task::update`].
     fn rows(&self) -> &TaskRows;
+    /// Sets the task's reference (position, velocity, acceleration; for example one sample of a
+    /// [`crate::MinJerk`] per tick). Returns `false` when the task has no vector reference of that
+    /// dimension (the reference is then unchanged).
+    fn set_reference(&mut self, reference: &VectorReference) -> bool {
+        let _ = reference;
+        false
+    }
     /// `A` (dim × nv).
     fn matrix(&self) -> &DMatrix<f64> {
         &self.rows().a
@@ -113,6 +120,13 @@ impl Task for ComTask {
     }
     fn rows(&self) -> &TaskRows {
         &self.rows
+    }
+    fn set_reference(&mut self, reference: &VectorReference) -> bool {
+        if reference.position.len() != self.reference.position.len() {
+            return false;
+        }
+        self.reference.clone_from(reference);
+        true
     }
 }
 
@@ -205,10 +219,10 @@ impl Task for FrameTask {
     }
 }
 
-/// Joint posture task on the actuated joints: `q̈_j = K_p (q_ref − q) − K_d v_j`.
+/// Joint posture task on the actuated joints: `q̈_j = q̈_ref + K_p (q_ref − q) + K_d (v_ref − v_j)`.
 pub struct PostureTask {
-    /// Reference joint positions (actuated joints, v order).
-    pub reference: DVector<f64>,
+    /// Reference joint positions, velocities and accelerations (actuated joints, v order).
+    pub reference: VectorReference,
     /// Stiffness.
     pub kp: f64,
     /// Damping.
@@ -231,7 +245,7 @@ impl PostureTask {
             rows.a[(i, off + i)] = 1.0;
         }
         PostureTask {
-            reference: DVector::from_fn(na, |i, _| q_ref[qidx[i]]),
+            reference: VectorReference::constant(DVector::from_fn(na, |i, _| q_ref[qidx[i]])),
             kp,
             kd: default_kd(kp),
             qidx,
@@ -250,13 +264,23 @@ impl Task for PostureTask {
     }
     fn update(&mut self, ctx: &TaskContext) {
         for (i, &iq) in self.qidx.iter().enumerate() {
-            let e = self.reference[i] - ctx.q[iq];
+            let r = &self.reference;
+            let e = r.position[i] - ctx.q[iq];
             self.rows.error[i] = e;
-            self.rows.b[i] = self.kp * e - self.kd * ctx.v[self.offset + i];
+            self.rows.b[i] = r.acceleration[i]
+                + self.kp * e
+                + self.kd * (r.velocity[i] - ctx.v[self.offset + i]);
         }
     }
     fn rows(&self) -> &TaskRows {
         &self.rows
+    }
+    fn set_reference(&mut self, reference: &VectorReference) -> bool {
+        if reference.position.len() != self.reference.position.len() {
+            return false;
+        }
+        self.reference.clone_from(reference);
+        true
     }
 }
 

@@ -159,3 +159,50 @@ fn a_short_soak_with_random_pushes_and_noise_has_no_failures() {
     assert_eq!(rep.falls, 0, "{rep:?}");
     assert!(rep.pushes >= 2);
 }
+
+#[test]
+fn a_min_jerk_com_reference_is_tracked_in_closed_loop() {
+    let robot = Robot::builtin("biped").unwrap();
+    let q0 = robot.standing_configuration();
+    let mut ctrl = wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    let mut plant =
+        wbc::cli::setup::simulator(&robot, q0.as_slice(), SimConfig::default(), None).unwrap();
+    // Let the CoM task lead: the posture task only regularises.
+    ctrl.task_mut("posture").unwrap().weight = 1e-3;
+    let (q, v) = plant.sense();
+    ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+    let c0 = ctrl.data().com;
+    let goal = c0 + Vector3::new(0.0, 0.03, -0.02);
+    let traj = tasks::MinJerk {
+        start: DVector::from_column_slice(c0.as_slice()),
+        goal: DVector::from_column_slice(goal.as_slice()),
+        t0: 0.1,
+        duration: 1.0,
+    };
+    let mut r = traj.sample(0.0);
+    for tick in 0..1600 {
+        let t = tick as f64 * 1e-3;
+        traj.sample_into(t, &mut r);
+        ctrl.set_reference("com", &r).unwrap();
+        let (q, v) = plant.sense();
+        let tau = ctrl.step(q.as_slice(), v.as_slice()).unwrap().tau.clone();
+        plant.step(tau.as_slice()).unwrap();
+    }
+    // The CoM task is still weighted against the posture regulariser, so the CoM may settle a little
+    // short of the goal: require 90 % of the commanded shift, along it.
+    let moved = ctrl.data().com - c0;
+    let shift = goal - c0;
+    let along = moved.dot(&shift) / shift.norm_squared();
+    let across = (moved - shift * along).norm();
+    assert!(along > 0.9 && along < 1.05, "moved {along:.3} of the shift");
+    assert!(
+        across < 0.2 * shift.norm(),
+        "off the commanded direction by {across}"
+    );
+    // Errors: unknown task, wrong dimension, a task without a vector reference.
+    assert!(ctrl.set_reference("nope", &r).is_err());
+    assert!(ctrl
+        .set_reference("com", &tasks::VectorReference::constant(DVector::zeros(2)))
+        .is_err());
+    assert!(ctrl.set_reference("torso", &r).is_err());
+}

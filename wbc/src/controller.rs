@@ -263,6 +263,26 @@ impl Controller {
         self.tasks.iter_mut().find(|t| t.task.name() == name)
     }
 
+    /// Sets the reference of a task by name (see [`tasks::Task::set_reference`]): call it every tick
+    /// with a trajectory's sample for a time-parametrised reference.
+    pub fn set_reference(
+        &mut self,
+        name: &str,
+        reference: &tasks::VectorReference,
+    ) -> Result<(), ControlError> {
+        let entry = self
+            .task_mut(name)
+            .ok_or_else(|| ControlError::UnknownName(name.to_string()))?;
+        if entry.task.set_reference(reference) {
+            Ok(())
+        } else {
+            Err(ControlError::Setup(format!(
+                "task '{name}' does not take a reference of dimension {}",
+                reference.position.len()
+            )))
+        }
+    }
+
     /// The tasks.
     pub fn tasks(&self) -> &[TaskEntry] {
         &self.tasks
