@@ -16,7 +16,7 @@ pub fn centroidal_map_from_composites(model: &Model, data: &mut Data, v: &[f64])
     let c = data.com;
     for (i, j) in model.joints.iter().enumerate() {
         for k in j.idx_v..j.idx_v + j.kind.nv() {
-            let h = data.o_ycrb[i] * data.j.column(k);
+            let h = data.o_ycrb[i].mul_vector(&data.j.as_slice()[6 * k..6 * k + 6]);
             let lin = Vector3::new(h[0], h[1], h[2]);
             let ang = Vector3::new(h[3], h[4], h[5]) - c.cross(&lin);
             let mut col = data.ag.column_mut(k);

@@ -21,7 +21,7 @@ pub(crate) fn joint_jacobian_columns(model: &Model, data: &mut Data) {
 /// Composite inertias `oYcrb` from the current placements.
 pub(crate) fn composite_inertias(model: &Model, data: &mut Data) {
     for (i, j) in model.joints.iter().enumerate() {
-        data.o_ycrb[i] = j.inertia.transformed(&data.o_m_i[i]).to_matrix();
+        data.o_ycrb[i] = crate::spatial::WorldInertia::from_body(&j.inertia, &data.o_m_i[i]);
     }
     for i in (0..model.njoints()).rev() {
         if let Some(p) = model.joints[i].parent {
@@ -50,7 +50,7 @@ pub(crate) fn crba_from_placements(model: &Model, data: &mut Data) {
         let y = &data.o_ycrb[i];
         for k in jm.idx_v..jm.idx_v + jm.kind.nv() {
             let col: &[f64; 6] = j[6 * k..6 * k + 6].try_into().expect("6 rows");
-            let f = y * nalgebra::Vector6::from_column_slice(col);
+            let f = y.mul_vector(col);
             for &d in support.iter().take_while(|&&d| d <= k) {
                 let jd = &j[6 * d..6 * d + 6];
                 let v = jd[0] * f[0]

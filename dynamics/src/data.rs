@@ -2,7 +2,7 @@
 //! every call, so that no algorithm allocates.
 
 use crate::model::Model;
-use crate::spatial::{Force, Motion, Se3};
+use crate::spatial::{Force, Motion, Se3, WorldInertia};
 use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6, Matrix6xX, Vector3, Vector6};
 
 /// Results and scratch space of every algorithm, sized for one [`Model`].
@@ -23,7 +23,7 @@ pub struct Data {
     /// Body wrenches of RNEA, body frame.
     pub f: Vec<Force>,
     /// Composite rigid-body inertias in world axes at the world origin (CRBA, centroidal).
-    pub o_ycrb: Vec<Matrix6<f64>>,
+    pub o_ycrb: Vec<WorldInertia>,
     /// Joint Jacobian columns in the WORLD frame (6 × nv): `J_k = oMi · S_k`.
     pub j: Matrix6xX<f64>,
     /// Time derivative of `j` along the motion (6 × nv), for the Coriolis matrix.
@@ -82,7 +82,7 @@ impl Data {
             a: vec![Motion::zero(); n],
             a_gf: vec![Motion::zero(); n],
             f: vec![Force::zero(); n],
-            o_ycrb: vec![Matrix6::zeros(); n],
+            o_ycrb: vec![WorldInertia::default(); n],
             j: Matrix6xX::zeros(nv),
             dj: Matrix6xX::zeros(nv),
             mass_matrix: DMatrix::zeros(nv, nv),

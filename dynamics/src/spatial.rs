@@ -480,6 +480,64 @@ impl Inertia {
     }
 }
 
+/// A spatial inertia about the world origin in world axes, in the 10-parameter form used for
+/// composite inertias: mass `m`, first moment `h = m c`, rotational inertia `I_O` about the origin.
+/// Sums of bodies are sums of the parameters; applied to a twist `[v_O; ω]` it gives the momentum
+/// `[m v_O − h × ω; h × v_O + I_O ω]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldInertia {
+    /// Mass.
+    pub mass: f64,
+    /// First moment `m c` (c the centre of mass in world).
+    pub first_moment: Vector3<f64>,
+    /// Rotational inertia about the world origin, world axes.
+    pub rotational: Matrix3<f64>,
+}
+
+impl Default for WorldInertia {
+    fn default() -> Self {
+        WorldInertia {
+            mass: 0.0,
+            first_moment: Vector3::zeros(),
+            rotational: Matrix3::zeros(),
+        }
+    }
+}
+
+impl WorldInertia {
+    /// Body inertia `inertia` (in its body frame) seen from the world through `oMi`:
+    /// `c = R c_b + t`, `I_O = R I_c Rᵀ + m (|c|² E − c cᵀ)`.
+    pub fn from_body(inertia: &Inertia, o_m_i: &Se3) -> WorldInertia {
+        let c = o_m_i.act_point(&inertia.lever);
+        let r = &o_m_i.rotation;
+        let m = inertia.mass;
+        WorldInertia {
+            mass: m,
+            first_moment: c * m,
+            rotational: r * inertia.rotational * r.transpose()
+                + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m,
+        }
+    }
+
+    /// The momentum `[m v − h × ω; h × v + I_O ω]` of twist `[v; ω]` (a 6-vector, world).
+    #[inline]
+    pub fn mul_vector(&self, t: &[f64]) -> Vector6<f64> {
+        let v = Vector3::new(t[0], t[1], t[2]);
+        let w = Vector3::new(t[3], t[4], t[5]);
+        let f = v * self.mass - self.first_moment.cross(&w);
+        let n = self.first_moment.cross(&v) + self.rotational * w;
+        Vector6::new(f.x, f.y, f.z, n.x, n.y, n.z)
+    }
+}
+
+impl std::ops::AddAssign for WorldInertia {
+    fn add_assign(&mut self, o: WorldInertia) {
+        self.mass += o.mass;
+        self.first_moment += o.first_moment;
+        self.rotational += o.rotational;
+    }
+}
+
 /// Applies a 6×6 matrix to a motion, returning a force (used for articulated inertias).
 #[inline]
 pub fn mat6_mul_motion(y: &Matrix6<f64>, m: &Motion) -> Force {
