@@ -13,7 +13,7 @@ use crate::error::Result;
 use crate::kinematics::{check_state, forward_kinematics_unchecked};
 use crate::model::Model;
 use crate::spatial::{skew, Force, Motion};
-use nalgebra::{Matrix6, Vector3};
+use nalgebra::Matrix6;
 
 fn force_bar_cross_matrix(h: &Force) -> Matrix6<f64> {
     // w ×* h = [w_ang × h_lin; w_ang × h_ang + w_lin × h_lin] = [−[h_lin]× w_ang; −[h_ang]× w_ang − [h_lin]× w_lin]
@@ -59,6 +59,5 @@ pub fn compute_coriolis_matrix(model: &Model, data: &mut Data, q: &[f64], v: &[f
             }
         }
     }
-    let _ = Vector3::<f64>::zeros();
     Ok(())
 }

@@ -87,9 +87,8 @@ pub(crate) fn forward_kinematics_unchecked(
 /// World placements `oMf = oMi · iMf` of every frame (after the body placements are computed).
 pub fn update_frame_placements(model: &Model, data: &mut Data) {
     data.sync_frames(model);
-    for (k, f) in model.frames.iter().enumerate() {
+    for k in 0..model.frames.len() {
         data.o_m_f[k] = frame_placement_of(model, data, k);
-        let _ = f;
     }
 }
 

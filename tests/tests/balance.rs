@@ -49,7 +49,6 @@ fn standing_still_for_ten_seconds_the_com_drifts_less_than_5mm_and_the_feet_do_n
     }
     assert!(worst_com < 5e-3, "CoM drift {worst_com} m");
     assert!(worst_slip < 1e-3, "foot slip {worst_slip} m");
-    let _ = DVector::<f64>::zeros(1);
 }
 
 #[test]

@@ -212,7 +212,6 @@ fn standing_still_forces_carry_the_weight_and_cops_lie_inside_the_feet() {
     let mut data = Data::new(&robot.model);
     dynamics::compute_all_terms(&robot.model, &mut data, q0.as_slice(), v.as_slice()).unwrap();
     for (ci, c) in ctrl.contacts().iter().enumerate() {
-        let m = dynamics::kinematics::frame_placement_of(&robot.model, &data, c.frame);
         let pts = c.local_points();
         let forces = &cmd.forces[4 * ci..4 * ci + 4];
         let fz: f64 = forces.iter().map(|f| f.z).sum();
@@ -229,7 +228,6 @@ fn standing_still_forces_carry_the_weight_and_cops_lie_inside_the_feet() {
             "CoP {cop} outside {}",
             c.name
         );
-        let _ = m;
     }
 }
 
@@ -241,9 +239,6 @@ fn exact_friction_cone_binds_on_a_diagonal_demand() {
     let robot = Robot::builtin("solo12").unwrap();
     let q0 = robot.standing_configuration();
     let mut ctrl = wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
-    for c in robot.config.contacts.iter() {
-        let _ = c;
-    }
     let mut data = Data::new(&robot.model);
     let v = DVector::zeros(robot.model.nv);
     dynamics::compute_all_terms(&robot.model, &mut data, q0.as_slice(), v.as_slice()).unwrap();
@@ -356,11 +351,7 @@ fn strict_hierarchy_keeps_each_level_at_its_optimum() {
             o3[l]
         );
     }
-    // And the levels really conflict: putting all tasks on one level costs level 0.
-    let (_, flat) = optima(&[0, 0, 0]);
-    let mut c = Controller::new(model.clone(), Settings::default());
-    panda_tasks(&mut c, &model, &q, &[0]);
-    let _ = flat;
+    // And the levels really conflict: level 1 cannot reach zero residual under level 0.
     assert!(o3[1] > 1e-3, "level 1 is not in conflict with level 0");
 }
 

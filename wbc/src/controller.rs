@@ -13,7 +13,7 @@
 //!
 //! One sparsity pattern per contact set is built once and cached; values are updated in place.
 
-use crate::qp::{FixedQp, SolveInfo};
+use crate::qp::FixedQp;
 use clarabel::solver::{SolverStatus, SupportedConeT};
 use dynamics::{compute_all_terms, Data, Model};
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -811,6 +811,3 @@ fn status_name(s: SolverStatus) -> &'static str {
         _ => "unsolved",
     }
 }
-
-/// Re-export of the solve info for tests.
-pub type QpInfo = SolveInfo;
