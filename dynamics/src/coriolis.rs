@@ -41,7 +41,7 @@ pub fn compute_coriolis_matrix(model: &Model, data: &mut Data, q: &[f64], v: &[f
             data.dj.set_column(k, &vw.cross(&col).to_vector());
         }
     }
-    data.coriolis.fill(0.0);
+    data.coriolis.as_mut_slice().fill(0.0);
     for (i, j) in model.joints.iter().enumerate() {
         let vw = data.o_m_i[i].act_motion(&data.v[i]);
         let y = j.inertia.transformed(&data.o_m_i[i]).to_matrix();

@@ -31,7 +31,8 @@ pub fn frame_jacobian(
     reference: ReferenceFrame,
     out: &mut Matrix6xX<f64>,
 ) {
-    out.fill(0.0);
+    // A slice memset: nalgebra's element-wise `fill` is several times slower here.
+    out.as_mut_slice().fill(0.0);
     let Some(body) = model.frames[frame].parent else {
         return;
     };

@@ -457,7 +457,7 @@ impl Simulator {
         }
         self.report.saturated = saturated;
         let off = self.model.actuated_offset();
-        self.tau_full.fill(0.0);
+        self.tau_full.as_mut_slice().fill(0.0);
         for i in 0..na {
             self.tau_full[off + i] = self.report.tau_applied[i];
         }
@@ -541,7 +541,7 @@ impl Simulator {
                     }
                 }
                 // RKMK4: q⁺ = q ⊕ h/6 (K₁ + 2K₂ + 2K₃ + K₄), v⁺ = v + h/6 (a₁ + 2a₂ + 2a₃ + a₄).
-                ws.dv.fill(0.0);
+                ws.dv.as_mut_slice().fill(0.0);
                 for (k, w) in [1.0, 2.0, 2.0, 1.0].iter().enumerate() {
                     ws.dv.axpy(w * h / 6.0, &ws.k[k], 1.0);
                     self.v.axpy(w * h / 6.0, &ws.a[k], 1.0);
@@ -559,7 +559,7 @@ impl Simulator {
                 self.ws = ws;
             }
         }
-        self.dv.fill(0.0);
+        self.dv.as_mut_slice().fill(0.0);
         self.steps += 1;
         self.t = self.steps as f64 * h;
         Ok(())
@@ -579,7 +579,7 @@ impl Simulator {
         let mut jt = nalgebra::DMatrix::zeros(nv, 3);
         for (p, lim) in self.points.iter().zip(self.limits.iter_mut()) {
             let pw = self.data.o_m_i[p.body].act_point(&p.point);
-            jt.fill(0.0);
+            jt.as_mut_slice().fill(0.0);
             for &d in &self.model.supports[p.body] {
                 let c = self.data.j.column(d);
                 let lin =
@@ -683,7 +683,7 @@ impl Simulator {
             });
         }
         let off = self.model.actuated_offset();
-        self.tau_full.fill(0.0);
+        self.tau_full.as_mut_slice().fill(0.0);
         self.tau_full.as_mut_slice()[off..].copy_from_slice(tau);
         let mut a = DVector::zeros(self.model.nv);
         let mut f = vec![Vector3::zeros(); self.points.len()];

@@ -625,8 +625,8 @@ impl Controller {
             }
             Status::FallbackLastCommand
         } else {
-            self.command.tau.fill(0.0);
-            self.command.qdd.fill(0.0);
+            self.command.tau.as_mut_slice().fill(0.0);
+            self.command.qdd.as_mut_slice().fill(0.0);
             self.command
                 .forces
                 .iter_mut()
@@ -642,8 +642,8 @@ impl Controller {
         let (f0, t0, off) = (nv, nv + 3 * np, m.actuated_offset());
         let a = &mut qp.a;
         let b = &mut qp.b;
-        a.fill(0.0);
-        b.fill(0.0);
+        a.as_mut_slice().fill(0.0);
+        b.as_mut_slice().fill(0.0);
         // Dynamics rows.
         a.view_mut((0, 0), (nv, nv)).copy_from(&d.mass_matrix);
         for i in 0..nv {
@@ -767,8 +767,8 @@ impl Controller {
         // Cost.
         let p = &mut qp.p;
         let qv = &mut qp.q;
-        p.fill(0.0);
-        qv.fill(0.0);
+        p.as_mut_slice().fill(0.0);
+        qv.as_mut_slice().fill(0.0);
         for entry in self.tasks.iter().filter(|t| t.level == level) {
             let (at, bt) = (entry.task.matrix(), entry.task.vector());
             p.view_mut((0, 0), (nv, nv))
