@@ -297,7 +297,9 @@ fn balance(a: BalanceArgs) -> Result<(), String> {
     cli::install_interrupt_handler();
     let summary = cli::balance::run_trial(&robot, &opts, recorder.as_mut())?;
     if let Some(r) = recorder.as_ref() {
-        r.flush();
+        if let Err(e) = r.flush() {
+            eprintln!("warning: {e}");
+        }
     }
     drop(recorder);
     let text = cli::balance::describe(&summary);

@@ -384,3 +384,31 @@ fn spawn_without_a_viewer_installed_says_so() {
         "{err}"
     );
 }
+
+#[test]
+fn a_recording_cut_short_still_holds_what_was_written_before_the_cut() {
+    // A full disk or a killed writer leaves a truncated file: everything before the cut must decode.
+    // (Checked by hand on a 256 kB tmpfs, where the run ends normally with a truncated file.)
+    let rrd = tmp("cut.rrd");
+    let out = wbc()
+        .args(["balance", "--duration", "1.0", "--save"])
+        .arg(&rrd)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let full = std::fs::read(&rrd).unwrap();
+    let (all, err) = wbc::cli::rrd::entity_rows_prefix(&rrd.to_string_lossy()).unwrap();
+    assert!(err.is_none());
+    let cut = tmp("cut_half.rrd");
+    std::fs::write(&cut, &full[..full.len() * 6 / 10]).unwrap();
+    let (rows, _) = wbc::cli::rrd::entity_rows_prefix(&cut.to_string_lossy()).unwrap();
+    let (n, total) = (
+        rows.get("/plots/qp/iterations").copied().unwrap_or(0),
+        all["/plots/qp/iterations"],
+    );
+    assert!(
+        n >= total / 5 && n <= total,
+        "{n} of {total} ticks readable after a cut at 60 %"
+    );
+    assert!(rows.contains_key("/world/robot/pelvis"));
+}

@@ -37,6 +37,9 @@ pub struct TrialOptions {
     pub effort_scale: f64,
     /// A low-friction patch: the named contact's points get this friction coefficient.
     pub patch: Option<(String, f64)>,
+    /// At the push start, re-make the first contact with a force ramp of this duration (s): the
+    /// push lands while that foot's force bound ramps up from zero.
+    pub ramp_at_push: Option<f64>,
 }
 
 impl Default for TrialOptions {
@@ -54,6 +57,7 @@ impl Default for TrialOptions {
             log_every: 1,
             effort_scale: 1.0,
             patch: None,
+            ramp_at_push: None,
         }
     }
 }
@@ -255,7 +259,17 @@ pub fn run_trial(
     let (mut com0, mut xi0) = (None, None);
     let (mut peak_com, mut peak_xi, mut min_margin) = (0.0f64, 0.0f64, f64::INFINITY);
     let mut ran = 0;
+    let ramp_tick = opts
+        .ramp_at_push
+        .map(|_| (opts.push_start / dt).round() as usize);
     for tick in 0..ticks {
+        if Some(tick) == ramp_tick {
+            if let (Some(ramp), Some(c)) = (opts.ramp_at_push, ctrl.contacts().first().cloned()) {
+                ctrl.remove_contact(&c.name, 0.0)
+                    .map_err(|e| e.to_string())?;
+                ctrl.add_contact(c, ramp).map_err(|e| e.to_string())?;
+            }
+        }
         let (q, v) = plant.sense();
         let t0 = Instant::now();
         let cmd = ctrl

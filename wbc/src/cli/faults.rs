@@ -72,6 +72,13 @@ pub fn campaign(robot: &Robot, directions: usize, fraction: f64) -> Vec<FaultRes
                 ..Default::default()
             },
         ),
+        (
+            "push during a contact ramp (one foot re-made over 0.2 s)",
+            TrialOptions {
+                ramp_at_push: Some(0.2),
+                ..Default::default()
+            },
+        ),
     ];
     faults
         .into_par_iter()

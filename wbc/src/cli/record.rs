@@ -329,9 +329,12 @@ impl Recorder {
         let _ = rec.log("plots/energy", &rerun::Scalars::new([ke, pe]));
     }
 
-    /// Flushes everything written so far to the sink.
-    pub fn flush(&self) {
-        let _ = self.rec.flush_blocking();
+    /// Flushes everything written so far to the sink; an error means the recording is incomplete
+    /// (for example a full disk): what was written before it still decodes.
+    pub fn flush(&self) -> Result<(), String> {
+        self.rec
+            .flush_blocking()
+            .map_err(|e| format!("recording '{}' is incomplete: {e}", self.path))
     }
 }
 
