@@ -11,6 +11,32 @@ use sim::Simulator;
 /// Scale of force arrows (m per N).
 const FORCE_SCALE: f32 = 0.002;
 
+/// The default layout (blueprint): the 3-D scene on the left, the QP, torque, tracking, prediction
+/// and energy plots in a grid on the right.
+fn default_layout() -> rerun::blueprint::Blueprint {
+    use rerun::blueprint::{
+        Blueprint, ContainerLike, Grid, Horizontal, Spatial3DView, TimeSeriesView,
+    };
+    let plot = |name: &str, origin: &str| -> ContainerLike {
+        TimeSeriesView::new(name).with_origin(origin).into()
+    };
+    let plots = Grid::new([
+        plot("QP time (µs)", "/plots/qp/time_us"),
+        plot("QP iterations", "/plots/qp/iterations"),
+        plot("QP status (1 = fallback)", "/plots/qp/status"),
+        plot("joint torques (N·m)", "/plots/torque/applied"),
+        plot("torque / limit", "/plots/torque/utilisation"),
+        plot("task errors", "/plots/tracking"),
+        plot("plant vs prediction", "/plots/prediction"),
+        plot("energy (J)", "/plots/energy"),
+    ])
+    .with_grid_columns(2);
+    let scene: ContainerLike = Spatial3DView::new("robot, CoM, capture point, forces")
+        .with_origin("/world")
+        .into();
+    Blueprint::new(Horizontal::new([scene, plots.into()]).with_column_shares([0.5, 0.5]))
+}
+
 /// A recording being written.
 pub struct Recorder {
     rec: rerun::RecordingStream,
@@ -90,6 +116,7 @@ impl Recorder {
         let robot = urdf_rs::read_from_string(urdf_text).map_err(|e| e.to_string())?;
         let log = |r: Result<(), rerun::RecordingStreamError>| r.map_err(|e| e.to_string());
         log(rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP()))?;
+        log(default_layout().send(&rec, rerun::blueprint::BlueprintActivation::default()))?;
         for link in &robot.links {
             let Ok(fid) = model.frame_id(&link.name) else {
                 continue;
