@@ -14,6 +14,18 @@ pub struct VectorReference {
 }
 
 impl VectorReference {
+    /// Copies `other` into `self` when the dimensions agree (no allocation); returns whether it did.
+    pub fn assign(&mut self, other: &VectorReference) -> bool {
+        let n = self.position.len();
+        if other.position.len() != n || other.velocity.len() != n || other.acceleration.len() != n {
+            return false;
+        }
+        self.position.copy_from(&other.position);
+        self.velocity.copy_from(&other.velocity);
+        self.acceleration.copy_from(&other.acceleration);
+        true
+    }
+
     /// A constant reference at `x` (zero velocity and acceleration).
     pub fn constant(x: DVector<f64>) -> Self {
         let n = x.len();

@@ -122,11 +122,7 @@ impl Task for ComTask {
         &self.rows
     }
     fn set_reference(&mut self, reference: &VectorReference) -> bool {
-        if reference.position.len() != self.reference.position.len() {
-            return false;
-        }
-        self.reference.clone_from(reference);
-        true
+        self.reference.assign(reference)
     }
 }
 
@@ -276,11 +272,7 @@ impl Task for PostureTask {
         &self.rows
     }
     fn set_reference(&mut self, reference: &VectorReference) -> bool {
-        if reference.position.len() != self.reference.position.len() {
-            return false;
-        }
-        self.reference.clone_from(reference);
-        true
+        self.reference.assign(reference)
     }
 }
 
