@@ -36,11 +36,13 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-#[test]
-fn control_tick_does_not_allocate_after_the_first() {
+/// Allocations over 200 ticks of a standing biped after two warm-up ticks, and how many of the
+/// ticks the active set settled.
+fn allocations_over_200_ticks(active_set: bool) -> (usize, usize) {
     let robot = robots::Robot::builtin("biped").unwrap();
     let q0 = robot.standing_configuration();
     let mut ctrl = wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    ctrl.settings.active_set = active_set;
     let mut q = q0.clone();
     let v = nalgebra::DVector::from_element(robot.model.nv, 0.01);
     // First tick builds the QP (allocates); a second one warms any lazily sized buffer.
@@ -49,22 +51,34 @@ fn control_tick_does_not_allocate_after_the_first() {
     TRACE.store(std::env::var_os("ALLOC_TRACE").is_some(), Ordering::SeqCst);
     COUNT.store(0, Ordering::SeqCst);
     ARMED.store(true, Ordering::SeqCst);
+    let mut settled = 0;
     for k in 0..200 {
         q[7] = q0[7] + 1e-4 * k as f64;
         let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
         assert!(cmd.status.is_solved());
+        settled += (cmd.stats.path == wbc::SolvePath::ActiveSet) as usize;
     }
     ARMED.store(false, Ordering::SeqCst);
-    let n = COUNT.load(Ordering::SeqCst);
-    // clarabel 0.11 itself allocates in every `solve()`: its internal timers drop and rebuild a
-    // nested hash map (clarabel/src/timers: `InnerTimer::reset` clears child timers). Measure that
-    // floor on a bare clarabel re-solve and require the tick to add nothing on top of it.
+    (COUNT.load(Ordering::SeqCst), settled)
+}
+
+#[test]
+fn control_tick_does_not_allocate_after_the_first() {
+    // The active-set tick (the default path) allocates nothing at all.
+    let (n, settled) = allocations_over_200_ticks(true);
+    assert_eq!(settled, 200, "the active set settles these standing ticks");
+    assert_eq!(n, 0, "{n} allocations in 200 active-set ticks");
+    // The clarabel tick: clarabel 0.11 itself allocates in every `solve()` (its internal timers
+    // drop and rebuild a nested hash map: clarabel/src/timers, `InnerTimer::reset` clears child
+    // timers). Measure that floor on a bare clarabel re-solve and require the tick to add nothing.
+    let (n, settled) = allocations_over_200_ticks(false);
+    assert_eq!(settled, 0);
     let floor = bare_clarabel_allocations_per_solve();
     assert!(floor <= 1, "clarabel's own allocations per solve: {floor}");
     assert_eq!(
         n,
         200 * floor,
-        "{n} allocations in 200 ticks; clarabel alone makes {floor} per solve"
+        "{n} allocations in 200 clarabel ticks; clarabel alone makes {floor} per solve"
     );
 }
 

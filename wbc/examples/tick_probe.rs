@@ -14,6 +14,7 @@ fn main() {
     let q0 = robot.standing_configuration();
     let variants: Vec<Variant> = vec![
         ("default", Box::new(|_s| {})),
+        ("clarabel only", Box::new(|s| s.active_set = false)),
         (
             "no equilibration",
             Box::new(|s| s.solver.equilibrate = false),
@@ -32,6 +33,7 @@ fn main() {
         let mut rng = rand::rngs::StdRng::seed_from_u64(2);
         let mut times = Vec::new();
         let mut its = 0.0;
+        let mut fast = 0usize;
         for k in 0..400 {
             let dq = DVector::from_fn(robot.model.nv, |_, _| rng.random_range(-0.02..0.02));
             let mut q = q0.clone();
@@ -44,14 +46,16 @@ fn main() {
             if k > 0 {
                 times.push(dt);
                 its += c.stats.iterations as f64;
+                fast += (c.stats.path == wbc::SolvePath::ActiveSet) as usize;
             }
         }
         times.sort_by(f64::total_cmp);
         println!(
-            "{name} {label:<18} median {:>6.0} µs p99 {:>6.0} µs iters {:.1}",
+            "{name} {label:<18} median {:>6.0} µs p99 {:>6.0} µs iters {:.1} active-set {:.1} %",
             times[times.len() / 2],
             times[times.len() * 99 / 100],
-            its / times.len() as f64
+            its / times.len() as f64,
+            100.0 * fast as f64 / times.len() as f64
         );
     }
 }

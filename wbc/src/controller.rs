@@ -12,8 +12,14 @@
 //! ```
 //!
 //! One sparsity pattern per contact set is built once and cached; values are updated in place.
+//! A single-level problem is first solved exactly by the warm-started active-set method of
+//! [`crate::active_set`] (it returns only a point that satisfies every KKT condition of this conic
+//! program, i.e. its optimum); clarabel solves whatever that does not settle, and every
+//! multi-level problem.
 
+use crate::active_set::ActiveSet;
 use crate::qp::FixedQp;
+use crate::stack::StackedProblem;
 use clarabel::solver::{SolverStatus, SupportedConeT};
 use dynamics::{compute_all_terms, Data, Model};
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -45,7 +51,8 @@ pub enum ControlError {
 /// How the command was obtained.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
-    /// Clarabel solved the problem to the requested tolerance.
+    /// The problem was solved to the requested tolerance (exactly by the active-set method, or by
+    /// clarabel; see [`Stats::path`]).
     Solved,
     /// Clarabel solved it to reduced accuracy (still within the cones to ~1e-5).
     AlmostSolved,
@@ -63,14 +70,30 @@ impl Status {
     }
 }
 
+/// Which solver produced the command.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SolvePath {
+    /// The exact active-set solve ([`crate::active_set`]).
+    ActiveSet,
+    /// Clarabel's interior-point solve.
+    Clarabel,
+    /// No solve succeeded (a fallback command).
+    #[default]
+    None,
+}
+
 /// Solver statistics of a tick.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Stats {
     /// Time to fill data, tasks and the QP (µs).
     pub assemble_us: f64,
-    /// Time inside clarabel (µs).
+    /// Time inside the solvers (µs).
     pub solve_us: f64,
-    /// Interior-point iterations.
+    /// Which solver produced the command.
+    pub path: SolvePath,
+    /// Active-set rounds (KKT solves) tried this tick, 0 when the active set was not tried.
+    pub active_set_rounds: u32,
+    /// Interior-point iterations (0 when the active set settled the tick).
     pub iterations: u32,
     /// Primal residual.
     pub r_prim: f64,
@@ -78,7 +101,7 @@ pub struct Stats {
     pub r_dual: f64,
     /// Objective value.
     pub objective: f64,
-    /// Clarabel's status of the last solve, as text.
+    /// The status of the solve that decided the tick, as text ("active set" or clarabel's).
     pub solver_status: &'static str,
 }
 
@@ -122,6 +145,9 @@ pub struct Settings {
     pub joint_limits: bool,
     /// Clarabel options.
     pub solver: crate::qp::SolverOptions,
+    /// Try the exact active-set solve first on single-level problems (clarabel remains the
+    /// fallback and decides every tick the active set does not settle).
+    pub active_set: bool,
 }
 
 impl Default for Settings {
@@ -133,6 +159,7 @@ impl Default for Settings {
             limit_horizon: 0.05,
             joint_limits: true,
             solver: Default::default(),
+            active_set: true,
         }
     }
 }
@@ -152,7 +179,9 @@ pub struct Controller {
     time: f64,
     command: Command,
     has_good: bool,
-    point_jac: Vec<DMatrix<f64>>,
+    stack: StackedProblem,
+    active_set: ActiveSet,
+    active_key: u64,
 }
 
 impl Controller {
@@ -183,7 +212,9 @@ impl Controller {
                 stats: Stats::default(),
             },
             has_good: false,
-            point_jac: Vec::new(),
+            stack: StackedProblem::new(nv, na),
+            active_set: ActiveSet::default(),
+            active_key: 0,
             model,
         }
     }
@@ -487,9 +518,6 @@ impl Controller {
         let dt = self.settings.dt;
         self.contacts.retain_mut(|c| !c.advance_ramp(dt));
         let np = self.n_points();
-        if self.point_jac.len() < np {
-            self.point_jac.resize(np, DMatrix::zeros(3, self.model.nv));
-        }
         if self.command.forces.len() != np {
             self.command.forces.resize(np, Vector3::zeros());
         }
@@ -509,10 +537,47 @@ impl Controller {
                 entry.task.update(&ctx);
             }
         }
+        self.stack
+            .fill_contacts(&self.model, &self.data, &mut self.contacts);
+        self.stack
+            .fill_joint_bounds(&self.model, q, v, self.settings.limit_horizon);
+        self.stack
+            .set_force_regulariser(&self.model, self.settings.force_weight);
         let key = self.key();
+        if key != self.active_key {
+            self.active_set.reset();
+            self.active_key = key;
+        }
         let levels = self.n_levels();
-        let mut assemble_us = 0.0;
-        let mut solve_us = 0.0;
+        let mut stats = Stats::default();
+        if levels == 1 && self.settings.active_set {
+            self.fill_cost(0);
+            let t_solve = Instant::now();
+            let settled = self.active_set.solve(
+                &self.model,
+                &self.data,
+                &self.stack,
+                self.torque_limit.as_slice(),
+                self.settings.joint_limits,
+            );
+            stats.solve_us = t_solve.elapsed().as_secs_f64() * 1e6;
+            stats.active_set_rounds = crate::active_set::MAX_ROUNDS as u32;
+            if let Some(info) = settled {
+                let nv = self.model.nv;
+                let y = self.active_set.y();
+                self.x_buf[..nv + 3 * np].copy_from_slice(&y[..nv + 3 * np]);
+                self.x_buf[nv + 3 * np..].copy_from_slice(self.active_set.tau());
+                self.level_optimum[0] = self.level_residual(0, &self.x_buf[..nv]);
+                stats.active_set_rounds = info.rounds;
+                stats.path = SolvePath::ActiveSet;
+                stats.r_prim = info.r_prim;
+                stats.r_dual = info.r_dual;
+                stats.objective = self.stack.objective(&y[..nv], &y[nv..nv + 3 * np]);
+                stats.solver_status = "active set";
+                let status = self.accept(Status::Solved);
+                return Ok(self.finish(status, stats, t_start));
+            }
+        }
         let mut info = None;
         let mut ok = true;
         for level in 0..levels {
@@ -529,12 +594,11 @@ impl Controller {
                 }
             };
             let mut qp = self.cache[idx].2.take().expect("cached problem present");
-            let t_a = Instant::now();
-            self.assemble(&mut qp, level, q, v);
-            assemble_us += t_a.elapsed().as_secs_f64() * 1e6;
+            self.fill_cost(level);
+            self.assemble(&mut qp, level);
             let t_solve = Instant::now();
             let result = qp.solve();
-            solve_us += t_solve.elapsed().as_secs_f64() * 1e6;
+            stats.solve_us += t_solve.elapsed().as_secs_f64() * 1e6;
             let solved = matches!(&result, Ok(i) if matches!(i.status, SolverStatus::Solved | SolverStatus::AlmostSolved))
                 && qp.solution().iter().all(|x| x.is_finite());
             info = result.as_ref().ok().copied();
@@ -549,41 +613,81 @@ impl Controller {
                 break;
             }
         }
-        let (nv, na) = (self.model.nv, self.model.n_actuated());
-        let t0 = nv + 3 * np;
+        stats.iterations = info.map_or(0, |i| i.iterations);
+        stats.r_prim = info.map_or(f64::NAN, |i| i.r_prim);
+        stats.r_dual = info.map_or(f64::NAN, |i| i.r_dual);
+        stats.objective = info.map_or(f64::NAN, |i| i.objective);
+        stats.solver_status = info.map_or("setup error", |i| status_name(i.status));
         let status = if ok {
-            let x = &self.x_buf;
-            self.command.qdd.copy_from_slice(&x[..nv]);
-            for p in 0..np {
-                self.command.forces[p] =
-                    Vector3::new(x[nv + 3 * p], x[nv + 3 * p + 1], x[nv + 3 * p + 2]);
+            if levels == 1 {
+                // The next tick's active-set guess: this solution's active constraints.
+                self.active_set.guess_from(
+                    &self.model,
+                    &self.stack,
+                    self.torque_limit.as_slice(),
+                    self.settings.joint_limits,
+                    &self.x_buf,
+                );
             }
-            for i in 0..na {
-                let lim = self.torque_limit[i];
-                self.command.tau[i] = x[t0 + i].clamp(-lim, lim);
-            }
-            self.has_good = true;
-            if info.is_some_and(|i| i.status == SolverStatus::Solved) {
+            stats.path = SolvePath::Clarabel;
+            self.accept(if info.is_some_and(|i| i.status == SolverStatus::Solved) {
                 Status::Solved
             } else {
                 Status::AlmostSolved
-            }
+            })
         } else {
             self.fallback()
         };
+        Ok(self.finish(status, stats, t_start))
+    }
+
+    /// Copies the solution `x_buf = [q̈ | F | τ]` into the command (τ clamped to its limits).
+    fn accept(&mut self, status: Status) -> Status {
+        let (nv, na, np) = (self.model.nv, self.model.n_actuated(), self.n_points());
+        let t0 = nv + 3 * np;
+        let x = &self.x_buf;
+        self.command.qdd.copy_from_slice(&x[..nv]);
+        for p in 0..np {
+            self.command.forces[p] =
+                Vector3::new(x[nv + 3 * p], x[nv + 3 * p + 1], x[nv + 3 * p + 2]);
+        }
+        for i in 0..na {
+            let lim = self.torque_limit[i];
+            self.command.tau[i] = x[t0 + i].clamp(-lim, lim);
+        }
+        self.has_good = true;
+        status
+    }
+
+    fn finish(&mut self, status: Status, mut stats: Stats, t_start: Instant) -> &Command {
+        stats.assemble_us = t_start.elapsed().as_secs_f64() * 1e6 - stats.solve_us;
         self.command.status = status;
-        self.command.stats = Stats {
-            assemble_us: assemble_us
-                + (t_start.elapsed().as_secs_f64() * 1e6 - assemble_us - solve_us),
-            solve_us,
-            iterations: info.map_or(0, |i| i.iterations),
-            r_prim: info.map_or(f64::NAN, |i| i.r_prim),
-            r_dual: info.map_or(f64::NAN, |i| i.r_dual),
-            objective: info.map_or(f64::NAN, |i| i.objective),
-            solver_status: info.map_or("setup error", |i| status_name(i.status)),
-        };
-        self.time += dt;
-        Ok(&self.command)
+        self.command.stats = stats;
+        self.time += self.settings.dt;
+        &self.command
+    }
+
+    /// The stacked problem of the last tick (what the solvers saw).
+    pub fn stacked_problem(&self) -> &StackedProblem {
+        &self.stack
+    }
+
+    /// Writes the cost of `level` into the stacked problem: `H = Σ w_t A_tᵀA_t + ε I`,
+    /// `g = −Σ w_t A_tᵀ b_t` over that level's tasks.
+    fn fill_cost(&mut self, level: usize) {
+        let nv = self.model.nv;
+        let h = &mut self.stack.hessian;
+        let g = &mut self.stack.gradient;
+        h.as_mut_slice().fill(0.0);
+        g.as_mut_slice().fill(0.0);
+        for entry in self.tasks.iter().filter(|t| t.level == level) {
+            let (at, bt) = (entry.task.matrix(), entry.task.vector());
+            h.gemm_tr(entry.weight, at, at, 1.0);
+            g.gemv_tr(-entry.weight, at, bt, 1.0);
+        }
+        for i in 0..nv {
+            h[(i, i)] += self.settings.qdd_regularization;
+        }
     }
 
     /// Number of priority levels (1 + the highest level of any task).
@@ -635,16 +739,18 @@ impl Controller {
         }
     }
 
-    fn assemble(&mut self, qp: &mut FixedQp, level: usize, q: &[f64], v: &[f64]) {
+    /// Writes the conic program of `level` from the stacked problem into the cached dense scratch.
+    fn assemble(&self, qp: &mut FixedQp, level: usize) {
         let m = &self.model;
         let d = &self.data;
-        let (nv, na, np) = (m.nv, m.n_actuated(), self.n_points());
+        let st = &self.stack;
+        let (nv, na, np) = (m.nv, m.n_actuated(), st.n_points());
         let (f0, t0, off) = (nv, nv + 3 * np, m.actuated_offset());
         let a = &mut qp.a;
         let b = &mut qp.b;
         a.as_mut_slice().fill(0.0);
         b.as_mut_slice().fill(0.0);
-        // Dynamics rows.
+        // Dynamics rows: M q̈ − J_cᵀ F − Sᵀ τ = −h.
         a.view_mut((0, 0), (nv, nv)).copy_from(&d.mass_matrix);
         for i in 0..nv {
             b[i] = -d.nle[i];
@@ -652,98 +758,56 @@ impl Controller {
         for i in 0..na {
             a[(off + i, t0 + i)] = -1.0;
         }
-        // Contacts: motion rows and point Jacobians.
-        let mut r = nv;
-        let mut p_idx = 0;
-        for c in &mut self.contacts {
-            let rhs = c.update(m, d);
-            let jf = c.frame_jacobian();
-            let rows = c.n_motion_rows();
-            for k in 0..rows {
-                a.view_mut((r + k, 0), (1, nv)).copy_from(&jf.row(k));
-                b[r + k] = rhs[k];
-            }
-            r += rows;
-            let origin = dynamics::kinematics::frame_placement_of(m, d, c.frame).translation;
-            for k in 0..c.n_points() {
-                let (pw, _) = c.point_world(m, d, k);
-                let rr = pw - origin;
-                let jp = &mut self.point_jac[p_idx];
-                for col in 0..nv {
-                    let lin = Vector3::new(jf[(0, col)], jf[(1, col)], jf[(2, col)]);
-                    let ang = Vector3::new(jf[(3, col)], jf[(4, col)], jf[(5, col)]);
-                    let v = lin - rr.cross(&ang);
-                    for l in 0..3 {
-                        jp[(l, col)] = v[l];
-                    }
+        for (p, jp) in st.point_jacobians.iter().enumerate() {
+            for col in 0..nv {
+                for l in 0..3 {
+                    a[(col, f0 + 3 * p + l)] = -jp[(l, col)];
                 }
-                for col in 0..nv {
-                    for l in 0..3 {
-                        a[(col, f0 + 3 * p_idx + l)] = -jp[(l, col)];
-                    }
-                }
-                p_idx += 1;
             }
         }
+        // Contact motion rows.
+        let mut r = nv;
+        let n_motion = st.motion_jacobian.nrows();
+        a.view_mut((r, 0), (n_motion, nv))
+            .copy_from(&st.motion_jacobian);
+        b.rows_mut(r, n_motion).copy_from(&st.motion_rhs);
+        r += n_motion;
         // Force bounds.
-        let mut p_idx = 0;
-        for c in &self.contacts {
-            let (normal, _, _) = c.normal_and_tangents(m, d);
-            for k in 0..c.n_points() {
-                for l in 0..3 {
-                    a[(r, f0 + 3 * p_idx + l)] = normal[l];
-                    a[(r + 1, f0 + 3 * p_idx + l)] = -normal[l];
-                }
-                b[r] = c.max_normal_force(k);
-                b[r + 1] = -c.fmin * c.ramp.scale;
-                r += 2;
-                p_idx += 1;
+        for p in 0..np {
+            let normal = st.point_frames[p][0];
+            for l in 0..3 {
+                a[(r, f0 + 3 * p + l)] = normal[l];
+                a[(r + 1, f0 + 3 * p + l)] = -normal[l];
             }
+            b[r] = st.fmax[p];
+            b[r + 1] = -st.fmin[p];
+            r += 2;
         }
         // Torque and acceleration bounds.
-        let h = self.settings.limit_horizon;
         for i in 0..na {
-            let j = &m.joints[m.dof_joint[off + i]];
-            let (qi, vi) = (q[j.idx_q], v[off + i]);
-            let big: f64 = 1e4;
-            let mut hi = big.min((j.velocity_limit - vi) / h);
-            let mut lo = (-big).max((-j.velocity_limit - vi) / h);
-            if j.upper.is_finite() {
-                hi = hi.min(2.0 * (j.upper - qi - vi * h) / (h * h));
-            }
-            if j.lower.is_finite() {
-                lo = lo.max(2.0 * (j.lower - qi - vi * h) / (h * h));
-            }
-            if lo > hi {
-                std::mem::swap(&mut lo, &mut hi);
-            }
             a[(r, t0 + i)] = 1.0;
             b[r] = self.torque_limit[i];
             a[(r + 1, t0 + i)] = -1.0;
             b[r + 1] = self.torque_limit[i];
             if self.settings.joint_limits {
                 a[(r + 2, off + i)] = 1.0;
-                b[r + 2] = hi;
+                b[r + 2] = st.qdd_hi[i];
                 a[(r + 3, off + i)] = -1.0;
-                b[r + 3] = -lo;
+                b[r + 3] = -st.qdd_lo[i];
                 r += 4;
             } else {
                 r += 2;
             }
         }
         // Friction cones: (μ n·f, t₁·f, t₂·f) ∈ SOC, i.e. A rows = −[μ nᵀ; t₁ᵀ; t₂ᵀ], b = 0.
-        let mut p_idx = 0;
-        for c in &self.contacts {
-            let (n, t1, t2) = c.normal_and_tangents(m, d);
-            for _ in 0..c.n_points() {
-                for l in 0..3 {
-                    a[(r, f0 + 3 * p_idx + l)] = -c.mu * n[l];
-                    a[(r + 1, f0 + 3 * p_idx + l)] = -t1[l];
-                    a[(r + 2, f0 + 3 * p_idx + l)] = -t2[l];
-                }
-                r += 3;
-                p_idx += 1;
+        for p in 0..np {
+            let [n, t1, t2] = st.point_frames[p];
+            for l in 0..3 {
+                a[(r, f0 + 3 * p + l)] = -st.mu[p] * n[l];
+                a[(r + 1, f0 + 3 * p + l)] = -t1[l];
+                a[(r + 2, f0 + 3 * p + l)] = -t2[l];
             }
+            r += 3;
         }
         // Earlier levels: (r_j* + ε, √w (b − A q̈)) ∈ SOC, i.e. A rows = √w A_t, b = √w b_t.
         for j in 0..level {
@@ -764,34 +828,18 @@ impl Controller {
             r = k;
         }
         debug_assert_eq!(r, a.nrows());
-        // Cost.
+        // Cost: H and g of this level (see `fill_cost`), the force regulariser; τ has no cost.
         let p = &mut qp.p;
         let qv = &mut qp.q;
         p.as_mut_slice().fill(0.0);
         qv.as_mut_slice().fill(0.0);
-        for entry in self.tasks.iter().filter(|t| t.level == level) {
-            let (at, bt) = (entry.task.matrix(), entry.task.vector());
-            p.view_mut((0, 0), (nv, nv))
-                .gemm_tr(entry.weight, at, at, 1.0);
-            qv.rows_mut(0, nv).gemv_tr(-entry.weight, at, bt, 1.0);
-        }
-        for i in 0..nv {
-            p[(i, i)] += self.settings.qdd_regularization;
-        }
-        let wf = self.settings.force_weight;
-        let share = if np > 0 {
-            m.total_mass() * (-m.gravity.z) / np as f64
-        } else {
-            0.0
-        };
+        p.view_mut((0, 0), (nv, nv)).copy_from(&st.hessian);
+        qv.rows_mut(0, nv).copy_from(&st.gradient);
         for k in 0..np {
             for l in 0..3 {
-                p[(f0 + 3 * k + l, f0 + 3 * k + l)] += wf;
+                p[(f0 + 3 * k + l, f0 + 3 * k + l)] += st.force_weight;
             }
-            qv[f0 + 3 * k + 2] -= wf * share;
-        }
-        for i in 0..na {
-            p[(t0 + i, t0 + i)] += 1e-9;
+            qv[f0 + 3 * k + 2] -= st.force_weight * st.force_share;
         }
     }
 }

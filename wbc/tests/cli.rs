@@ -402,13 +402,12 @@ fn a_recording_cut_short_still_holds_what_was_written_before_the_cut() {
     let cut = tmp("cut_half.rrd");
     std::fs::write(&cut, &full[..full.len() * 6 / 10]).unwrap();
     let (rows, _) = wbc::cli::rrd::entity_rows_prefix(&cut.to_string_lossy()).unwrap();
-    let (n, total) = (
-        rows.get("/plots/qp/iterations").copied().unwrap_or(0),
-        all["/plots/qp/iterations"],
-    );
+    // Rows of all entities together: the logger batches each entity's rows into chunks on size
+    // and time thresholds, so which entity's chunk lies before the cut varies from run to run.
+    let (n, total): (usize, usize) = (rows.values().sum(), all.values().sum());
     assert!(
         n >= total / 5 && n <= total,
-        "{n} of {total} ticks readable after a cut at 60 %"
+        "{n} of {total} rows readable after a cut at 60 %"
     );
     assert!(rows.contains_key("/world/robot/pelvis"));
 }

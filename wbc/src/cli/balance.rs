@@ -80,6 +80,8 @@ pub struct PushSummary {
 pub struct TickTimes {
     /// Mean.
     pub mean: f64,
+    /// Median.
+    pub median: f64,
     /// 99th percentile.
     pub p99: f64,
     /// Maximum.
@@ -124,9 +126,11 @@ pub struct TrialSummary {
     pub min_capture_point_margin_m: f64,
     /// Controller tick time.
     pub tick_us: TickTimes,
-    /// Mean QP iterations.
+    /// Mean clarabel iterations per solved tick (0 on ticks the active set settled).
     pub qp_iterations_mean: f64,
-    /// Mean time in clarabel per tick (µs).
+    /// Share of ticks the exact active-set solve settled (the rest went to clarabel).
+    pub active_set_share: f64,
+    /// Mean time in the solvers per tick (µs).
     pub qp_solve_us_mean: f64,
     /// Mean time filling dynamics, tasks and the QP per tick (µs).
     pub assemble_us_mean: f64,
@@ -251,6 +255,7 @@ pub fn run_trial(
     let mut tick_times = Vec::with_capacity(ticks);
     let (mut iters, mut solved, mut failures) = (0.0, 0usize, 0usize);
     let (mut solve_sum, mut assemble_sum, mut log_sum) = (0.0, 0.0, 0.0);
+    let mut active_set_ticks = 0usize;
     let (mut qdd_se, mut qdd_n, mut f_se, mut f_n) = (0.0, 0usize, 0.0, 0usize);
     let (mut quiet_se, mut quiet_n) = (0.0, 0usize);
     let mut fell: Option<(f64, String)> = None;
@@ -279,6 +284,7 @@ pub fn run_trial(
         let cmd = cmd.clone();
         solve_sum += cmd.stats.solve_us;
         assemble_sum += cmd.stats.assemble_us;
+        active_set_ticks += (cmd.stats.path == crate::SolvePath::ActiveSet) as usize;
         if cmd.status.is_solved() {
             iters += cmd.stats.iterations as f64;
             solved += 1;
@@ -363,6 +369,7 @@ pub fn run_trial(
         min_capture_point_margin_m: min_margin,
         tick_us: TickTimes {
             mean,
+            median: sorted.get(sorted.len() / 2).copied().unwrap_or(0.0),
             p99,
             max: sorted.last().copied().unwrap_or(0.0),
         },
@@ -371,6 +378,7 @@ pub fn run_trial(
         } else {
             0.0
         },
+        active_set_share: active_set_ticks as f64 / ran.max(1) as f64,
         qp_solve_us_mean: solve_sum / ran.max(1) as f64,
         assemble_us_mean: assemble_sum / ran.max(1) as f64,
         log_us_mean: log_sum / ran.max(1) as f64,
@@ -394,7 +402,7 @@ pub fn describe(s: &TrialSummary) -> String {
     format!(
         "{robot}: {outcome}\n  push {:.1} N for {:.3} s at {:.2} s = {:.2} N·s; capture-point bound {:.2} N·s (ratio {:.2})\n  \
          peak CoM excursion {:.4} m, peak capture-point excursion {:.4} m, min capture-point margin {:.4} m\n  \
-         tick {:.0} µs mean ({:.0} assembly + {:.0} clarabel), {:.0} µs p99, {:.0} µs max; {:.1} QP iterations; {} QP failures over {} ticks\n  \
+         tick {:.0} µs mean ({:.0} assembly + {:.0} solve), {:.0} µs median, {:.0} µs p99, {:.0} µs max; {:.1} % settled by the active set, {:.1} clarabel iterations per tick; {} QP failures over {} ticks\n  \
          plant vs prediction: q̈ RMS {:.3e} ({:.3e} without the push), force RMS {:.3} N{}",
         (s.push.force_n[0].powi(2) + s.push.force_n[1].powi(2) + s.push.force_n[2].powi(2)).sqrt(),
         s.push.duration_s,
@@ -408,8 +416,10 @@ pub fn describe(s: &TrialSummary) -> String {
         s.tick_us.mean,
         s.assemble_us_mean,
         s.qp_solve_us_mean,
+        s.tick_us.median,
         s.tick_us.p99,
         s.tick_us.max,
+        100.0 * s.active_set_share,
         s.qp_iterations_mean,
         s.qp_failures,
         s.ticks,
