@@ -1,8 +1,11 @@
 //! Shared helpers for the integration tests: paths to the test data and a generator of random
 //! kinematic trees written as URDF (so that the parser is exercised too).
 
+use dynamics::Data;
+use nalgebra::Vector3;
 use std::fmt::Write;
 use std::path::PathBuf;
+use wbc::Controller;
 
 /// The folder of the copied Pinocchio conformance files.
 pub fn conformance_dir() -> PathBuf {
@@ -122,4 +125,97 @@ pub mod strategies {
             links
         })
     }
+}
+
+/// Checks every constraint of the controller's last tick at (q, v) on its command, from the
+/// dynamics recomputed here: the dynamics rows to 1e-6 relative, contact accelerations to 1e-6,
+/// every friction cone, normal-force bound and torque limit to 1e-7.
+pub fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), String> {
+    let model = ctrl.model();
+    let cmd = ctrl.command();
+    let mut data = Data::new(model);
+    dynamics::compute_all_terms(model, &mut data, q, v).unwrap();
+    // Dynamics rows: M q̈ + nle = Sᵀτ + Σ J_pᵀ f_p.
+    let mut rhs = data.nle.clone();
+    rhs += &data.mass_matrix * &cmd.qdd;
+    let off = model.actuated_offset();
+    for i in 0..model.n_actuated() {
+        rhs[off + i] -= cmd.tau[i];
+    }
+    let mut k = 0;
+    let mut jac = nalgebra::Matrix6xX::zeros(model.nv);
+    for c in ctrl.contacts() {
+        dynamics::frame_jacobian(
+            model,
+            &data,
+            c.frame,
+            dynamics::ReferenceFrame::LocalWorldAligned,
+            &mut jac,
+        );
+        let m = dynamics::kinematics::frame_placement_of(model, &data, c.frame);
+        // Contact acceleration rows: J q̈ + J̇ v + k_d J v = 0.
+        let drift = dynamics::frame_drift(
+            model,
+            &data,
+            c.frame,
+            dynamics::ReferenceFrame::LocalWorldAligned,
+        )
+        .to_vector();
+        let vel = dynamics::frame_velocity(
+            model,
+            &data,
+            c.frame,
+            dynamics::ReferenceFrame::LocalWorldAligned,
+        )
+        .to_vector();
+        let acc = &jac * &cmd.qdd + drift + vel * c.kd;
+        for r in 0..c.n_motion_rows() {
+            if acc[r].abs() > 1e-6 * (1.0 + drift.amax()) {
+                return Err(format!(
+                    "contact {} acceleration row {r}: {:e}",
+                    c.name, acc[r]
+                ));
+            }
+        }
+        let (n, _, _) = c.normal_and_tangents(model, &data);
+        for (pk, p) in c.local_points().iter().enumerate() {
+            let f = cmd.forces[k];
+            let r = m.rotation * p;
+            for col in 0..model.nv {
+                let lin = Vector3::new(jac[(0, col)], jac[(1, col)], jac[(2, col)]);
+                let ang = Vector3::new(jac[(3, col)], jac[(4, col)], jac[(5, col)]);
+                rhs[col] -= (lin - r.cross(&ang)).dot(&f);
+            }
+            let fnorm = f.dot(&n);
+            let ft = (f - n * fnorm).norm();
+            let scale = 1.0 + f.norm();
+            if ft > c.mu * fnorm + 1e-7 * scale {
+                return Err(format!(
+                    "{} point {pk}: friction cone violated {ft} > {} · {fnorm}",
+                    c.name, c.mu
+                ));
+            }
+            let fmax = c.max_normal_force(pk);
+            if fnorm > fmax + 1e-7 * scale || fnorm < c.fmin * c.ramp.scale - 1e-7 * scale {
+                return Err(format!(
+                    "{} point {pk}: normal force {fnorm} outside bounds",
+                    c.name
+                ));
+            }
+            k += 1;
+        }
+    }
+    let scale = data.nle.amax().max(1.0);
+    if rhs.amax() > 1e-6 * scale {
+        return Err(format!(
+            "dynamics rows residual {:e} (scale {scale})",
+            rhs.amax()
+        ));
+    }
+    for (i, t) in cmd.tau.iter().enumerate() {
+        if t.abs() > ctrl.torque_limits()[i] * (1.0 + 1e-7) {
+            return Err(format!("torque {i} = {t} above its limit"));
+        }
+    }
+    Ok(())
 }

@@ -93,6 +93,8 @@ pub struct Stats {
     pub path: SolvePath,
     /// Active-set rounds (KKT solves) tried this tick, 0 when the active set was not tried.
     pub active_set_rounds: u32,
+    /// Inequality rows active at the active-set solution (bounds, apex and boundary cone rows).
+    pub active_rows: u32,
     /// Interior-point iterations (0 when the active set settled the tick).
     pub iterations: u32,
     /// Primal residual.
@@ -569,6 +571,7 @@ impl Controller {
                 self.x_buf[nv + 3 * np..].copy_from_slice(self.active_set.tau());
                 self.level_optimum[0] = self.level_residual(0, &self.x_buf[..nv]);
                 stats.active_set_rounds = info.rounds;
+                stats.active_rows = info.active_rows as u32;
                 stats.path = SolvePath::ActiveSet;
                 stats.r_prim = info.r_prim;
                 stats.r_dual = info.r_dual;

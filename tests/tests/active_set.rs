@@ -1,0 +1,219 @@
+//! The exact active-set tick against clarabel solving the same conic program tightly (tolerance
+//! 1e-12, iterative refinement on): on seeded campaigns of random states (each from a cold guess)
+//! and along closed-loop push-recovery trials (warm-started tick to tick), wherever the active set
+//! settles a tick, its command satisfies every constraint, its objective is no higher than
+//! clarabel's, and its q̈, contact forces and torques are clarabel's optimum.
+
+use integration_tests::check_constraints;
+use nalgebra::{DVector, Vector3};
+use rand::{Rng, SeedableRng};
+use robots::Robot;
+use sim::{Push, SimConfig};
+use wbc::{Command, Controller, SolvePath};
+
+fn fast(robot: &Robot) -> Controller {
+    let q0 = robot.standing_configuration();
+    wbc::cli::setup::balance_controller(robot, q0.as_slice(), 1e-3).unwrap()
+}
+
+/// Tolerances of the tight reference and of the second one used on the ticks the first does not
+/// reach.
+const REFERENCE_TOLERANCES: [f64; 2] = [1e-12, 1e-10];
+
+/// The same controller, clarabel only, solved to tolerance `tol`.
+fn reference(robot: &Robot, tol: f64) -> Controller {
+    let mut c = fast(robot);
+    c.settings.active_set = false;
+    c.settings.solver.tolerance = tol;
+    c.settings.solver.iterative_refinement = true;
+    c.settings.solver.max_iter = 200;
+    c
+}
+
+/// Largest difference of two commands' q̈, forces and torques, each relative to max(1, ‖·‖∞) of
+/// the reference; and the objective excess `(J_a − J_b) / max(1, |J_b|)`.
+fn difference(a: &Command, b: &Command) -> (f64, f64, f64, f64) {
+    fn rel(x: &[f64], y: &[f64]) -> f64 {
+        let scale = y.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+        x.iter()
+            .zip(y)
+            .fold(0.0_f64, |m, (p, q)| m.max((p - q).abs()))
+            / scale
+    }
+    let flat =
+        |f: &[Vector3<f64>]| -> Vec<f64> { f.iter().flat_map(|v| [v.x, v.y, v.z]).collect() };
+    (
+        rel(a.qdd.as_slice(), b.qdd.as_slice()),
+        rel(&flat(&a.forces), &flat(&b.forces)),
+        rel(a.tau.as_slice(), b.tau.as_slice()),
+        (a.stats.objective - b.stats.objective) / b.stats.objective.abs().max(1.0),
+    )
+}
+
+/// Agreement tolerances. The optimum is unique (positive-definite Hessian) and the active set's
+/// KKT residual is below 1e-9, so the differences are clarabel's: it stops at a relative gap ε,
+/// which leaves a direction of curvature w off the optimum by up to √(2ε|J|/w). The force split
+/// between the corners of one sole is weighted only by the regulariser (w_F = 1e-5), hence forces
+/// (and the torques built from them) off by ~1e-6 relative at ε = 1e-12 — and 10× more at
+/// ε = 1e-10, as that √ predicts (measured). q̈ is weighted by the tasks and agrees far closer; the
+/// objective, the sharp test, agrees to rounding (clarabel's point may be infeasible by ε, so
+/// its objective may be lower by about that). Given for ε = 1e-12; scaled by √(ε/1e-12).
+const QDD_TOL: f64 = 1e-6;
+const FORCE_TOL: f64 = 3e-5;
+const TAU_TOL: f64 = 3e-5;
+const OBJECTIVE_TOL: f64 = 1e-11;
+
+#[derive(Default, Debug)]
+struct Tally {
+    ticks: usize,
+    settled: usize,
+    reference_failed: usize,
+    loose_reference: usize,
+    with_active_rows: usize,
+    worst: (f64, f64, f64, f64),
+}
+
+impl Tally {
+    /// Compares the active-set controller's tick (`fast` just stepped at (q, v)) with the first
+    /// reference that solved it (`refs` in the order of [`REFERENCE_TOLERANCES`]).
+    fn add(&mut self, fast: &Controller, refs: [&Command; 2], q: &[f64], v: &[f64]) {
+        self.ticks += 1;
+        let a = fast.command();
+        if a.stats.path != SolvePath::ActiveSet {
+            return;
+        }
+        self.settled += 1;
+        check_constraints(fast, q, v).unwrap();
+        // clarabel does not always reach 1e-12 (it then stops "almost solved" or fails).
+        let Some(k) = refs.iter().position(|b| b.status == wbc::Status::Solved) else {
+            self.reference_failed += 1;
+            return;
+        };
+        self.loose_reference += k;
+        let b = refs[k];
+        let scale = (REFERENCE_TOLERANCES[k] / REFERENCE_TOLERANCES[0]).sqrt();
+        self.with_active_rows += (a.stats.active_rows > 0) as usize;
+        let d = difference(a, b);
+        assert!(a.tau.iter().all(|t| t.is_finite()));
+        // Worst differences in units of the ε = 1e-12 tolerances.
+        let (k2, k1) = (scale * scale, scale);
+        self.worst = (
+            self.worst.0.max(d.0 / k1),
+            self.worst.1.max(d.1 / k1),
+            self.worst.2.max(d.2 / k1),
+            self.worst.3.max(d.3 / k2),
+        );
+    }
+
+    fn check(&self, what: &str, min_settled: f64) {
+        eprintln!("{what}: {self:?}");
+        assert!(
+            self.settled as f64 >= min_settled * self.ticks as f64,
+            "{what}: only {} of {} ticks settled by the active set",
+            self.settled,
+            self.ticks
+        );
+        assert!(
+            self.reference_failed * 50 <= self.settled && self.loose_reference * 4 <= self.settled,
+            "{what}: the tight reference failed on {} ticks, both on {}",
+            self.loose_reference,
+            self.reference_failed
+        );
+        let (dq, df, dt, dj) = self.worst;
+        assert!(dq <= QDD_TOL, "{what}: q̈ differs by {dq:e}");
+        assert!(df <= FORCE_TOL, "{what}: forces differ by {df:e}");
+        assert!(dt <= TAU_TOL, "{what}: torques differ by {dt:e}");
+        assert!(dj <= OBJECTIVE_TOL, "{what}: objective higher by {dj:e}");
+    }
+}
+
+fn random_campaign(name: &str, states: usize, seed: u64) -> Tally {
+    let robot = Robot::builtin(name).unwrap();
+    let q0 = robot.standing_configuration();
+    let model = &robot.model;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let mut tally = Tally::default();
+    for _ in 0..states {
+        let scale = rng.random_range(0.001..0.03);
+        let dq = DVector::from_fn(model.nv, |_, _| rng.random_range(-scale..scale));
+        let mut q = q0.clone();
+        dynamics::integrate(model, q0.as_slice(), dq.as_slice(), q.as_mut_slice()).unwrap();
+        let v = DVector::from_fn(model.nv, |_, _| rng.random_range(-2.0 * scale..2.0 * scale));
+        let mut a = fast(&robot);
+        let [mut b, mut c] = REFERENCE_TOLERANCES.map(|tol| reference(&robot, tol));
+        a.step(q.as_slice(), v.as_slice()).unwrap();
+        b.step(q.as_slice(), v.as_slice()).unwrap();
+        c.step(q.as_slice(), v.as_slice()).unwrap();
+        tally.add(&a, [b.command(), c.command()], q.as_slice(), v.as_slice());
+    }
+    tally
+}
+
+/// A push-recovery trial driven by the active-set controller; the reference solves every tick's
+/// state beside it.
+fn closed_loop(name: &str, push: f64, seconds: f64) -> Tally {
+    let robot = Robot::builtin(name).unwrap();
+    let q0 = robot.standing_configuration();
+    let mut a = fast(&robot);
+    let [mut b, mut c] = REFERENCE_TOLERANCES.map(|tol| reference(&robot, tol));
+    let config = SimConfig {
+        control_period: 1e-3,
+        ..SimConfig::default()
+    };
+    let mut plant = wbc::cli::setup::simulator(&robot, q0.as_slice(), config, None).unwrap();
+    let fid = robot.model.frame_id(&robot.config.torso_frame).unwrap();
+    let frame = &robot.model.frames[fid];
+    plant.add_push(Push {
+        body: frame.parent.unwrap(),
+        point: frame.placement.translation,
+        force: Vector3::new(0.0, push, 0.0),
+        start: 0.3,
+        duration: 0.1,
+    });
+    let mut tally = Tally::default();
+    for _ in 0..(seconds / 1e-3) as usize {
+        let (q, v) = plant.sense();
+        a.step(q.as_slice(), v.as_slice()).unwrap();
+        b.step(q.as_slice(), v.as_slice()).unwrap();
+        c.step(q.as_slice(), v.as_slice()).unwrap();
+        tally.add(&a, [b.command(), c.command()], q.as_slice(), v.as_slice());
+        plant.step(a.command().tau.as_slice()).unwrap();
+    }
+    assert!(plant.fallen().is_none(), "{name} fell");
+    tally
+}
+
+#[test]
+fn active_set_equals_clarabel_on_random_biped_states() {
+    random_campaign("biped", 150, 11).check("biped, random states", 0.5);
+}
+
+#[test]
+fn active_set_equals_clarabel_on_random_talos_states() {
+    random_campaign("talos", 100, 12).check("talos, random states", 0.5);
+}
+
+#[test]
+fn active_set_equals_clarabel_on_random_solo12_states() {
+    random_campaign("solo12", 150, 13).check("solo12, random states", 0.5);
+}
+
+#[test]
+fn active_set_equals_clarabel_along_a_biped_push_recovery() {
+    let t = closed_loop("biped", 120.0, 1.2);
+    t.check("biped, closed loop", 0.98);
+    assert!(
+        t.with_active_rows > 0,
+        "the push makes some inequality active"
+    );
+}
+
+#[test]
+fn active_set_equals_clarabel_along_a_talos_push_recovery() {
+    let t = closed_loop("talos", 100.0, 1.0);
+    t.check("talos, closed loop", 0.98);
+    assert!(
+        t.with_active_rows > 0,
+        "the push makes some inequality active"
+    );
+}
