@@ -1,61 +1,124 @@
-//! Measures the control tick under clarabel setting variants on 400 perturbed standing states
-//! (median and p99 wall-clock µs, mean iterations): `cargo run --release -p wbc --example
-//! tick_probe -- biped|talos`. The README's settings table comes from it.
+//! Times the control tick under solver variants, on two state sets:
+//!
+//! - `closed-loop`: the states of a push-recovery trial (TSID's: 1.5 s standing, a 0.1 s lateral
+//!   push at 0.3 s of 100 N on Talos, 120 N on the biped), replayed in order, so the active set
+//!   is warm-started from the previous tick as it is in a control loop;
+//! - `random`: 400 independent perturbed standing states (±0.02 rad, ±0.1 rad/s on every joint), a
+//!   stress set where many bounds and cones are active and nothing carries over between ticks.
+//!
+//! `cargo run --release -p wbc --example tick_probe -- biped|talos [closed-loop|random]` prints,
+//! per variant, the median, p99 and max wall-clock tick (µs), the share of ticks the active set
+//! settled, its mean rounds and the mean clarabel iterations. The README's tick tables come from it.
 
-use nalgebra::DVector;
+use nalgebra::{DVector, Vector3};
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
+
 /// A named change to the controller settings.
 type Variant = (&'static str, Box<dyn Fn(&mut wbc::Settings)>);
 
 fn main() {
     let name = std::env::args().nth(1).unwrap_or("biped".into());
+    let set = std::env::args().nth(2).unwrap_or("closed-loop".into());
     let robot = robots::Robot::builtin(&name).unwrap();
-    let q0 = robot.standing_configuration();
+    let states = match set.as_str() {
+        "closed-loop" => closed_loop_states(&robot),
+        "random" => random_states(&robot),
+        other => panic!("unknown state set '{other}' (closed-loop or random)"),
+    };
     let variants: Vec<Variant> = vec![
-        ("default", Box::new(|_s| {})),
-        ("clarabel only", Box::new(|s| s.active_set = false)),
         (
-            "no equilibration",
-            Box::new(|s| s.solver.equilibrate = false),
+            "clarabel, defaults",
+            Box::new(|s| {
+                s.active_set = false;
+                s.solver.iterative_refinement = true;
+            }),
         ),
-        ("no joint limits", Box::new(|s| s.joint_limits = false)),
-        ("tol 1e-5", Box::new(|s| s.solver.tolerance = 1e-5)),
-        ("tol 1e-8", Box::new(|s| s.solver.tolerance = 1e-8)),
+        ("clarabel, tuned", Box::new(|s| s.active_set = false)),
+        ("active set", Box::new(|_s| {})),
         (
-            "refinement on",
-            Box::new(|s| s.solver.iterative_refinement = true),
+            "active set, no joint limits",
+            Box::new(|s| s.joint_limits = false),
         ),
     ];
+    let q0 = robot.standing_configuration();
     for (label, f) in variants {
         let mut ctrl = wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
         f(&mut ctrl.settings);
-        let mut rng = rand::rngs::StdRng::seed_from_u64(2);
         let mut times = Vec::new();
-        let mut its = 0.0;
-        let mut fast = 0usize;
-        for k in 0..400 {
-            let dq = DVector::from_fn(robot.model.nv, |_, _| rng.random_range(-0.02..0.02));
-            let mut q = q0.clone();
-            dynamics::integrate(&robot.model, q0.as_slice(), dq.as_slice(), q.as_mut_slice())
-                .unwrap();
-            let v = DVector::from_fn(robot.model.nv, |_, _| rng.random_range(-0.1..0.1));
+        let (mut its, mut rounds, mut fast) = (0.0, 0.0, 0usize);
+        for (k, (q, v)) in states.iter().enumerate() {
             let t = Instant::now();
             let c = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
             let dt = t.elapsed().as_secs_f64() * 1e6;
             if k > 0 {
                 times.push(dt);
                 its += c.stats.iterations as f64;
+                rounds += c.stats.active_set_rounds as f64;
                 fast += (c.stats.path == wbc::SolvePath::ActiveSet) as usize;
             }
         }
         times.sort_by(f64::total_cmp);
+        let n = times.len() as f64;
         println!(
-            "{name} {label:<18} median {:>6.0} µs p99 {:>6.0} µs iters {:.1} active-set {:.1} %",
+            "{name} {set} {label:<28} median {:>6.0} µs  p99 {:>6.0} µs  max {:>6.0} µs  \
+             active set {:>5.1} % ({:.2} rounds)  clarabel {:.1} iterations",
             times[times.len() / 2],
             times[times.len() * 99 / 100],
-            its / times.len() as f64,
-            100.0 * fast as f64 / times.len() as f64
+            times[times.len() - 1],
+            100.0 * fast as f64 / n,
+            rounds / n,
+            its / n
         );
     }
+}
+
+/// The sensed states of a push-recovery trial under the default controller.
+fn closed_loop_states(robot: &robots::Robot) -> Vec<(DVector<f64>, DVector<f64>)> {
+    let q0 = robot.standing_configuration();
+    let mut ctrl = wbc::cli::setup::balance_controller(robot, q0.as_slice(), 1e-3).unwrap();
+    let config = sim::SimConfig {
+        control_period: 1e-3,
+        ..sim::SimConfig::default()
+    };
+    let mut plant = wbc::cli::setup::simulator(robot, q0.as_slice(), config, None).unwrap();
+    let fid = robot.model.frame_id(&robot.config.torso_frame).unwrap();
+    let frame = &robot.model.frames[fid];
+    let push = if robot.model.name.contains("talos") {
+        100.0
+    } else {
+        120.0
+    };
+    plant.add_push(sim::Push {
+        body: frame.parent.unwrap(),
+        point: frame.placement.translation,
+        force: Vector3::new(0.0, push, 0.0),
+        start: 0.3,
+        duration: 0.1,
+    });
+    let mut states = Vec::new();
+    for _ in 0..1500 {
+        let (q, v) = plant.sense();
+        let tau = ctrl.step(q.as_slice(), v.as_slice()).unwrap().tau.clone();
+        states.push((q, v));
+        plant.step(tau.as_slice()).unwrap();
+    }
+    assert!(plant.fallen().is_none(), "the trial fell");
+    states
+}
+
+/// Independent perturbed standing states.
+fn random_states(robot: &robots::Robot) -> Vec<(DVector<f64>, DVector<f64>)> {
+    let q0 = robot.standing_configuration();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(2);
+    (0..400)
+        .map(|_| {
+            let dq = DVector::from_fn(robot.model.nv, |_, _| rng.random_range(-0.02..0.02));
+            let mut q = q0.clone();
+            dynamics::integrate(&robot.model, q0.as_slice(), dq.as_slice(), q.as_mut_slice())
+                .unwrap();
+            let v = DVector::from_fn(robot.model.nv, |_, _| rng.random_range(-0.1..0.1));
+            (q, v)
+        })
+        .collect()
 }

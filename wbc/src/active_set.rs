@@ -648,8 +648,11 @@ impl ActiveSet {
             match self.cone[p] {
                 ConeState::Apex => continue,
                 ConeState::Boundary(u) => {
-                    if ftn > 0.0 {
-                        self.curvature[p] /= ftn;
+                    // ν/‖f_t‖ taken at the radius the constraint gives, μ f_n: the same at the
+                    // solution, and the right curvature while f_t is still far off the cone.
+                    let radius = if mu * fn_ > 0.0 { mu * fn_ } else { ftn };
+                    if radius > 0.0 {
+                        self.curvature[p] /= radius;
                     }
                     // Through the apex (negative normal force, or a tangential force that turned
                     // by more than a right angle): try the apex.
