@@ -99,6 +99,7 @@ pub struct ActiveSet {
     perp: Vec<[f64; 3]>,
     rows: Vec<Row>,
     hf_e: Vec<f64>,
+    s_fixed: Vec<f64>,
     chol: Vec<f64>,
     e: Vec<f64>,
     b: Vec<f64>,
@@ -181,6 +182,7 @@ impl ActiveSet {
         grow(&mut self.e, max_rows * d.ny, 0.0);
         grow(&mut self.x, max_rows * d.nv, 0.0);
         grow(&mut self.s, max_rows * max_rows, 0.0);
+        grow(&mut self.s_fixed, (d.off + d.n_motion).pow(2), 0.0);
         for v in [
             &mut self.b,
             &mut self.lambda,
@@ -285,10 +287,11 @@ impl ActiveSet {
             self.c[nv + 3 * p + 1] = 0.0;
             self.c[nv + 3 * p + 2] = -stack.force_weight * stack.force_share;
         }
+        self.build_fixed_rows(d, data, stack);
         for round in 1..=MAX_ROUNDS {
-            self.build_rows(d, data, stack, torque_limit);
+            self.build_active_rows(d, data, stack, torque_limit);
             let m = self.rows.len();
-            if m > d.ny || !self.factor(d, stack.force_weight) {
+            if m > d.ny || !self.factor(d, stack.force_weight, round > 1) {
                 return None;
             }
             // Solve, then refine once if the residual asks for it.
@@ -325,8 +328,9 @@ impl ActiveSet {
         None
     }
 
-    /// Writes the KKT rows `E y = b` of the current guess into `e` (row-major, ny per row).
-    fn build_rows(&mut self, d: Dims, data: &Data, stack: &StackedProblem, torque_limit: &[f64]) {
+    /// Writes the rows every guess shares, the unactuated dynamics and the contact motion, into
+    /// `e` (row-major, ny per row).
+    fn build_fixed_rows(&mut self, d: Dims, data: &Data, stack: &StackedProblem) {
         self.rows.clear();
         let mut r = 0;
         // Unactuated dynamics rows: (M q̈ − J_cᵀ F)_k = −h_k.
@@ -347,6 +351,19 @@ impl ActiveSet {
             self.rows.push(Row::Motion);
             r += 1;
         }
+    }
+
+    /// Appends the rows of the current guess's active inequalities after the fixed ones.
+    fn build_active_rows(
+        &mut self,
+        d: Dims,
+        data: &Data,
+        stack: &StackedProblem,
+        torque_limit: &[f64],
+    ) {
+        let n_fixed = d.off + d.n_motion;
+        self.rows.truncate(n_fixed);
+        let mut r = n_fixed;
         for i in 0..d.na {
             let sign = match self.torque[i] {
                 Bound::Free => continue,
@@ -421,23 +438,42 @@ impl ActiveSet {
     }
 
     /// `X = L⁻¹ E_qᵀ`, `Z = H_F⁻¹ E_Fᵀ` and the Schur complement `S = XᵀX + E_F Z`, factorised.
-    fn factor(&mut self, d: Dims, wf: f64) -> bool {
+    /// With `reuse_fixed`, the fixed rows' `X` and their block of `XᵀX` (kept in `s_fixed`) are
+    /// those of the tick's first round: only the active rows' are computed again, and `Z` (which
+    /// a boundary cone's curvature changes).
+    fn factor(&mut self, d: Dims, wf: f64, reuse_fixed: bool) -> bool {
         let (nv, ny, m, nf) = (d.nv, d.ny, self.rows.len(), d.ny - d.nv);
-        for j in 0..m {
+        let n_fixed = d.off + d.n_motion;
+        let first = if reuse_fixed { n_fixed } else { 0 };
+        for j in first..m {
             let xj = &mut self.x[j * nv..(j + 1) * nv];
             xj.copy_from_slice(&self.e[j * ny..j * ny + nv]);
             forward(&self.chol, nv, xj);
+        }
+        for j in 0..m {
             let zj = &mut self.hf_e[j * nf..(j + 1) * nf];
             zj.copy_from_slice(&self.e[j * ny + nv..(j + 1) * ny]);
             apply_force_hessian_inverse(wf, &self.cone, &self.curvature, &self.perp, zj);
         }
+        if !reuse_fixed {
+            for i in 0..n_fixed {
+                for j in 0..=i {
+                    let xi = &self.x[i * nv..(i + 1) * nv];
+                    let xj = &self.x[j * nv..(j + 1) * nv];
+                    self.s_fixed[i * n_fixed + j] = dot(xi, xj);
+                }
+            }
+        }
         for i in 0..m {
             for j in 0..=i {
-                let xi = &self.x[i * nv..(i + 1) * nv];
-                let xj = &self.x[j * nv..(j + 1) * nv];
                 let ei = &self.e[i * ny + nv..(i + 1) * ny];
                 let zj = &self.hf_e[j * nf..(j + 1) * nf];
-                self.s[i * m + j] = dot(xi, xj) + dot(ei, zj);
+                let xx = if i < n_fixed {
+                    self.s_fixed[i * n_fixed + j]
+                } else {
+                    dot(&self.x[i * nv..(i + 1) * nv], &self.x[j * nv..(j + 1) * nv])
+                };
+                self.s[i * m + j] = xx + dot(ei, zj);
             }
         }
         cholesky(&mut self.s[..m * m], m)

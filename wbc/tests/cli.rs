@@ -157,10 +157,11 @@ fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
             rows.keys().take(20).collect::<Vec<_>>()
         );
     }
-    // One value per logged tick (time_us also holds its static series names).
+    // One value per logged tick (+ the static series names of multi-series plots).
     assert_eq!(
-        rows["/plots/qp/iterations"], ticks,
-        "one value per logged tick"
+        rows["/plots/qp/iterations"],
+        ticks + 1,
+        "one value per logged tick + names"
     );
     assert_eq!(
         rows["/plots/qp/time_us"],

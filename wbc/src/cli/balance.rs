@@ -402,7 +402,7 @@ pub fn describe(s: &TrialSummary) -> String {
     format!(
         "{robot}: {outcome}\n  push {:.1} N for {:.3} s at {:.2} s = {:.2} N·s; capture-point bound {:.2} N·s (ratio {:.2})\n  \
          peak CoM excursion {:.4} m, peak capture-point excursion {:.4} m, min capture-point margin {:.4} m\n  \
-         tick {:.0} µs mean ({:.0} assembly + {:.0} solve), {:.0} µs median, {:.0} µs p99, {:.0} µs max; {:.1} % settled by the active set, {:.1} clarabel iterations per tick; {} QP failures over {} ticks\n  \
+         tick {:.0} µs mean ({:.0} assembly + {:.0} solve), {:.0} µs median, {:.0} µs p99, {:.0} µs max; {:.2} % settled by the active set, {:.1} clarabel iterations per tick; {} QP failures over {} ticks\n  \
          plant vs prediction: q̈ RMS {:.3e} ({:.3e} without the push), force RMS {:.3} N{}",
         (s.push.force_n[0].powi(2) + s.push.force_n[1].powi(2) + s.push.force_n[2].powi(2)).sqrt(),
         s.push.duration_s,

@@ -22,8 +22,11 @@ fn default_layout() -> rerun::blueprint::Blueprint {
     };
     let plots = Grid::new([
         plot("QP time (µs)", "/plots/qp/time_us"),
-        plot("QP iterations", "/plots/qp/iterations"),
-        plot("QP status (1 = fallback)", "/plots/qp/status"),
+        plot("QP iterations and active set", "/plots/qp/iterations"),
+        plot(
+            "QP path (0 active set, 1 clarabel, 2 fallback)",
+            "/plots/qp/status",
+        ),
         plot("joint torques (N·m)", "/plots/torque/applied"),
         plot("torque / limit", "/plots/torque/utilisation"),
         plot("task errors", "/plots/tracking"),
@@ -195,7 +198,15 @@ impl Recorder {
         ))?;
         log(series(
             "plots/qp/time_us",
-            vec!["clarabel solve (µs)".into(), "assembly (µs)".into()],
+            vec!["solve (µs)".into(), "assembly (µs)".into()],
+        ))?;
+        log(series(
+            "plots/qp/iterations",
+            vec![
+                "clarabel iterations".into(),
+                "active-set rounds".into(),
+                "active inequality rows".into(),
+            ],
         ))?;
         log(series(
             "plots/energy",
@@ -307,12 +318,20 @@ impl Recorder {
         );
         let _ = rec.log(
             "plots/qp/iterations",
-            &rerun::Scalars::single(s.iterations as f64),
+            &rerun::Scalars::new([
+                s.iterations as f64,
+                s.active_set_rounds as f64,
+                s.active_rows as f64,
+            ]),
         );
         let _ = rec.log("plots/qp/objective", &rerun::Scalars::single(s.objective));
         let _ = rec.log(
             "plots/qp/status",
-            &rerun::Scalars::single(if cmd.status.is_solved() { 0.0 } else { 1.0 }),
+            &rerun::Scalars::single(match (cmd.status.is_solved(), s.path) {
+                (true, crate::SolvePath::ActiveSet) => 0.0,
+                (true, _) => 1.0,
+                (false, _) => 2.0,
+            }),
         );
         // One entity per plot, several series each (the viewer draws one view per entity).
         let tau = plant.last_report().tau_applied.as_slice();
