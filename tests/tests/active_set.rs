@@ -2,7 +2,7 @@
 //! 1e-12, iterative refinement on): on seeded campaigns of random states (each from a cold guess)
 //! and along closed-loop push-recovery trials (warm-started tick to tick), wherever the active set
 //! settles a tick, its command satisfies every constraint, its objective is no higher than
-//! clarabel's, and its q̈, contact forces and torques are clarabel's optimum.
+//! clarabel's, and clarabel's solution lies within its own tolerance of it.
 
 use integration_tests::check_constraints;
 use nalgebra::{DVector, Vector3};
@@ -30,9 +30,21 @@ fn reference(robot: &Robot, tol: f64) -> Controller {
     c
 }
 
-/// Largest difference of two commands' q̈, forces and torques, each relative to max(1, ‖·‖∞) of
-/// the reference; and the objective excess `(J_a − J_b) / max(1, |J_b|)`.
-fn difference(a: &Command, b: &Command) -> (f64, f64, f64, f64) {
+/// The comparison of the active-set command `a` with a reference `b` solved to tolerance ε:
+/// q̈'s largest difference relative to max(1, ‖q̈_b‖∞); the distance of the two points in the
+/// cost's own metric, `½ Δq̈ᵀHΔq̈ + ½ w_F ‖ΔF‖²`, and the objective excess `J_a − J_b`, both in units
+/// of `ε max(1, |J_b|)`; and, for the record, the forces' and torques' largest relative
+/// differences.
+#[derive(Clone, Copy, Debug, Default)]
+struct Difference {
+    qdd: f64,
+    metric: f64,
+    objective: f64,
+    forces: f64,
+    tau: f64,
+}
+
+fn difference(fast: &Controller, b: &Command, eps: f64) -> Difference {
     fn rel(x: &[f64], y: &[f64]) -> f64 {
         let scale = y.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
         x.iter()
@@ -40,28 +52,39 @@ fn difference(a: &Command, b: &Command) -> (f64, f64, f64, f64) {
             .fold(0.0_f64, |m, (p, q)| m.max((p - q).abs()))
             / scale
     }
+    let a = fast.command();
+    let st = fast.stacked_problem();
+    let dq = &a.qdd - &b.qdd;
+    let mut metric = 0.5 * dq.dot(&(&st.hessian * &dq));
+    for (fa, fb) in a.forces.iter().zip(&b.forces) {
+        metric += 0.5 * st.force_weight * (fa - fb).norm_squared();
+    }
+    let unit = eps * b.stats.objective.abs().max(1.0);
     let flat =
         |f: &[Vector3<f64>]| -> Vec<f64> { f.iter().flat_map(|v| [v.x, v.y, v.z]).collect() };
-    (
-        rel(a.qdd.as_slice(), b.qdd.as_slice()),
-        rel(&flat(&a.forces), &flat(&b.forces)),
-        rel(a.tau.as_slice(), b.tau.as_slice()),
-        (a.stats.objective - b.stats.objective) / b.stats.objective.abs().max(1.0),
-    )
+    Difference {
+        qdd: rel(a.qdd.as_slice(), b.qdd.as_slice()),
+        metric: metric / unit,
+        objective: (a.stats.objective - b.stats.objective) / unit,
+        forces: rel(&flat(&a.forces), &flat(&b.forces)),
+        tau: rel(a.tau.as_slice(), b.tau.as_slice()),
+    }
 }
 
-/// Agreement tolerances. The optimum is unique (positive-definite Hessian) and the active set's
-/// KKT residual is below 1e-9, so the differences are clarabel's: it stops at a relative gap ε,
-/// which leaves a direction of curvature w off the optimum by up to √(2ε|J|/w). The force split
-/// between the corners of one sole is weighted only by the regulariser (w_F = 1e-5), hence forces
-/// (and the torques built from them) off by ~1e-6 relative at ε = 1e-12 — and 10× more at
-/// ε = 1e-10, as that √ predicts (measured). q̈ is weighted by the tasks and agrees far closer; the
-/// objective, the sharp test, agrees to rounding (clarabel's point may be infeasible by ε, so
-/// its objective may be lower by about that). Given for ε = 1e-12; scaled by √(ε/1e-12).
+/// Agreement bounds. The optimum is unique (the Hessian is positive definite on y = [q̈ | F]) and
+/// the active set returns it to a KKT residual below 1e-9, so the differences are clarabel's. It
+/// stops when its gap and residuals are below ε (relative), so its objective is within about
+/// ε max(1, |J|) of the optimum: the active set's objective may not exceed it by more
+/// (`OBJECTIVE_BOUND`, in those units). By strong convexity a feasible point's distance from the
+/// optimum in the cost's metric, `½‖y − y*‖²_H`, is at most its objective excess, so clarabel's point
+/// lies within a few ε|J| of the active set's (`METRIC_BOUND`, 10× for its residual
+/// infeasibility). In that metric the force split between the corners of one sole weighs only
+/// w_F = 1e-5, so forces and torques may differ by √(2·10ε|J|/w_F) (≈ 1e-6 relative at ε = 1e-12,
+/// 10× more at 1e-10, as measured: recorded, not asserted separately); q̈, weighted by the tasks,
+/// agrees to 1e-6 relative (scaled by √(ε/1e-12)).
+const OBJECTIVE_BOUND: f64 = 1.0;
+const METRIC_BOUND: f64 = 10.0;
 const QDD_TOL: f64 = 1e-6;
-const FORCE_TOL: f64 = 3e-5;
-const TAU_TOL: f64 = 3e-5;
-const OBJECTIVE_TOL: f64 = 1e-11;
 
 #[derive(Default, Debug)]
 struct Tally {
@@ -70,7 +93,7 @@ struct Tally {
     reference_failed: usize,
     loose_reference: usize,
     with_active_rows: usize,
-    worst: (f64, f64, f64, f64),
+    worst: Difference,
 }
 
 impl Tally {
@@ -83,6 +106,7 @@ impl Tally {
             return;
         }
         self.settled += 1;
+        assert!(a.tau.iter().all(|t| t.is_finite()));
         check_constraints(fast, q, v).unwrap();
         // clarabel does not always reach 1e-12 (it then stops "almost solved" or fails).
         let Some(k) = refs.iter().position(|b| b.status == wbc::Status::Solved) else {
@@ -90,19 +114,17 @@ impl Tally {
             return;
         };
         self.loose_reference += k;
-        let b = refs[k];
-        let scale = (REFERENCE_TOLERANCES[k] / REFERENCE_TOLERANCES[0]).sqrt();
         self.with_active_rows += (a.stats.active_rows > 0) as usize;
-        let d = difference(a, b);
-        assert!(a.tau.iter().all(|t| t.is_finite()));
-        // Worst differences in units of the ε = 1e-12 tolerances.
-        let (k2, k1) = (scale * scale, scale);
-        self.worst = (
-            self.worst.0.max(d.0 / k1),
-            self.worst.1.max(d.1 / k1),
-            self.worst.2.max(d.2 / k1),
-            self.worst.3.max(d.3 / k2),
-        );
+        let eps = REFERENCE_TOLERANCES[k];
+        let d = difference(fast, refs[k], eps);
+        // q̈, forces and torques in units of their ε = 1e-12 scale.
+        let s = (eps / REFERENCE_TOLERANCES[0]).sqrt();
+        let w = &mut self.worst;
+        w.qdd = w.qdd.max(d.qdd / s);
+        w.metric = w.metric.max(d.metric);
+        w.objective = w.objective.max(d.objective);
+        w.forces = w.forces.max(d.forces / s);
+        w.tau = w.tau.max(d.tau / s);
     }
 
     fn check(&self, what: &str, min_settled: f64) {
@@ -119,11 +141,18 @@ impl Tally {
             self.loose_reference,
             self.reference_failed
         );
-        let (dq, df, dt, dj) = self.worst;
-        assert!(dq <= QDD_TOL, "{what}: q̈ differs by {dq:e}");
-        assert!(df <= FORCE_TOL, "{what}: forces differ by {df:e}");
-        assert!(dt <= TAU_TOL, "{what}: torques differ by {dt:e}");
-        assert!(dj <= OBJECTIVE_TOL, "{what}: objective higher by {dj:e}");
+        let w = &self.worst;
+        assert!(w.qdd <= QDD_TOL, "{what}: q̈ differs by {:e}", w.qdd);
+        assert!(
+            w.metric <= METRIC_BOUND,
+            "{what}: the solutions are {} ε|J| apart in the cost's metric",
+            w.metric
+        );
+        assert!(
+            w.objective <= OBJECTIVE_BOUND,
+            "{what}: objective higher by {} ε|J|",
+            w.objective
+        );
     }
 }
 
@@ -216,4 +245,11 @@ fn active_set_equals_clarabel_along_a_talos_push_recovery() {
         t.with_active_rows > 0,
         "the push makes some inequality active"
     );
+}
+
+#[test]
+fn active_set_equals_clarabel_along_a_solo12_push_recovery() {
+    // Point feet: 3 motion rows and one cone per foot.
+    let t = closed_loop("solo12", 15.0, 1.0);
+    t.check("solo12, closed loop", 0.98);
 }

@@ -70,8 +70,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for tick in 0..5 {
         let cmd = ctrl.step(q.as_slice(), v.as_slice())?;
         println!(
-            "tick {tick}: {:?}, {} iterations, {:.0} µs; τ_knee = {:+.2} N·m, Σf_z = {:.1} N",
+            "tick {tick}: {:?} by {:?} ({} active-set rounds, {} clarabel iterations), {:.0} µs; \
+             τ_knee = {:+.2} N·m, Σf_z = {:.1} N",
             cmd.status,
+            cmd.stats.path,
+            cmd.stats.active_set_rounds,
             cmd.stats.iterations,
             cmd.stats.assemble_us + cmd.stats.solve_us,
             cmd.tau[3],

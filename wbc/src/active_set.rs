@@ -24,6 +24,9 @@
 //! (û = f_t/‖f_t‖), and the Lagrangian's curvature `ν ∇²φ = (ν/‖f_t‖) t⊥t⊥ᵀ` (t⊥ the tangent
 //! orthogonal to û) enters the point's 3 × 3 force Hessian; rounds repeat until û agrees with the
 //! solution's direction (quadratic convergence), where the row's KKT conditions are the cone's.
+//! ‖f_t‖ is taken as the radius the constraint gives, μ f_n (the same at the solution), and a cone
+//! that has just reached its boundary starts with a stiff curvature ([`ENTRY_CURVATURE`]) until its
+//! multiplier is known, so that its tangential force does not swing across on the first round.
 
 // The kernels below index rows and columns as the formulas in these docs do.
 #![allow(clippy::needless_range_loop)]
@@ -37,6 +40,9 @@ pub const MAX_ROUNDS: usize = 10;
 pub const PRIMAL_TOL: f64 = 1e-9;
 /// Dual tolerance: a multiplier may have the wrong sign by this much, relative to max(1, max |λ|).
 pub const DUAL_TOL: f64 = 1e-9;
+/// Curvature a cone gets on its first round on the boundary, before its multiplier is known: stiff,
+/// so that the tangential force stays along the chosen direction instead of swinging across.
+pub const ENTRY_CURVATURE: f64 = 1.0;
 /// Largest accepted KKT residual (relative).
 pub const KKT_TOL: f64 = 1e-9;
 
@@ -91,6 +97,7 @@ pub struct ActiveSetInfo {
 /// work space.
 #[derive(Clone, Debug, Default)]
 pub struct ActiveSet {
+    rounds: u32,
     torque: Vec<Bound>,
     qdd: Vec<Bound>,
     normal: Vec<Bound>,
@@ -137,6 +144,11 @@ impl ActiveSet {
         self.normal.iter_mut().for_each(|b| *b = Bound::Free);
         self.cone.iter_mut().for_each(|c| *c = ConeState::Interior);
         self.curvature.iter_mut().for_each(|c| *c = 0.0);
+    }
+
+    /// KKT solves (rounds) the last [`ActiveSet::solve`] used, settled or not.
+    pub fn rounds(&self) -> u32 {
+        self.rounds
     }
 
     /// The solution's `[q̈ | F]` (valid after an accepted [`ActiveSet::solve`]).
@@ -242,7 +254,7 @@ impl ActiveSet {
             } else {
                 ConeState::Interior
             };
-            self.curvature[p] = 0.0;
+            self.curvature[p] = ENTRY_CURVATURE;
             self.normal[p] = if self.cone[p] == ConeState::Apex {
                 Bound::Free
             } else {
@@ -288,7 +300,9 @@ impl ActiveSet {
             self.c[nv + 3 * p + 2] = -stack.force_weight * stack.force_share;
         }
         self.build_fixed_rows(d, data, stack);
+        self.rounds = 0;
         for round in 1..=MAX_ROUNDS {
+            self.rounds = round as u32;
             self.build_active_rows(d, data, stack, torque_limit);
             let m = self.rows.len();
             if m > d.ny || !self.factor(d, stack.force_weight, round > 1) {
@@ -633,7 +647,7 @@ impl ActiveSet {
                         } else {
                             ConeState::Boundary([-z1 / zt, -z2 / zt])
                         };
-                        self.curvature[p] = 0.0;
+                        self.curvature[p] = ENTRY_CURVATURE;
                         ok = false;
                     }
                     j += 2;
@@ -723,7 +737,7 @@ impl ActiveSet {
                             continue;
                         } else if ftn > 0.0 {
                             self.cone[p] = ConeState::Boundary([ft[0] / ftn, ft[1] / ftn]);
-                            self.curvature[p] = 0.0;
+                            self.curvature[p] = ENTRY_CURVATURE;
                         }
                     }
                 }

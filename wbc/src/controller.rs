@@ -563,7 +563,7 @@ impl Controller {
                 self.settings.joint_limits,
             );
             stats.solve_us = t_solve.elapsed().as_secs_f64() * 1e6;
-            stats.active_set_rounds = crate::active_set::MAX_ROUNDS as u32;
+            stats.active_set_rounds = self.active_set.rounds();
             if let Some(info) = settled {
                 let nv = self.model.nv;
                 let y = self.active_set.y();
