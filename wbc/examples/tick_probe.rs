@@ -10,9 +10,8 @@
 //! per variant, the median, p99 and max wall-clock tick (µs), the share of ticks the active set
 //! settled, its mean rounds and the mean clarabel iterations. The README's tick tables come from it.
 
-use nalgebra::{DVector, Vector3};
-use rand::{Rng, SeedableRng};
 use std::time::Instant;
+use wbc::cli::states::{push_trial_states, random_standing_states};
 
 /// A named change to the controller settings.
 type Variant = (&'static str, Box<dyn Fn(&mut wbc::Settings)>);
@@ -22,8 +21,11 @@ fn main() {
     let set = std::env::args().nth(2).unwrap_or("closed-loop".into());
     let robot = robots::Robot::builtin(&name).unwrap();
     let states = match set.as_str() {
-        "closed-loop" => closed_loop_states(&robot),
-        "random" => random_states(&robot),
+        "closed-loop" => {
+            let push = if name == "talos" { 100.0 } else { 120.0 };
+            push_trial_states(&robot, push, 1500).unwrap()
+        }
+        "random" => random_standing_states(&robot, 400, 2),
         other => panic!("unknown state set '{other}' (closed-loop or random)"),
     };
     let variants: Vec<Variant> = vec![
@@ -71,54 +73,4 @@ fn main() {
             its / n
         );
     }
-}
-
-/// The sensed states of a push-recovery trial under the default controller.
-fn closed_loop_states(robot: &robots::Robot) -> Vec<(DVector<f64>, DVector<f64>)> {
-    let q0 = robot.standing_configuration();
-    let mut ctrl = wbc::cli::setup::balance_controller(robot, q0.as_slice(), 1e-3).unwrap();
-    let config = sim::SimConfig {
-        control_period: 1e-3,
-        ..sim::SimConfig::default()
-    };
-    let mut plant = wbc::cli::setup::simulator(robot, q0.as_slice(), config, None).unwrap();
-    let fid = robot.model.frame_id(&robot.config.torso_frame).unwrap();
-    let frame = &robot.model.frames[fid];
-    let push = if robot.model.name.contains("talos") {
-        100.0
-    } else {
-        120.0
-    };
-    plant.add_push(sim::Push {
-        body: frame.parent.unwrap(),
-        point: frame.placement.translation,
-        force: Vector3::new(0.0, push, 0.0),
-        start: 0.3,
-        duration: 0.1,
-    });
-    let mut states = Vec::new();
-    for _ in 0..1500 {
-        let (q, v) = plant.sense();
-        let tau = ctrl.step(q.as_slice(), v.as_slice()).unwrap().tau.clone();
-        states.push((q, v));
-        plant.step(tau.as_slice()).unwrap();
-    }
-    assert!(plant.fallen().is_none(), "the trial fell");
-    states
-}
-
-/// Independent perturbed standing states.
-fn random_states(robot: &robots::Robot) -> Vec<(DVector<f64>, DVector<f64>)> {
-    let q0 = robot.standing_configuration();
-    let mut rng = rand::rngs::StdRng::seed_from_u64(2);
-    (0..400)
-        .map(|_| {
-            let dq = DVector::from_fn(robot.model.nv, |_, _| rng.random_range(-0.02..0.02));
-            let mut q = q0.clone();
-            dynamics::integrate(&robot.model, q0.as_slice(), dq.as_slice(), q.as_mut_slice())
-                .unwrap();
-            let v = DVector::from_fn(robot.model.nv, |_, _| rng.random_range(-0.1..0.1));
-            (q, v)
-        })
-        .collect()
 }

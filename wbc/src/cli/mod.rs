@@ -11,6 +11,7 @@ pub mod record;
 pub mod rrd;
 pub mod setup;
 pub mod soak;
+pub mod states;
 pub mod sweep;
 
 use std::sync::atomic::{AtomicBool, Ordering};
