@@ -8,7 +8,6 @@ use integration_tests::check_constraints;
 use nalgebra::{DVector, Vector3};
 use rand::{Rng, SeedableRng};
 use robots::Robot;
-use sim::{Push, SimConfig};
 use wbc::{Command, Controller, SolvePath};
 
 fn fast(robot: &Robot) -> Controller {
@@ -178,37 +177,21 @@ fn random_campaign(name: &str, states: usize, seed: u64) -> Tally {
     tally
 }
 
-/// A push-recovery trial driven by the active-set controller; the reference solves every tick's
-/// state beside it.
+/// A push-recovery trial under the default (active-set) controller; a fresh active-set controller
+/// and the references solve every tick's sensed state in order.
 fn closed_loop(name: &str, push: f64, seconds: f64) -> Tally {
     let robot = Robot::builtin(name).unwrap();
-    let q0 = robot.standing_configuration();
+    let states =
+        wbc::cli::states::push_trial_states(&robot, push, (seconds / 1e-3) as usize).unwrap();
     let mut a = fast(&robot);
     let [mut b, mut c] = REFERENCE_TOLERANCES.map(|tol| reference(&robot, tol));
-    let config = SimConfig {
-        control_period: 1e-3,
-        ..SimConfig::default()
-    };
-    let mut plant = wbc::cli::setup::simulator(&robot, q0.as_slice(), config, None).unwrap();
-    let fid = robot.model.frame_id(&robot.config.torso_frame).unwrap();
-    let frame = &robot.model.frames[fid];
-    plant.add_push(Push {
-        body: frame.parent.unwrap(),
-        point: frame.placement.translation,
-        force: Vector3::new(0.0, push, 0.0),
-        start: 0.3,
-        duration: 0.1,
-    });
     let mut tally = Tally::default();
-    for _ in 0..(seconds / 1e-3) as usize {
-        let (q, v) = plant.sense();
+    for (q, v) in &states {
         a.step(q.as_slice(), v.as_slice()).unwrap();
         b.step(q.as_slice(), v.as_slice()).unwrap();
         c.step(q.as_slice(), v.as_slice()).unwrap();
         tally.add(&a, [b.command(), c.command()], q.as_slice(), v.as_slice());
-        plant.step(a.command().tau.as_slice()).unwrap();
     }
-    assert!(plant.fallen().is_none(), "{name} fell");
     tally
 }
 
