@@ -96,7 +96,7 @@ enum Command {
 /// Robot selection flags shared by the experiment commands.
 #[derive(clap::Args, Clone)]
 struct RobotArgs {
-    /// Built-in robot: biped or solo12.
+    /// Built-in robot: biped, solo12 or talos.
     #[arg(long, default_value = "biped", conflicts_with = "robot_config")]
     robot: String,
     /// URDF of your own robot (with --robot-config; overrides the config's `urdf` key).
@@ -149,6 +149,9 @@ struct BalanceArgs {
     /// Actuator delay in control periods.
     #[arg(long, default_value_t = 0)]
     delay: usize,
+    /// Solve every tick with clarabel (the exact active-set solve off), for comparison.
+    #[arg(long)]
+    clarabel_only: bool,
     /// Recording file.
     #[arg(long, default_value = "balance.rrd")]
     save: PathBuf,
@@ -269,6 +272,7 @@ fn balance(a: BalanceArgs) -> Result<(), String> {
         noise: a.noise,
         delay: a.delay,
         log_every: a.log_every,
+        clarabel_only: a.clarabel_only,
         ..Default::default()
     };
     let names: Vec<String> = cli::setup::contact_points(&robot)

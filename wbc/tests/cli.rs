@@ -412,3 +412,42 @@ fn a_recording_cut_short_still_holds_what_was_written_before_the_cut() {
     );
     assert!(rows.contains_key("/world/robot/pelvis"));
 }
+
+#[test]
+fn clarabel_only_turns_the_active_set_off_and_survives_the_same_push() {
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let out = wbc()
+            .args([
+                "balance",
+                "--duration",
+                "1.5",
+                "--push-start",
+                "0.5",
+                "--no-save",
+                "--json",
+            ])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let (fast, full) = (run(&[]), run(&["--clarabel-only"]));
+    assert!(fast["active_set_share"].as_f64().unwrap() > 0.95, "{fast}");
+    assert_eq!(full["active_set_share"].as_f64().unwrap(), 0.0);
+    for j in [&fast, &full] {
+        assert!(j["fell_at_s"].is_null(), "{j}");
+        assert_eq!(j["qp_failures"].as_u64().unwrap(), 0);
+    }
+    // The same optimum each tick, clarabel's to its 1e-6 tolerance: the two closed loops stay
+    // together (measured: peak CoM excursions 1.8e-4 apart, relative).
+    let (a, b) = (
+        fast["peak_com_error_m"].as_f64().unwrap(),
+        full["peak_com_error_m"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() < 1e-3 * b, "{a} vs {b}");
+}

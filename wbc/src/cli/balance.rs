@@ -40,6 +40,8 @@ pub struct TrialOptions {
     /// At the push start, re-make the first contact with a force ramp of this duration (s): the
     /// push lands while that foot's force bound ramps up from zero.
     pub ramp_at_push: Option<f64>,
+    /// Solve every tick with clarabel (the active-set solve off), for comparison.
+    pub clarabel_only: bool,
 }
 
 impl Default for TrialOptions {
@@ -58,6 +60,7 @@ impl Default for TrialOptions {
             effort_scale: 1.0,
             patch: None,
             ramp_at_push: None,
+            clarabel_only: false,
         }
     }
 }
@@ -188,6 +191,7 @@ pub fn run_trial(
     let dt = 1e-3;
     let mut ctrl =
         setup::balance_controller(robot, q0.as_slice(), dt).map_err(|e| e.to_string())?;
+    ctrl.settings.active_set = !opts.clarabel_only;
     let mut config = SimConfig {
         control_period: dt,
         seed: opts.seed,
