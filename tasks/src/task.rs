@@ -48,6 +48,14 @@ pub trait Task: Send {
     fn error(&self) -> &DVector<f64> {
         &self.rows().error
     }
+    /// Adds the task's weighted least-squares terms to a cost over q̈,
+    /// `½ w ‖A q̈ − b‖² = ½ q̈ᵀ(w AᵀA)q̈ − (w Aᵀb)ᵀq̈ + const`: `H += w AᵀA`, `g −= w Aᵀb`. The
+    /// default multiplies `A` out; a task with structure (a selection matrix) adds it directly.
+    fn add_to_cost(&self, weight: f64, h: &mut DMatrix<f64>, g: &mut DVector<f64>) {
+        let (a, b) = (self.matrix(), self.vector());
+        h.gemm_tr(weight, a, a, 1.0);
+        g.gemv_tr(-weight, a, b, 1.0);
+    }
 }
 
 /// A task's rows `A q̈ = b` and its tracking error, preallocated.
@@ -273,6 +281,14 @@ impl Task for PostureTask {
     }
     fn set_reference(&mut self, reference: &VectorReference) -> bool {
         self.reference.assign(reference)
+    }
+    /// `A` selects the actuated joints, so `w AᵀA` is `w` on their diagonal entries.
+    fn add_to_cost(&self, weight: f64, h: &mut DMatrix<f64>, g: &mut DVector<f64>) {
+        for (i, b) in self.rows.b.iter().enumerate() {
+            let k = self.offset + i;
+            h[(k, k)] += weight;
+            g[k] -= weight * b;
+        }
     }
 }
 

@@ -684,9 +684,7 @@ impl Controller {
         h.as_mut_slice().fill(0.0);
         g.as_mut_slice().fill(0.0);
         for entry in self.tasks.iter().filter(|t| t.level == level) {
-            let (at, bt) = (entry.task.matrix(), entry.task.vector());
-            h.gemm_tr(entry.weight, at, at, 1.0);
-            g.gemv_tr(-entry.weight, at, bt, 1.0);
+            entry.task.add_to_cost(entry.weight, h, g);
         }
         for i in 0..nv {
             h[(i, i)] += self.settings.qdd_regularization;
