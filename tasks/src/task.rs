@@ -50,11 +50,23 @@ pub trait Task: Send {
     }
     /// Adds the task's weighted least-squares terms to a cost over q̈,
     /// `½ w ‖A q̈ − b‖² = ½ q̈ᵀ(w AᵀA)q̈ − (w Aᵀb)ᵀq̈ + const`: `H += w AᵀA`, `g −= w Aᵀb`. The
-    /// default multiplies `A` out; a task with structure (a selection matrix) adds it directly.
+    /// default adds one rank-1 term `w aᵣaᵣᵀ` per row over the row's nonzero columns (a frame or
+    /// CoM Jacobian row is zero outside the joints that move it); a task with more structure (a
+    /// selection matrix) adds its terms directly.
     fn add_to_cost(&self, weight: f64, h: &mut DMatrix<f64>, g: &mut DVector<f64>) {
         let (a, b) = (self.matrix(), self.vector());
-        h.gemm_tr(weight, a, a, 1.0);
-        g.gemv_tr(-weight, a, b, 1.0);
+        for r in 0..a.nrows() {
+            for i in 0..a.ncols() {
+                let ai = weight * a[(r, i)];
+                if ai == 0.0 {
+                    continue;
+                }
+                g[i] -= ai * b[r];
+                for j in 0..a.ncols() {
+                    h[(i, j)] += ai * a[(r, j)];
+                }
+            }
+        }
     }
 }
 

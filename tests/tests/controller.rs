@@ -376,3 +376,57 @@ fn unknown_names_are_errors() {
     let dup = PostureTask::new(&robot.model, robot.standing_configuration().as_slice(), 1.0);
     assert!(ctrl.add_task(Box::new(dup), 1.0).is_err());
 }
+
+#[test]
+fn structured_cost_terms_equal_the_generic_formula() {
+    // Each task's `add_to_cost` (a diagonal for the posture, sparse rank-1 rows for the others)
+    // must add exactly w AᵀA and −w Aᵀb.
+    let robot = biped();
+    let model = &robot.model;
+    let q0 = robot.standing_configuration();
+    let (q, v) = perturbed_state(&robot, &q0, 5, 0.05);
+    let mut data = Data::new(model);
+    dynamics::compute_all_terms(model, &mut data, q.as_slice(), v.as_slice()).unwrap();
+    let ctx = tasks::TaskContext {
+        model,
+        data: &data,
+        q: q.as_slice(),
+        v: v.as_slice(),
+        time: 0.0,
+    };
+    let torso = model.frame_id(&robot.config.torso_frame).unwrap();
+    let mut list: Vec<Box<dyn tasks::Task>> = vec![
+        Box::new(PostureTask::new(model, q0.as_slice(), 30.0)),
+        Box::new(ComTask::new(model.nv, Vector3::new(0.01, 0.0, 0.7), 40.0)),
+        Box::new(FrameTask::new(
+            "torso",
+            model,
+            torso,
+            [false, false, false, true, true, true],
+            Vector3::zeros(),
+            nalgebra::Matrix3::identity(),
+            20.0,
+        )),
+    ];
+    for task in &mut list {
+        task.update(&ctx);
+        let (a, b) = (task.matrix(), task.vector());
+        let w = 0.7;
+        let mut h = nalgebra::DMatrix::from_element(model.nv, model.nv, 0.5);
+        let mut g = DVector::from_element(model.nv, -0.25);
+        let (h0, g0) = (h.clone(), g.clone());
+        task.add_to_cost(w, &mut h, &mut g);
+        let h_ref = h0 + a.transpose() * a * w;
+        let g_ref = g0 - a.transpose() * b * w;
+        assert!(
+            (h - &h_ref).amax() <= 1e-12 * h_ref.amax(),
+            "{}",
+            task.name()
+        );
+        assert!(
+            (g - &g_ref).amax() <= 1e-12 * g_ref.amax().max(1.0),
+            "{}",
+            task.name()
+        );
+    }
+}

@@ -838,10 +838,7 @@ fn cholesky(a: &mut [f64], n: usize) -> bool {
         let ljj = d.sqrt();
         a[j * n + j] = ljj;
         for i in j + 1..n {
-            let mut s = a[i * n + j];
-            for k in 0..j {
-                s -= a[i * n + k] * a[j * n + k];
-            }
+            let s = a[i * n + j] - dot(&a[i * n..i * n + j], &a[j * n..j * n + j]);
             a[i * n + j] = s / ljj;
         }
     }
