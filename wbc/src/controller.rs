@@ -97,11 +97,14 @@ pub struct Stats {
     pub active_rows: u32,
     /// Interior-point iterations (0 when the active set settled the tick).
     pub iterations: u32,
-    /// Primal residual.
+    /// Primal residual: clarabel's, or the active set's largest equality-row residual relative
+    /// to max(1, ‖b‖∞).
     pub r_prim: f64,
-    /// Dual residual.
+    /// Dual residual: clarabel's, or the active set's largest stationarity residual relative to
+    /// max(1, ‖c‖∞).
     pub r_dual: f64,
-    /// Objective value.
+    /// Objective value `½ xᵀPx + qᵀx` (without the constant of the task residuals), the same
+    /// function for both solvers.
     pub objective: f64,
     /// The status of the solve that decided the tick, as text ("active set" or clarabel's).
     pub solver_status: &'static str,
