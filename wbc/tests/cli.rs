@@ -13,6 +13,26 @@ fn wbc() -> Command {
     Command::new(env!("CARGO_BIN_EXE_wbc"))
 }
 
+/// `wbc balance --json ARGS…`: requires exit status 0 (whatever the trial's outcome) and returns
+/// the summary printed on stdout.
+fn balance_json<I, S>(args: I) -> serde_json::Value
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    let out = wbc()
+        .args(["balance", "--json"])
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
+}
+
 #[test]
 fn check_dynamics_passes_on_every_reference_at_1e9() {
     let files = [
@@ -103,18 +123,12 @@ fn tmp(name: &str) -> PathBuf {
 #[test]
 fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
     let rrd = tmp("default.rrd");
-    let out = wbc()
-        .args(["balance", "--json", "--duration", "2.0", "--save"])
-        .arg(&rrd)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let j: serde_json::Value =
-        serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
+    let j = balance_json([
+        "--duration".as_ref(),
+        "2.0".as_ref(),
+        "--save".as_ref(),
+        rrd.as_os_str(),
+    ]);
     for key in [
         "survived",
         "fell_at_s",
@@ -173,24 +187,8 @@ fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
 
 #[test]
 fn a_push_far_above_the_bound_is_reported_as_a_fall_not_a_crash() {
-    let out = wbc()
-        .args([
-            "balance",
-            "--json",
-            "--no-save",
-            "--push-force",
-            "0,900,0",
-            "--duration",
-            "3",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "exit status 0 whatever the outcome: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // Exit status 0 whatever the outcome (checked by the helper).
+    let j = balance_json(["--no-save", "--push-force", "0,900,0", "--duration", "3"]);
     assert_eq!(j["survived"], false);
     let t = j["fell_at_s"].as_f64().expect("fall time");
     assert!(t > 1.0 && t < 3.0, "fell at {t}");
@@ -292,26 +290,15 @@ fn bad_robot_configs_name_the_key() {
 
 #[test]
 fn solo12_config_works_with_the_same_commands() {
-    let out = wbc()
-        .args([
-            "balance",
-            "--robot",
-            "solo12",
-            "--json",
-            "--no-save",
-            "--push-force",
-            "3,0,0",
-            "--duration",
-            "2",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let j = balance_json([
+        "--robot",
+        "solo12",
+        "--no-save",
+        "--push-force",
+        "3,0,0",
+        "--duration",
+        "2",
+    ]);
     assert_eq!(j["survived"], true, "{j}");
 }
 
@@ -415,26 +402,9 @@ fn a_recording_cut_short_still_holds_what_was_written_before_the_cut() {
 
 #[test]
 fn clarabel_only_turns_the_active_set_off_and_survives_the_same_push() {
-    let run = |extra: &[&str]| -> serde_json::Value {
-        let out = wbc()
-            .args([
-                "balance",
-                "--duration",
-                "1.5",
-                "--push-start",
-                "0.5",
-                "--no-save",
-                "--json",
-            ])
-            .args(extra)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice(&out.stdout).unwrap()
+    let run = |extra: &[&str]| {
+        let base = ["--duration", "1.5", "--push-start", "0.5", "--no-save"];
+        balance_json(base.iter().chain(extra))
     };
     let (fast, full) = (run(&[]), run(&["--clarabel-only"]));
     assert!(fast["active_set_share"].as_f64().unwrap() > 0.95, "{fast}");
