@@ -20,17 +20,25 @@ where
     I: IntoIterator<Item = S>,
     S: AsRef<std::ffi::OsStr>,
 {
-    let out = wbc()
-        .args(["balance", "--json"])
-        .args(args)
-        .output()
-        .unwrap();
+    let mut all: Vec<std::ffi::OsString> = vec!["balance".into(), "--json".into()];
+    all.extend(args.into_iter().map(|a| a.as_ref().to_os_string()));
+    let out = run_ok(&all);
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
+}
+
+/// Runs `wbc ARGS…` and requires exit status 0 (stderr in the message otherwise).
+fn run_ok<I, S>(args: I) -> std::process::Output
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    let out = wbc().args(args).output().unwrap();
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
+    out
 }
 
 #[test]
@@ -305,16 +313,13 @@ fn solo12_config_works_with_the_same_commands() {
 #[test]
 fn ellipsoids_recording_has_one_pair_of_ellipsoids_per_step() {
     let rrd = tmp("ellipsoids.rrd");
-    let out = wbc()
-        .args(["ellipsoids", "--steps", "30", "--save"])
-        .arg(&rrd)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_ok([
+        "ellipsoids".as_ref(),
+        "--steps".as_ref(),
+        "30".as_ref(),
+        "--save".as_ref(),
+        rrd.as_os_str(),
+    ]);
     let rows = wbc::cli::rrd::entity_rows(&rrd.to_string_lossy()).unwrap();
     assert_eq!(rows["/world/velocity_ellipsoid"], 30);
     assert_eq!(rows["/world/force_ellipsoid"], 30);
