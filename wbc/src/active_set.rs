@@ -83,8 +83,6 @@ enum Row {
 /// The result of an accepted solve.
 #[derive(Clone, Copy, Debug)]
 pub struct ActiveSetInfo {
-    /// KKT solves (rounds) used.
-    pub rounds: u32,
     /// Number of active inequality rows at the solution.
     pub active_rows: usize,
     /// Largest primal residual of the equality rows (relative).
@@ -332,7 +330,6 @@ impl ActiveSet {
             if self.update_guess(d, stack, torque_limit, joint_limits) {
                 let active_rows = m - d.off - d.n_motion;
                 return Some(ActiveSetInfo {
-                    rounds: round as u32,
                     active_rows,
                     r_prim: rp,
                     r_dual: rd,

@@ -573,7 +573,6 @@ impl Controller {
                 self.x_buf[..nv + 3 * np].copy_from_slice(&y[..nv + 3 * np]);
                 self.x_buf[nv + 3 * np..].copy_from_slice(self.active_set.tau());
                 self.level_optimum[0] = self.level_residual(0, &self.x_buf[..nv]);
-                stats.active_set_rounds = info.rounds;
                 stats.active_rows = info.active_rows as u32;
                 stats.path = SolvePath::ActiveSet;
                 stats.r_prim = info.r_prim;

@@ -100,11 +100,11 @@ impl StackedProblem {
                 self.motion_rhs[r + k] = rhs[k];
             }
             r += c.n_motion_rows();
-            let origin = dynamics::kinematics::frame_placement_of(model, data, c.frame).translation;
+            // The frame's placement once per contact: each point's lever arm is R p_local.
+            let rotation = dynamics::kinematics::frame_placement_of(model, data, c.frame).rotation;
             let (n, t1, t2) = c.normal_and_tangents(model, data);
-            for k in 0..c.n_points() {
-                let (pw, _) = c.point_world(model, data, k);
-                let arm = pw - origin;
+            for (k, local) in c.local_points().iter().enumerate() {
+                let arm = rotation * local;
                 let jp = &mut self.point_jacobians[p];
                 for col in 0..nv {
                     let lin = Vector3::new(jf[(0, col)], jf[(1, col)], jf[(2, col)]);
