@@ -7,11 +7,7 @@ use rand::{Rng, SeedableRng};
 use std::hint::black_box;
 
 fn robot(name: &str) -> Model {
-    let path = format!(
-        "{}/../tests/data/conformance/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    Model::from_urdf_file(path, true).expect("conformance URDF")
+    Model::from_urdf_file(robots::robot_file(name, "urdf"), true).expect("conformance URDF")
 }
 
 fn bench(c: &mut Criterion) {

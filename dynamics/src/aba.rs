@@ -36,7 +36,16 @@ pub fn aba(
         }
     }
     placements_unchecked(model, data, q);
-    // Pass 1.
+    forward_pass(model, data, v, fext);
+    backward_pass(model, data, tau);
+    acceleration_pass(model, data);
+    Ok(())
+}
+
+/// Pass 1 (root to leaves): twists, bias accelerations `c_i`, `I^A_i = I_i`,
+/// `p^A_i = v_i ×* I_i v_i − f_ext,i`.
+#[inline]
+fn forward_pass(model: &Model, data: &mut Data, v: &[f64], fext: Option<&ExternalForces>) {
     for (i, j) in model.joints.iter().enumerate() {
         let nv = j.kind.nv();
         let vj = j.kind.motion(&v[j.idx_v..j.idx_v + nv]);
@@ -54,7 +63,12 @@ pub fn aba(
         }
         data.pa[i] = pa.to_vector();
     }
-    // Pass 2.
+}
+
+/// Pass 2 (leaves to root): `U = I^A S`, `D = Sᵀ U`, `u = τ − Sᵀ p^A`, and the parent's
+/// `I^a = I^A − U D⁻¹ Uᵀ`, `p^a = p^A + I^a c + U D⁻¹ u`.
+#[inline]
+fn backward_pass(model: &Model, data: &mut Data, tau: &[f64]) {
     for i in (0..model.njoints()).rev() {
         let j = &model.joints[i];
         let iv = j.idx_v;
@@ -90,7 +104,12 @@ pub fn aba(
             data.pa[p] += li.act_force(&Force::from_vector(&pa_parent)).to_vector();
         }
     }
-    // Pass 3.
+}
+
+/// Pass 3 (root to leaves): `a' = iXλ a_λ + c`, `q̈ = D⁻¹ (u − Uᵀ a')`, `a = a' + S q̈`, with
+/// `a_0 = −g`.
+#[inline]
+fn acceleration_pass(model: &Model, data: &mut Data) {
     let a0 = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
     for (i, j) in model.joints.iter().enumerate() {
         let iv = j.idx_v;
@@ -118,5 +137,4 @@ pub fn aba(
             }
         }
     }
-    Ok(())
 }

@@ -3,7 +3,7 @@
 //! none. A user URDF plus such a file works exactly like a built-in robot.
 #![warn(missing_docs)]
 
-use dynamics::{BuildOptions, Model, Se3};
+use dynamics::{BuildOptions, Model};
 use nalgebra::{DVector, Vector3};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -133,8 +133,6 @@ pub struct Gains {
     pub angular_momentum_weight: f64,
     /// Contact force regularisation weight.
     pub force_weight: f64,
-    /// Contact acceleration stabilisation (Baumgarte) stiffness.
-    pub contact_kp: f64,
 }
 
 impl Default for Gains {
@@ -150,7 +148,6 @@ impl Default for Gains {
             angular_momentum_kd: 5.0,
             angular_momentum_weight: 0.05,
             force_weight: 1e-6,
-            contact_kp: 0.0,
         }
     }
 }
@@ -196,6 +193,29 @@ pub struct Robot {
     pub urdf_text: String,
     /// Folder the URDF lives in (mesh paths resolve from it), if on disk.
     pub urdf_dir: Option<PathBuf>,
+}
+
+/// The folder of the robot data (`robots/` in the source tree): one folder per robot with its
+/// URDF, its robot config and, for the robots Pinocchio was run on, the conformance reference
+/// beside the URDF (`robots/CONFORMANCE.md` describes the format).
+pub fn data_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The Pinocchio conformance references shipped with the robots, by robot name:
+/// `talos`, `solo12`, `panda`, `double_pendulum_continuous`.
+pub const CONFORMANCE_ROBOTS: [&str; 4] = ["talos", "solo12", "panda", "double_pendulum_continuous"];
+
+/// Path of a robot's file in [`data_dir`]: `robot_file("talos", "urdf")` is `talos/talos.urdf`,
+/// `robot_file("double_pendulum_continuous", "json")` is
+/// `double_pendulum/double_pendulum_continuous.json`.
+pub fn robot_file(name: &str, extension: &str) -> PathBuf {
+    let folder = match name {
+        "double_pendulum_continuous" => "double_pendulum",
+        "arm_2r" | "rp_arm" | "arm_7dof" => "arms",
+        other => other,
+    };
+    data_dir().join(folder).join(format!("{name}.{extension}"))
 }
 
 const BIPED_URDF: &str = include_str!("../biped/biped.urdf");
@@ -305,12 +325,6 @@ impl Robot {
         }
         q
     }
-
-    /// Placement of a contact's frame in its body.
-    pub fn contact_frame(&self, contact: &ContactConfig) -> (usize, Se3) {
-        let f = &self.model.frames[self.model.frame_id(&contact.frame).expect("validated")];
-        (f.parent.unwrap_or(0), f.placement)
-    }
 }
 
 /// Parses config text; errors name the key (from the TOML parser).
@@ -340,57 +354,83 @@ pub fn validate(config: &RobotConfig, model: &mut Model) -> Result<(), ConfigErr
         );
     }
     for (k, c) in config.contacts.iter().enumerate() {
-        match model.frame_id(&c.frame) {
-            Err(_) => {
-                return invalid(
-                    format!("contacts[{k}].frame"),
-                    format!("names frame '{}' that the URDF does not have", c.frame),
-                )
-            }
-            Ok(f) if model.frames[f].parent.is_none() => {
-                return invalid(
-                    format!("contacts[{k}].frame"),
-                    format!("'{}' is fixed to the world, not on a moving link", c.frame),
-                )
-            }
-            Ok(_) => {}
-        }
-        if !(c.friction.is_finite() && c.friction > 0.0) {
-            return invalid(
-                format!("contacts[{k}].friction"),
-                format!("must be > 0, got {}", c.friction),
-            );
-        }
-        if !(c.min_normal_force >= 0.0 && c.max_normal_force > c.min_normal_force) {
-            return invalid(
-                format!("contacts[{k}].max_normal_force"),
-                "must exceed min_normal_force ≥ 0".into(),
-            );
-        }
-        match (c.kind, c.size) {
-            (ContactKind::Surface, None) => {
-                return invalid(
-                    format!("contacts[{k}].size"),
-                    "is required for kind = \"surface\"".into(),
-                )
-            }
-            (ContactKind::Surface, Some([l, w]))
-                if !(l > 0.0 && w > 0.0 && l.is_finite() && w.is_finite()) =>
-            {
-                return invalid(
-                    format!("contacts[{k}].size"),
-                    format!("must be positive, got [{l}, {w}]"),
-                )
-            }
-            (ContactKind::Point, Some(_)) => {
-                return invalid(
-                    format!("contacts[{k}].size"),
-                    "is not allowed for kind = \"point\"".into(),
-                )
-            }
-            _ => {}
+        validate_contact(k, c, model)?;
+    }
+    validate_joint_tables(config, model)?;
+    let g = &config.gains;
+    for (key, v) in [
+        ("gains.com_kp", g.com_kp),
+        ("gains.torso_kp", g.torso_kp),
+        ("gains.posture_kp", g.posture_kp),
+        ("gains.com_weight", g.com_weight),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return invalid(key.into(), format!("must be finite and ≥ 0, got {v}"));
         }
     }
+    Ok(())
+}
+
+/// One contact's frame, friction, force bounds and geometry.
+fn validate_contact(k: usize, c: &ContactConfig, model: &Model) -> Result<(), ConfigError> {
+    let invalid = |key: String, reason: String| Err(ConfigError::Invalid { key, reason });
+    match model.frame_id(&c.frame) {
+        Err(_) => {
+            return invalid(
+                format!("contacts[{k}].frame"),
+                format!("names frame '{}' that the URDF does not have", c.frame),
+            )
+        }
+        Ok(f) if model.frames[f].parent.is_none() => {
+            return invalid(
+                format!("contacts[{k}].frame"),
+                format!("'{}' is fixed to the world, not on a moving link", c.frame),
+            )
+        }
+        Ok(_) => {}
+    }
+    if !(c.friction.is_finite() && c.friction > 0.0) {
+        return invalid(
+            format!("contacts[{k}].friction"),
+            format!("must be > 0, got {}", c.friction),
+        );
+    }
+    if !(c.min_normal_force >= 0.0 && c.max_normal_force > c.min_normal_force) {
+        return invalid(
+            format!("contacts[{k}].max_normal_force"),
+            "must exceed min_normal_force ≥ 0".into(),
+        );
+    }
+    match (c.kind, c.size) {
+        (ContactKind::Surface, None) => {
+            return invalid(
+                format!("contacts[{k}].size"),
+                "is required for kind = \"surface\"".into(),
+            )
+        }
+        (ContactKind::Surface, Some([l, w]))
+            if !(l > 0.0 && w > 0.0 && l.is_finite() && w.is_finite()) =>
+        {
+            return invalid(
+                format!("contacts[{k}].size"),
+                format!("must be positive, got [{l}, {w}]"),
+            )
+        }
+        (ContactKind::Point, Some(_)) => {
+            return invalid(
+                format!("contacts[{k}].size"),
+                "is not allowed for kind = \"point\"".into(),
+            )
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// The `[posture]` and `[effort_limits]` tables: known joints, finite values; the effort limits
+/// are written into the model.
+fn validate_joint_tables(config: &RobotConfig, model: &mut Model) -> Result<(), ConfigError> {
+    let invalid = |key: String, reason: String| Err(ConfigError::Invalid { key, reason });
     for (name, v) in &config.posture {
         if model.joint_id(name).is_err() {
             return invalid(
@@ -416,17 +456,6 @@ pub fn validate(config: &RobotConfig, model: &mut Model) -> Result<(), ConfigErr
             );
         }
         model.joints[j].effort_limit = *v;
-    }
-    let g = &config.gains;
-    for (key, v) in [
-        ("gains.com_kp", g.com_kp),
-        ("gains.torso_kp", g.torso_kp),
-        ("gains.posture_kp", g.posture_kp),
-        ("gains.com_weight", g.com_weight),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            return invalid(key.into(), format!("must be finite and ≥ 0, got {v}"));
-        }
     }
     Ok(())
 }

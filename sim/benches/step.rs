@@ -6,11 +6,7 @@ use nalgebra::{DVector, Vector3};
 use sim::{ContactPoint, SimConfig, Simulator};
 
 fn talos() -> (Simulator, DVector<f64>) {
-    let path = format!(
-        "{}/../tests/data/conformance/talos.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let model = dynamics::Model::from_urdf_file(path, true).unwrap();
+    let model = dynamics::Model::from_urdf_file(robots::robot_file("talos", "urdf"), true).unwrap();
     let mut points = Vec::new();
     for (foot, frame) in [("l", "left_sole_link"), ("r", "right_sole_link")] {
         for (k, (x, y)) in [(0.1, 0.069), (0.1, -0.069), (-0.11, 0.069), (-0.11, -0.069)]

@@ -11,11 +11,20 @@
 //! The simulator knows nothing of the controller: it takes joint torques and returns the state.
 #![warn(missing_docs)]
 
+pub mod actuators;
 pub mod contact;
+pub mod disturbances;
+pub mod error;
+pub mod falls;
+pub mod integrator;
+pub mod sensing;
 pub mod simulator;
 
+pub use actuators::Actuators;
 pub use contact::{ContactParams, ContactState, Ground};
-pub use simulator::{
-    Actuators, ContactPoint, FallReason, Integrator, Push, Sensors, SimConfig, SimError, Simulator,
-    StepReport,
-};
+pub use disturbances::Push;
+pub use error::SimError;
+pub use falls::FallReason;
+pub use integrator::Integrator;
+pub use sensing::Sensors;
+pub use simulator::{ContactPoint, SimConfig, Simulator, StepReport};

@@ -1,34 +1,14 @@
-//! The simulator: state, actuators, pushes, contacts, integration, sensing, fall detection, energy.
+//! The simulator: the plant's state, one control period (actuators, contact and push wrenches,
+//! integration), the contact law's stability caps, energy and momentum.
 
 use crate::contact::{contact_force, ContactParams, ContactState, Ground, StabilityLimits};
+use crate::integrator::Workspace;
+use crate::{Actuators, Integrator, Push, Sensors, SimError};
 use dynamics::spatial::Force;
 use dynamics::{Data, Model};
-use nalgebra::{DVector, UnitQuaternion, Vector3};
+use nalgebra::{DVector, Vector3};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
-use rand_distr::{Distribution, Normal};
-use thiserror::Error;
-
-/// Errors of the simulator.
-#[derive(Debug, Error)]
-pub enum SimError {
-    /// A dynamics call failed (bad state or input).
-    #[error("dynamics: {0}")]
-    Dynamics(#[from] dynamics::Error),
-    /// A vector of the wrong length.
-    #[error("{what} has length {got}, expected {expected}")]
-    Dimension {
-        /// Which argument.
-        what: &'static str,
-        /// Expected length.
-        expected: usize,
-        /// Actual length.
-        got: usize,
-    },
-    /// A contact point or push names a frame the model does not have.
-    #[error("unknown frame '{0}'")]
-    UnknownFrame(String),
-}
 
 /// A point of the robot that can touch the ground (a sole corner, a point foot).
 #[derive(Clone, Debug)]
@@ -65,57 +45,6 @@ impl ContactPoint {
             friction: None,
         })
     }
-}
-
-/// A force applied to a body at a point over a time window (several may overlap).
-#[derive(Clone, Debug)]
-pub struct Push {
-    /// The body (joint index).
-    pub body: usize,
-    /// Application point in the body frame.
-    pub point: Vector3<f64>,
-    /// Force in world axes (N).
-    pub force: Vector3<f64>,
-    /// Start time (s).
-    pub start: f64,
-    /// Duration (s).
-    pub duration: f64,
-}
-
-impl Push {
-    /// Whether the push acts at time t.
-    pub fn active(&self, t: f64) -> bool {
-        t >= self.start && t < self.start + self.duration
-    }
-
-    /// Impulse `F Δt` (N·s).
-    pub fn impulse(&self) -> Vector3<f64> {
-        self.force * self.duration
-    }
-}
-
-/// Actuator model: saturation, delay and noise of the joint torques.
-#[derive(Clone, Debug, Default)]
-pub struct Actuators {
-    /// Per actuated joint effort limit (N·m or N); `None`: the URDF's.
-    pub effort_limits: Option<Vec<f64>>,
-    /// Delay in whole control periods.
-    pub delay_periods: usize,
-    /// Gaussian torque noise, standard deviation (N·m).
-    pub torque_noise_std: f64,
-}
-
-/// Measurement noise of the state the controller sees (Gaussian standard deviations).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Sensors {
-    /// Joint encoder position noise (rad or m).
-    pub q_std: f64,
-    /// Joint velocity noise (rad/s or m/s).
-    pub v_std: f64,
-    /// IMU orientation noise per axis (rad).
-    pub orientation_std: f64,
-    /// IMU gyro noise (rad/s).
-    pub gyro_std: f64,
 }
 
 /// Simulator configuration.
@@ -164,27 +93,6 @@ impl Default for SimConfig {
     }
 }
 
-/// Why a trial counts as a fall.
-#[derive(Clone, Debug, PartialEq)]
-pub enum FallReason {
-    /// The base fell below the configured height.
-    BaseTooLow(f64),
-    /// A body other than the feet touched the ground.
-    BodyOnGround(String),
-    /// The state stopped being finite.
-    NonFinite,
-}
-
-impl std::fmt::Display for FallReason {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            FallReason::BaseTooLow(z) => write!(f, "base height {z:.3} m below the limit"),
-            FallReason::BodyOnGround(b) => write!(f, "body '{b}' touched the ground"),
-            FallReason::NonFinite => write!(f, "state became non-finite"),
-        }
-    }
-}
-
 /// What one control period did.
 #[derive(Clone, Debug, Default)]
 pub struct StepReport {
@@ -198,73 +106,34 @@ pub struct StepReport {
 
 /// The plant.
 pub struct Simulator {
-    model: Model,
-    data: Data,
+    pub(crate) model: Model,
+    pub(crate) data: Data,
     /// Configuration.
     pub config: SimConfig,
-    q: DVector<f64>,
-    v: DVector<f64>,
-    t: f64,
-    points: Vec<ContactPoint>,
-    states: Vec<ContactState>,
+    pub(crate) q: DVector<f64>,
+    pub(crate) v: DVector<f64>,
+    pub(crate) t: f64,
+    pub(crate) points: Vec<ContactPoint>,
+    pub(crate) states: Vec<ContactState>,
     /// Mean contact force per point over the last control period (world).
-    mean_forces: Vec<Vector3<f64>>,
-    pushes: Vec<Push>,
-    effort: DVector<f64>,
-    delay: nalgebra::DMatrix<f64>,
-    delay_head: usize,
-    rng: StdRng,
-    fext: Vec<Force>,
-    tau_full: DVector<f64>,
-    q_next: DVector<f64>,
-    dv: DVector<f64>,
-    v_start: DVector<f64>,
-    foot_bodies: Vec<bool>,
-    report: StepReport,
-    stage_states: Vec<ContactState>,
-    limits: Vec<StabilityLimits>,
-    ws: Workspace,
-    steps: u64,
-    periods: u64,
-}
-
-/// Runge–Kutta–Munthe-Kaas correction of the free-flyer's stage velocity: with `M(t) = M₀ exp(Θ(t))`
-/// and body twist V, `Θ̇ = dexp⁻¹_{−Θ}(V) = V + ½ [Θ, V] + 1/12 [Θ, [Θ, V]] + O(Θ³)` (the bracket of
-/// twists is the motion cross product). Applied to the first six entries (the root free-flyer).
-fn dexp_inv_correction(theta: &DVector<f64>, v: &DVector<f64>, out: &mut DVector<f64>) {
-    use dynamics::spatial::Motion;
-    let th = Motion::new(
-        Vector3::new(theta[0], theta[1], theta[2]),
-        Vector3::new(theta[3], theta[4], theta[5]),
-    );
-    let vv = Motion::new(
-        Vector3::new(v[0], v[1], v[2]),
-        Vector3::new(v[3], v[4], v[5]),
-    );
-    let b1 = th.cross(&vv);
-    let b2 = th.cross(&b1);
-    let k = vv + b1 * 0.5 + b2 * (1.0 / 12.0);
-    out.as_mut_slice()[0..6].copy_from_slice(k.to_vector().as_slice());
-}
-
-/// Preallocated integrator stages.
-#[derive(Default)]
-struct Workspace {
-    a: [DVector<f64>; 4],
-    v: [DVector<f64>; 4],
-    k: [DVector<f64>; 4],
-    f: [Vec<Vector3<f64>>; 4],
-    q_stage: DVector<f64>,
-    dv: DVector<f64>,
-}
-
-/// The time integrator.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Integrator {
-    /// Semi-implicit (symplectic) Euler: `v⁺ = v + h q̈(q, v)`, `q⁺ = q ⊕ h v⁺`. First order.
-    SemiImplicitEuler,
-    /// Classical fourth-order Runge–Kutta on the configuration manifold (stages by `q ⊕ c v`).
-    RungeKutta4,
+    pub(crate) mean_forces: Vec<Vector3<f64>>,
+    pub(crate) pushes: Vec<Push>,
+    pub(crate) effort: DVector<f64>,
+    pub(crate) delay: nalgebra::DMatrix<f64>,
+    pub(crate) delay_head: usize,
+    pub(crate) rng: StdRng,
+    pub(crate) fext: Vec<Force>,
+    pub(crate) tau_full: DVector<f64>,
+    pub(crate) q_next: DVector<f64>,
+    pub(crate) dv: DVector<f64>,
+    pub(crate) v_start: DVector<f64>,
+    pub(crate) foot_bodies: Vec<bool>,
+    pub(crate) report: StepReport,
+    pub(crate) stage_states: Vec<ContactState>,
+    pub(crate) limits: Vec<StabilityLimits>,
+    pub(crate) ws: Workspace,
+    pub(crate) steps: u64,
+    pub(crate) periods: u64,
 }
 
 impl Simulator {
@@ -275,7 +144,6 @@ impl Simulator {
         points: Vec<ContactPoint>,
     ) -> Result<Simulator, SimError> {
         let na = model.n_actuated();
-        let off = model.actuated_offset();
         let effort = match &config.actuators.effort_limits {
             Some(l) if l.len() != na => {
                 return Err(SimError::Dimension {
@@ -286,7 +154,7 @@ impl Simulator {
             }
             Some(l) => DVector::from_vec(l.clone()),
             None => DVector::from_fn(na, |i, _| {
-                model.joints[model.dof_joint[off + i]].effort_limit
+                model.actuated_joint(i).effort_limit
             }),
         };
         let mut foot_bodies = vec![false; model.njoints()];
@@ -428,39 +296,7 @@ impl Simulator {
                 got: tau_cmd.len(),
             });
         }
-        // Delay line of whole periods: a ring of d + 1 columns; zero torque until the first command
-        // has travelled through it.
-        let d1 = self.delay.ncols();
-        self.delay.set_column(
-            self.delay_head,
-            &nalgebra::DVectorView::from_slice(tau_cmd, na),
-        );
-        self.delay_head = (self.delay_head + 1) % d1;
-        let oldest = self.delay_head;
-        let noise =
-            Normal::new(0.0, self.config.actuators.torque_noise_std.max(0.0)).expect("finite std");
-        let mut saturated = 0;
-        for i in 0..na {
-            let mut t = self.delay[(i, oldest)];
-            if !t.is_finite() {
-                t = 0.0;
-            }
-            if self.config.actuators.torque_noise_std > 0.0 {
-                t += noise.sample(&mut self.rng);
-            }
-            let lim = self.effort[i];
-            if t.abs() > lim {
-                t = t.clamp(-lim, lim);
-                saturated += 1;
-            }
-            self.report.tau_applied[i] = t;
-        }
-        self.report.saturated = saturated;
-        let off = self.model.actuated_offset();
-        self.tau_full.as_mut_slice().fill(0.0);
-        for i in 0..na {
-            self.tau_full[off + i] = self.report.tau_applied[i];
-        }
+        self.actuate(tau_cmd);
         self.v_start.copy_from(&self.v);
         for f in &mut self.mean_forces {
             *f = Vector3::zeros();
@@ -483,86 +319,6 @@ impl Simulator {
         self.report.qdd_mean -= &self.v_start;
         self.report.qdd_mean /= self.config.control_period;
         Ok(&self.report)
-    }
-
-    /// One integration substep of length h with the torques in `tau_full`.
-    fn substep(&mut self, h: f64) -> Result<(), SimError> {
-        match self.config.integrator {
-            Integrator::SemiImplicitEuler => {
-                let mut ws = std::mem::take(&mut self.ws);
-                self.dynamics_at(self.t, None, &mut ws.a[0], &mut ws.f[0], true)?;
-                for (s, f) in self.states.iter_mut().zip(&ws.f[0]) {
-                    s.force = *f;
-                }
-                self.v.axpy(h, &ws.a[0], 1.0);
-                self.dv.copy_from(&self.v);
-                self.dv *= h;
-                dynamics::integrate(
-                    &self.model,
-                    self.q.as_slice(),
-                    self.dv.as_slice(),
-                    self.q_next.as_mut_slice(),
-                )?;
-                std::mem::swap(&mut self.q, &mut self.q_next);
-                self.ws = ws;
-            }
-            Integrator::RungeKutta4 => {
-                let mut ws = std::mem::take(&mut self.ws);
-                // Stage 1 at (q, v) commits the contact bookkeeping (anchors, touch-down).
-                self.dynamics_at(self.t, None, &mut ws.a[0], &mut ws.f[0], true)?;
-                ws.v[0].copy_from(&self.v);
-                ws.k[0].copy_from(&self.v);
-                for k in 1..4 {
-                    let c = if k == 3 { h } else { 0.5 * h };
-                    // Stage k: Θ_k = c K_{k−1}, q_k = q ⊕ Θ_k, v_k = v + c a_{k−1}.
-                    ws.dv.copy_from(&ws.k[k - 1]);
-                    ws.dv *= c;
-                    dynamics::integrate(
-                        &self.model,
-                        self.q.as_slice(),
-                        ws.dv.as_slice(),
-                        ws.q_stage.as_mut_slice(),
-                    )?;
-                    ws.v[k].copy_from(&self.v);
-                    let (prev, rest) = ws.a.split_at_mut(k);
-                    ws.v[k].axpy(c, &prev[k - 1], 1.0);
-                    self.stage_states.copy_from_slice(&self.states);
-                    self.dynamics_at(
-                        self.t + c,
-                        Some((&ws.q_stage, &ws.v[k])),
-                        &mut rest[0],
-                        &mut ws.f[k],
-                        false,
-                    )?;
-                    let (kv, kk) = (&ws.v[k], &mut ws.k[k]);
-                    kk.copy_from(kv);
-                    if self.model.has_free_flyer() {
-                        dexp_inv_correction(&ws.dv, kv, kk);
-                    }
-                }
-                // RKMK4: q⁺ = q ⊕ h/6 (K₁ + 2K₂ + 2K₃ + K₄), v⁺ = v + h/6 (a₁ + 2a₂ + 2a₃ + a₄).
-                ws.dv.as_mut_slice().fill(0.0);
-                for (k, w) in [1.0, 2.0, 2.0, 1.0].iter().enumerate() {
-                    ws.dv.axpy(w * h / 6.0, &ws.k[k], 1.0);
-                    self.v.axpy(w * h / 6.0, &ws.a[k], 1.0);
-                }
-                for (i, s) in self.states.iter_mut().enumerate() {
-                    s.force = (ws.f[0][i] + ws.f[1][i] * 2.0 + ws.f[2][i] * 2.0 + ws.f[3][i]) / 6.0;
-                }
-                dynamics::integrate(
-                    &self.model,
-                    self.q.as_slice(),
-                    ws.dv.as_slice(),
-                    self.q_next.as_mut_slice(),
-                )?;
-                std::mem::swap(&mut self.q, &mut self.q_next);
-                self.ws = ws;
-            }
-        }
-        self.dv.as_mut_slice().fill(0.0);
-        self.steps += 1;
-        self.t = self.steps as f64 * h;
-        Ok(())
     }
 
     /// Effective mass of every contact point, `m = 1/λ_max(J M⁻¹ Jᵀ)` (the lightest direction), and the
@@ -602,7 +358,7 @@ impl Simulator {
 
     /// Accelerations at time `t` and state `state` (None: the current one), with contact and push
     /// forces. `commit`: update the persistent contact states, else a scratch copy.
-    fn dynamics_at(
+    pub(crate) fn dynamics_at(
         &mut self,
         t: f64,
         state: Option<(&DVector<f64>, &DVector<f64>)>,
@@ -690,68 +446,6 @@ impl Simulator {
         self.stage_states.copy_from_slice(&self.states);
         self.dynamics_at(self.t, None, &mut a, &mut f, false)?;
         Ok(a)
-    }
-
-    /// The state the controller sees: the true state plus seeded Gaussian noise on encoders, joint
-    /// velocities, IMU orientation and gyro.
-    pub fn sense(&mut self) -> (DVector<f64>, DVector<f64>) {
-        let mut q = self.q.clone();
-        let mut v = self.v.clone();
-        let s = self.config.sensors;
-        let off = self.model.actuated_offset();
-        let ff = self.model.has_free_flyer();
-        let draw = |rng: &mut StdRng, std: f64| {
-            if std > 0.0 {
-                Normal::new(0.0, std).expect("finite std").sample(rng)
-            } else {
-                0.0
-            }
-        };
-        for i in 0..self.model.n_actuated() {
-            let j = &self.model.joints[self.model.dof_joint[off + i]];
-            q[j.idx_q] += draw(&mut self.rng, s.q_std);
-            v[off + i] += draw(&mut self.rng, s.v_std);
-        }
-        if ff {
-            let e = Vector3::new(
-                draw(&mut self.rng, s.orientation_std),
-                draw(&mut self.rng, s.orientation_std),
-                draw(&mut self.rng, s.orientation_std),
-            );
-            let quat = dynamics::configuration::base_quaternion(q.as_slice())
-                * UnitQuaternion::from_scaled_axis(e);
-            q[3] = quat.i;
-            q[4] = quat.j;
-            q[5] = quat.k;
-            q[6] = quat.w;
-            for k in 3..6 {
-                v[k] += draw(&mut self.rng, s.gyro_std);
-            }
-        }
-        (q, v)
-    }
-
-    /// A fall, if any: non-finite state, base too low, or a non-foot body at the ground.
-    pub fn fallen(&mut self) -> Option<FallReason> {
-        if !self.q.iter().chain(self.v.iter()).all(|x| x.is_finite()) {
-            return Some(FallReason::NonFinite);
-        }
-        if dynamics::update_placements(&self.model, &mut self.data, self.q.as_slice()).is_err() {
-            return Some(FallReason::NonFinite);
-        }
-        if self.model.has_free_flyer() && self.q[2] < self.config.min_base_height {
-            return Some(FallReason::BaseTooLow(self.q[2]));
-        }
-        for (i, j) in self.model.joints.iter().enumerate() {
-            if self.foot_bodies[i] {
-                continue;
-            }
-            let d = self.config.ground.distance(&self.data.o_m_i[i].translation);
-            if d < self.config.body_clearance {
-                return Some(FallReason::BodyOnGround(j.link.clone()));
-            }
-        }
-        None
     }
 
     /// Kinetic and potential energy (J) of the robot.

@@ -3,7 +3,7 @@
 //! `‖f_t‖ ≤ μ f_n` with `f_min ≤ f_n ≤ f_max`, and force ramping at make and break.
 
 use dynamics::{frame_drift, frame_jacobian, Data, Model, ReferenceFrame};
-use nalgebra::{Matrix3, Matrix6xX, Vector3};
+use nalgebra::{Matrix6xX, Vector3};
 
 /// Where a contact's forces act.
 #[derive(Clone, Debug)]
@@ -148,17 +148,6 @@ impl Contact {
             }
             ContactShape::Point => (Vector3::z(), Vector3::x(), Vector3::y()),
         }
-    }
-
-    /// World position of point k and the contact frame's rotation (after `data` placements).
-    pub fn point_world(
-        &self,
-        model: &Model,
-        data: &Data,
-        k: usize,
-    ) -> (Vector3<f64>, Matrix3<f64>) {
-        let m = dynamics::kinematics::frame_placement_of(model, data, self.frame);
-        (m.act_point(&self.local_points()[k]), m.rotation)
     }
 
     /// Advances the ramp by dt; returns true when a breaking contact has reached zero.

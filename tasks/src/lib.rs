@@ -6,10 +6,22 @@
 //! motion rows (the contact frame does not accelerate) and the points where its forces act.
 #![warn(missing_docs)]
 
+pub mod actuation_bounds;
+pub mod angular_momentum;
+pub mod com;
 pub mod contact;
+pub mod frame;
+pub mod joint_bounds;
+pub mod posture;
 pub mod reference;
 pub mod task;
 
+pub use actuation_bounds::{ActuationBounds, BoundsError};
+pub use angular_momentum::AngularMomentumTask;
+pub use com::ComTask;
 pub use contact::{Contact, ContactShape, Ramp};
+pub use frame::FrameTask;
+pub use joint_bounds::JointBounds;
+pub use posture::PostureTask;
 pub use reference::{MinJerk, VectorReference};
-pub use task::{AngularMomentumTask, ComTask, FrameTask, PostureTask, Task, TaskContext, TaskRows};
+pub use task::{Task, TaskContext, TaskRows};

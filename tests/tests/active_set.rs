@@ -12,7 +12,7 @@ use wbc::{Command, Controller, SolvePath};
 
 fn fast(robot: &Robot) -> Controller {
     let q0 = robot.standing_configuration();
-    wbc::cli::setup::balance_controller(robot, q0.as_slice(), 1e-3).unwrap()
+    wbc::lab::scenario::balance_controller(robot, q0.as_slice(), 1e-3).unwrap()
 }
 
 /// Tolerances of the tight reference and of the second one used on the ticks the first does not
@@ -182,7 +182,7 @@ fn random_campaign(name: &str, states: usize, seed: u64) -> Tally {
 fn closed_loop(name: &str, push: f64, seconds: f64) -> Tally {
     let robot = Robot::builtin(name).unwrap();
     let states =
-        wbc::cli::states::push_trial_states(&robot, push, (seconds / 1e-3) as usize).unwrap();
+        wbc::lab::states::push_trial_states(&robot, push, (seconds / 1e-3) as usize).unwrap();
     let mut a = fast(&robot);
     let [mut b, mut c] = REFERENCE_TOLERANCES.map(|tol| reference(&robot, tol));
     let mut tally = Tally::default();

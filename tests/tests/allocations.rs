@@ -41,7 +41,7 @@ static GLOBAL: Counting = Counting;
 fn allocations_over_200_ticks(active_set: bool) -> (usize, usize) {
     let robot = robots::Robot::builtin("biped").unwrap();
     let q0 = robot.standing_configuration();
-    let mut ctrl = wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
     ctrl.settings.active_set = active_set;
     let mut q = q0.clone();
     let v = nalgebra::DVector::from_element(robot.model.nv, 0.01);
@@ -87,7 +87,7 @@ fn bare_clarabel_allocations_per_solve() -> usize {
     use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
     let p = CscMatrix::new(2, 2, vec![0, 1, 2], vec![0, 1], vec![1.0, 1.0]);
     let a = CscMatrix::new(2, 2, vec![0, 1, 2], vec![0, 1], vec![1.0, 1.0]);
-    let settings = wbc::qp::control_settings();
+    let settings = wbc::solvers::conic::clarabel_settings(&Default::default());
     let mut s = DefaultSolver::new(
         &p,
         &[1.0, -1.0],

@@ -9,9 +9,9 @@ use sim::SimConfig;
 fn standing_still_for_ten_seconds_the_com_drifts_less_than_5mm_and_the_feet_do_not_slip() {
     let robot = Robot::builtin("biped").unwrap();
     let q0 = robot.standing_configuration();
-    let mut ctrl = wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
     let mut plant =
-        wbc::cli::setup::simulator(&robot, q0.as_slice(), SimConfig::default(), None).unwrap();
+        wbc::lab::scenario::simulator(&robot, q0.as_slice(), SimConfig::default(), None).unwrap();
     let feet: Vec<usize> = ["l_sole", "r_sole"]
         .iter()
         .map(|f| robot.model.frame_id(f).unwrap())
@@ -54,21 +54,20 @@ fn standing_still_for_ten_seconds_the_com_drifts_less_than_5mm_and_the_feet_do_n
 #[test]
 fn a_short_sweep_writes_json_csv_and_png() {
     let robot = Robot::builtin("biped").unwrap();
-    let opts = wbc::cli::sweep::SweepOptions {
+    let opts = wbc::lab::sweep::SweepOptions {
         directions: 4,
         steps: 2,
-        progress: false,
         ..Default::default()
     };
-    let result = wbc::cli::sweep::run_sweep(&robot, &opts);
+    let result = wbc::lab::sweep::run_sweep(&robot, &opts, &()).unwrap();
     assert_eq!(result.directions.len(), 4);
     let dir = std::env::temp_dir().join(format!("wbc-sweep-{}", std::process::id()));
-    wbc::cli::sweep::write_outputs(&result, &dir).unwrap();
+    wbc::lab::sweep::write_outputs(&result, &dir).unwrap();
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
     assert_eq!(json["directions"].as_array().unwrap().len(), 4);
     for d in json["directions"].as_array().unwrap() {
-        for key in ["angle_deg", "survived_ns", "bound_ns", "ratio"] {
+        for key in ["angle_deg", "survived_ns", "fell_ns", "bound_ns", "ratio"] {
             assert!(d[key].is_number(), "{key}");
         }
         // The robot survives at least the LIP bound's order of magnitude in every direction.
@@ -76,7 +75,7 @@ fn a_short_sweep_writes_json_csv_and_png() {
     }
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines[0], "angle_deg,survived_ns,bound_ns,ratio");
+    assert_eq!(lines[0], "angle_deg,survived_ns,fell_ns,bound_ns,ratio");
     assert_eq!(lines.len(), 5);
     for l in &lines[1..] {
         assert!(l.split(',').all(|x| x.parse::<f64>().is_ok()), "{l}");
@@ -84,26 +83,28 @@ fn a_short_sweep_writes_json_csv_and_png() {
     let png = std::fs::read(dir.join("recovery_map.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     // Shards partition the directions.
-    let a = wbc::cli::sweep::run_sweep(
+    let a = wbc::lab::sweep::run_sweep(
         &robot,
-        &wbc::cli::sweep::SweepOptions {
+        &wbc::lab::sweep::SweepOptions {
             directions: 4,
             steps: 0,
             shard: (0, 2),
-            progress: false,
-            ..Default::default()
+                ..Default::default()
         },
-    );
-    let b = wbc::cli::sweep::run_sweep(
+        &(),
+    )
+    .unwrap();
+    let b = wbc::lab::sweep::run_sweep(
         &robot,
-        &wbc::cli::sweep::SweepOptions {
+        &wbc::lab::sweep::SweepOptions {
             directions: 4,
             steps: 0,
             shard: (1, 2),
-            progress: false,
-            ..Default::default()
+                ..Default::default()
         },
-    );
+        &(),
+    )
+    .unwrap();
     let mut angles: Vec<f64> = a
         .directions
         .iter()
@@ -117,41 +118,41 @@ fn a_short_sweep_writes_json_csv_and_png() {
 #[test]
 fn trials_with_plant_faults_run_and_name_bad_patches() {
     let robot = Robot::builtin("biped").unwrap();
-    let base = wbc::cli::balance::TrialOptions {
+    let base = wbc::lab::trial::TrialOptions {
         push_force: Vector3::new(0.0, 60.0, 0.0),
         duration: 1.5,
         push_start: 0.5,
         ..Default::default()
     };
-    let patched = wbc::cli::balance::TrialOptions {
+    let patched = wbc::lab::trial::TrialOptions {
         patch: Some(("left_foot".into(), 0.2)),
         ..base.clone()
     };
     assert!(
-        wbc::cli::balance::run_trial(&robot, &patched, None)
+        wbc::lab::trial::run_trial(&robot, &patched, None)
             .unwrap()
             .survived
     );
-    let delayed = wbc::cli::balance::TrialOptions {
+    let delayed = wbc::lab::trial::TrialOptions {
         delay: 2,
         effort_scale: 0.5,
         noise: true,
         ..base.clone()
     };
-    let s = wbc::cli::balance::run_trial(&robot, &delayed, None).unwrap();
+    let s = wbc::lab::trial::run_trial(&robot, &delayed, None).unwrap();
     assert!(s.survived, "{s:?}");
-    let bad = wbc::cli::balance::TrialOptions {
+    let bad = wbc::lab::trial::TrialOptions {
         patch: Some(("nope".into(), 0.2)),
         ..base
     };
-    let err = wbc::cli::balance::run_trial(&robot, &bad, None).unwrap_err();
-    assert!(err.contains("nope"), "{err}");
+    let err = wbc::lab::trial::run_trial(&robot, &bad, None).unwrap_err();
+    assert!(err.to_string().contains("nope"), "{err}");
 }
 
 #[test]
 fn a_short_soak_with_random_pushes_and_noise_has_no_failures() {
     let robot = Robot::builtin("biped").unwrap();
-    let rep = wbc::cli::soak::soak(&robot, 6000, 3).unwrap();
+    let rep = wbc::lab::soak::soak(&robot, 6000, 3).unwrap();
     assert_eq!(rep.ticks, 6000);
     assert_eq!(rep.non_finite_outputs, 0);
     assert_eq!(rep.qp_failures, 0, "{rep:?}");
@@ -163,9 +164,9 @@ fn a_short_soak_with_random_pushes_and_noise_has_no_failures() {
 fn a_min_jerk_com_reference_is_tracked_in_closed_loop() {
     let robot = Robot::builtin("biped").unwrap();
     let q0 = robot.standing_configuration();
-    let mut ctrl = wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
     let mut plant =
-        wbc::cli::setup::simulator(&robot, q0.as_slice(), SimConfig::default(), None).unwrap();
+        wbc::lab::scenario::simulator(&robot, q0.as_slice(), SimConfig::default(), None).unwrap();
     // Let the CoM task lead: the posture task only regularises.
     ctrl.task_mut("posture").unwrap().weight = 1e-3;
     let (q, v) = plant.sense();

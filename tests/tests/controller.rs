@@ -17,7 +17,7 @@ fn biped() -> Robot {
 fn controller(robot: &Robot) -> (Controller, DVector<f64>) {
     let q0 = robot.standing_configuration();
     (
-        wbc::cli::setup::balance_controller(robot, q0.as_slice(), 1e-3).unwrap(),
+        wbc::lab::scenario::balance_controller(robot, q0.as_slice(), 1e-3).unwrap(),
         q0,
     )
 }
@@ -68,7 +68,7 @@ proptest! {
 #[test]
 fn fixed_base_arm_torques_are_rnea_of_the_planned_accelerations() {
     let model = Model::from_urdf_file(
-        integration_tests::conformance_dir().join("panda.urdf"),
+        robots::robot_file("panda", "urdf"),
         false,
     )
     .unwrap();
@@ -148,7 +148,7 @@ fn exact_friction_cone_binds_on_a_diagonal_demand() {
     // √2 μ f_n along the diagonal, violating the true cone by 41 %.
     let robot = Robot::builtin("solo12").unwrap();
     let q0 = robot.standing_configuration();
-    let mut ctrl = wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
     let mut data = Data::new(&robot.model);
     let v = DVector::zeros(robot.model.nv);
     dynamics::compute_all_terms(&robot.model, &mut data, q0.as_slice(), v.as_slice()).unwrap();
@@ -223,7 +223,7 @@ fn panda_tasks(ctrl: &mut Controller, model: &Model, q: &DVector<f64>, levels: &
 #[test]
 fn strict_hierarchy_keeps_each_level_at_its_optimum() {
     let model = Model::from_urdf_file(
-        integration_tests::conformance_dir().join("panda.urdf"),
+        robots::robot_file("panda", "urdf"),
         false,
     )
     .unwrap();
@@ -329,7 +329,7 @@ fn impossible_problems_fall_back_with_finite_torques() {
     let v = DVector::zeros(robot.model.nv);
     // Torque limits of 1 N·m while standing: whatever clarabel says, τ is finite and within limits.
     let na = robot.model.n_actuated();
-    ctrl.set_torque_limits(&vec![1.0; na]);
+    ctrl.set_torque_limits(&vec![1.0; na]).unwrap();
     let cmd = ctrl.step(q0.as_slice(), v.as_slice()).unwrap().clone();
     assert!(
         cmd.tau.iter().all(|t| t.is_finite() && t.abs() <= 1.0),
@@ -377,56 +377,3 @@ fn unknown_names_are_errors() {
     assert!(ctrl.add_task(Box::new(dup), 1.0).is_err());
 }
 
-#[test]
-fn structured_cost_terms_equal_the_generic_formula() {
-    // Each task's `add_to_cost` (a diagonal for the posture, sparse rank-1 rows for the others)
-    // must add exactly w AᵀA and −w Aᵀb.
-    let robot = biped();
-    let model = &robot.model;
-    let q0 = robot.standing_configuration();
-    let (q, v) = perturbed_state(&robot, &q0, 5, 0.05);
-    let mut data = Data::new(model);
-    dynamics::compute_all_terms(model, &mut data, q.as_slice(), v.as_slice()).unwrap();
-    let ctx = tasks::TaskContext {
-        model,
-        data: &data,
-        q: q.as_slice(),
-        v: v.as_slice(),
-        time: 0.0,
-    };
-    let torso = model.frame_id(&robot.config.torso_frame).unwrap();
-    let mut list: Vec<Box<dyn tasks::Task>> = vec![
-        Box::new(PostureTask::new(model, q0.as_slice(), 30.0)),
-        Box::new(ComTask::new(model.nv, Vector3::new(0.01, 0.0, 0.7), 40.0)),
-        Box::new(FrameTask::new(
-            "torso",
-            model,
-            torso,
-            [false, false, false, true, true, true],
-            Vector3::zeros(),
-            nalgebra::Matrix3::identity(),
-            20.0,
-        )),
-    ];
-    for task in &mut list {
-        task.update(&ctx);
-        let (a, b) = (task.matrix(), task.vector());
-        let w = 0.7;
-        let mut h = nalgebra::DMatrix::from_element(model.nv, model.nv, 0.5);
-        let mut g = DVector::from_element(model.nv, -0.25);
-        let (h0, g0) = (h.clone(), g.clone());
-        task.add_to_cost(w, &mut h, &mut g);
-        let h_ref = h0 + a.transpose() * a * w;
-        let g_ref = g0 - a.transpose() * b * w;
-        assert!(
-            (h - &h_ref).amax() <= 1e-12 * h_ref.amax(),
-            "{}",
-            task.name()
-        );
-        assert!(
-            (g - &g_ref).amax() <= 1e-12 * g_ref.amax().max(1.0),
-            "{}",
-            task.name()
-        );
-    }
-}

@@ -5,7 +5,7 @@
 //! independent random perturbed states (a stress set).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use wbc::cli::states::{push_trial_states, random_standing_states};
+use wbc::lab::states::{push_trial_states, random_standing_states};
 
 fn bench(c: &mut Criterion) {
     for (name, push) in [("biped", 120.0), ("talos", 100.0)] {
@@ -21,7 +21,7 @@ fn bench(c: &mut Criterion) {
         for (set, states) in &sets {
             for (path, active_set) in [("active_set", true), ("clarabel", false)] {
                 let mut ctrl =
-                    wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+                    wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
                 ctrl.settings.active_set = active_set;
                 ctrl.step(states[0].0.as_slice(), states[0].1.as_slice())
                     .unwrap();

@@ -11,7 +11,7 @@
 //! settled, its mean rounds and the mean clarabel iterations. The README's tick tables come from it.
 
 use std::time::Instant;
-use wbc::cli::states::{push_trial_states, random_standing_states};
+use wbc::lab::states::{push_trial_states, random_standing_states};
 
 /// A named change to the controller settings.
 type Variant = (&'static str, Box<dyn Fn(&mut wbc::Settings)>);
@@ -45,7 +45,7 @@ fn main() {
     ];
     let q0 = robot.standing_configuration();
     for (label, f) in variants {
-        let mut ctrl = wbc::cli::setup::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+        let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
         f(&mut ctrl.settings);
         let mut times = Vec::new();
         let (mut its, mut rounds, mut fast) = (0.0, 0.0, 0usize);

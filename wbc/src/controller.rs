@@ -1,52 +1,17 @@
-//! The whole-body controller (TSID's inverse-dynamics formulation, solved as a conic program).
-//!
-//! Decision vector `x = [q̈ (nv) | F (3 per contact point, world) | τ (n_actuated)]`. Each tick:
-//!
-//! ```text
-//! minimise   ½ Σ_t w_t ‖A_t q̈ − b_t‖² + ½ w_F ‖F − F_ref‖² + ½ ε ‖q̈‖²
-//! subject to M q̈ − J_cᵀ F − Sᵀ τ = −nle                      (zero cone)
-//!            J_frame q̈ = −J̇ v − k_d J v   for every contact    (zero cone)
-//!            n·f_p ≤ s f_max,  −n·f_p ≤ −s f_min              (nonnegative cone; s the ramp)
-//!            −τ_max ≤ τ ≤ τ_max,  q̈_lo ≤ q̈_j ≤ q̈_hi           (nonnegative cone)
-//!            (μ n·f_p, t₁·f_p, t₂·f_p) ∈ SOC(3)                (exact friction cone per point)
-//! ```
-//!
-//! One sparsity pattern per contact set is built once and cached; values are updated in place.
-//! A single-level problem is first solved exactly by the warm-started active-set method of
-//! [`crate::active_set`] (it returns only a point that satisfies every KKT condition of this conic
-//! program, i.e. its optimum); clarabel solves whatever that does not settle, and every
-//! multi-level problem.
+//! The controller's public API (`Controller::step`: state in, command out) and its fallback
+//! policy. The formulation ([`crate::formulation`]) builds each tick's stacked problem; the
+//! solvers ([`crate::solvers`]) solve it: the exact active set first on single-level problems,
+//! clarabel for whatever it does not settle and for every strict hierarchy.
 
-use crate::active_set::ActiveSet;
-use crate::qp::FixedQp;
-use crate::stack::StackedProblem;
-use clarabel::solver::{SolverStatus, SupportedConeT};
+use crate::error::ControlError;
+use crate::formulation::{InverseDynamics, StackedProblem, TaskEntry, TickInput};
+use crate::solvers::active_set::ActiveSet;
+use crate::solvers::conic::{ConicSolver, SolverOptions};
+use crate::solvers::{HqpSolver, SolveError, SolvePath, SolveReport};
 use dynamics::{compute_all_terms, Data, Model};
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DVector, Vector3};
 use std::time::Instant;
-use tasks::{Contact, Task, TaskContext};
-use thiserror::Error;
-
-/// Most priority levels a controller accepts.
-pub const MAX_LEVELS: usize = 8;
-
-/// Errors of the controller API (bad input, unknown names). A failed solve is not an error: it is
-/// a [`Status`].
-#[derive(Debug, Error)]
-pub enum ControlError {
-    /// Invalid state (wrong length, non-finite, zero quaternion) or unknown frame, from `dynamics`.
-    #[error("{0}")]
-    Dynamics(#[from] dynamics::Error),
-    /// No task or contact of that name.
-    #[error("no task or contact named '{0}'")]
-    UnknownName(String),
-    /// A task or contact name used twice.
-    #[error("name '{0}' is already used")]
-    DuplicateName(String),
-    /// The QP could not be set up.
-    #[error("QP setup failed: {0}")]
-    Setup(String),
-}
+use tasks::{Contact, JointBounds, Task};
 
 /// How the command was obtained.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -68,18 +33,6 @@ impl Status {
     pub fn is_solved(&self) -> bool {
         matches!(self, Status::Solved | Status::AlmostSolved)
     }
-}
-
-/// Which solver produced the command.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum SolvePath {
-    /// The exact active-set solve ([`crate::active_set`]).
-    ActiveSet,
-    /// Clarabel's interior-point solve.
-    Clarabel,
-    /// No solve succeeded (a fallback command).
-    #[default]
-    None,
 }
 
 /// Solver statistics of a tick.
@@ -110,6 +63,30 @@ pub struct Stats {
     pub solver_status: &'static str,
 }
 
+impl Stats {
+    fn record(&mut self, r: &SolveReport) {
+        self.path = r.path;
+        self.active_rows = r.active_rows;
+        self.iterations = r.iterations;
+        self.r_prim = r.r_prim;
+        self.r_dual = r.r_dual;
+        self.objective = r.objective;
+        self.solver_status = r.status;
+    }
+
+    fn record_failure(&mut self, e: &SolveError) {
+        let info = match e {
+            SolveError::Unsolved { info } => Some(info),
+            _ => None,
+        };
+        self.iterations = info.map_or(0, |i| i.iterations);
+        self.r_prim = info.map_or(f64::NAN, |i| i.r_prim);
+        self.r_dual = info.map_or(f64::NAN, |i| i.r_dual);
+        self.objective = info.map_or(f64::NAN, |i| i.objective);
+        self.solver_status = info.map_or("setup error", |i| i.status);
+    }
+}
+
 /// The output of a tick.
 #[derive(Clone, Debug)]
 pub struct Command {
@@ -125,17 +102,8 @@ pub struct Command {
     pub stats: Stats,
 }
 
-/// A weighted task.
-pub struct TaskEntry {
-    /// The task.
-    pub task: Box<dyn Task>,
-    /// Weight in the cost of its level.
-    pub weight: f64,
-    /// Priority level (0 highest).
-    pub level: usize,
-}
-
-/// Controller settings.
+/// Controller settings. Every field may change between ticks: a change that alters the conic
+/// program's sparsity (joint limits, solver options) builds a new program.
 #[derive(Clone, Debug)]
 pub struct Settings {
     /// Control period (s), for ramps and acceleration bounds.
@@ -149,7 +117,7 @@ pub struct Settings {
     /// Whether joint position/velocity limits enter the QP as acceleration bounds.
     pub joint_limits: bool,
     /// Clarabel options.
-    pub solver: crate::qp::SolverOptions,
+    pub solver: SolverOptions,
     /// Try the exact active-set solve first on single-level problems (clarabel remains the
     /// fallback and decides every tick the active set does not settle).
     pub active_set: bool,
@@ -175,39 +143,24 @@ pub struct Controller {
     data: Data,
     /// Settings.
     pub settings: Settings,
-    tasks: Vec<TaskEntry>,
-    contacts: Vec<Contact>,
-    cache: Vec<(u64, usize, Option<FixedQp>)>,
-    level_optimum: [f64; MAX_LEVELS],
-    x_buf: Vec<f64>,
-    torque_limit: DVector<f64>,
+    formulation: InverseDynamics,
+    active_set: ActiveSet,
+    conic: ConicSolver,
     time: f64,
     command: Command,
     has_good: bool,
-    stack: StackedProblem,
-    active_set: ActiveSet,
-    active_key: u64,
 }
 
 impl Controller {
     /// A controller for `model` (torque limits from the URDF effort limits).
     pub fn new(model: Model, settings: Settings) -> Controller {
-        let off = model.actuated_offset();
-        let na = model.n_actuated();
-        let torque_limit = DVector::from_fn(na, |i, _| {
-            model.joints[model.dof_joint[off + i]].effort_limit
-        });
-        let data = Data::new(&model);
-        let nv = model.nv;
+        let (nv, na) = (model.nv, model.n_actuated());
         Controller {
-            data,
+            data: Data::new(&model),
+            formulation: InverseDynamics::new(&model),
+            active_set: ActiveSet::default(),
+            conic: ConicSolver::new(settings.solver),
             settings,
-            tasks: Vec::new(),
-            contacts: Vec::new(),
-            cache: Vec::new(),
-            level_optimum: [0.0; MAX_LEVELS],
-            x_buf: Vec::new(),
-            torque_limit,
             time: 0.0,
             command: Command {
                 tau: DVector::zeros(na),
@@ -217,9 +170,6 @@ impl Controller {
                 stats: Stats::default(),
             },
             has_good: false,
-            stack: StackedProblem::new(nv, na),
-            active_set: ActiveSet::default(),
-            active_key: 0,
             model,
         }
     }
@@ -239,64 +189,40 @@ impl Controller {
         self.time
     }
 
-    /// Overrides the torque limits (n_actuated).
-    pub fn set_torque_limits(&mut self, limits: &[f64]) {
-        self.torque_limit.copy_from_slice(limits);
+    /// Overrides the torque limits (n_actuated, each finite and > 0).
+    pub fn set_torque_limits(&mut self, limits: &[f64]) -> Result<(), ControlError> {
+        self.formulation.set_torque_limits(&self.model, limits)
     }
 
-    /// Torque limits.
-    pub fn torque_limits(&self) -> &DVector<f64> {
-        &self.torque_limit
+    /// Torque limits, one per actuated joint.
+    pub fn torque_limits(&self) -> &[f64] {
+        self.formulation.actuation_bounds().limits()
     }
 
     /// Adds a weighted task at priority level 0.
     pub fn add_task(&mut self, task: Box<dyn Task>, weight: f64) -> Result<(), ControlError> {
-        self.add_task_at_level(task, weight, 0)
+        self.formulation.add_task(task, weight, 0)
     }
 
-    /// Adds a weighted task at a priority level (0 is the highest; at most 8 levels).
+    /// Adds a weighted task at a priority level (0 is the highest; at most
+    /// [`crate::formulation::MAX_LEVELS`] levels).
     pub fn add_task_at_level(
         &mut self,
         task: Box<dyn Task>,
         weight: f64,
         level: usize,
     ) -> Result<(), ControlError> {
-        if self.tasks.iter().any(|t| t.task.name() == task.name()) {
-            return Err(ControlError::DuplicateName(task.name().to_string()));
-        }
-        if level >= MAX_LEVELS {
-            return Err(ControlError::Setup(format!(
-                "level {level}: at most {MAX_LEVELS} levels"
-            )));
-        }
-        if !(weight.is_finite() && weight > 0.0) {
-            return Err(ControlError::Setup(format!(
-                "task '{}': weight must be > 0",
-                task.name()
-            )));
-        }
-        self.tasks.push(TaskEntry {
-            task,
-            weight,
-            level,
-        });
-        Ok(())
+        self.formulation.add_task(task, weight, level)
     }
 
     /// Removes a task by name.
     pub fn remove_task(&mut self, name: &str) -> Result<(), ControlError> {
-        let i = self
-            .tasks
-            .iter()
-            .position(|t| t.task.name() == name)
-            .ok_or_else(|| ControlError::UnknownName(name.into()))?;
-        self.tasks.remove(i);
-        Ok(())
+        self.formulation.remove_task(name)
     }
 
-    /// A task by name, for changing its reference or gains.
+    /// A task by name, for changing its reference, gains or weight.
     pub fn task_mut(&mut self, name: &str) -> Option<&mut TaskEntry> {
-        self.tasks.iter_mut().find(|t| t.task.name() == name)
+        self.formulation.task_mut(name)
     }
 
     /// Sets the reference of a task by name (see [`tasks::Task::set_reference`]): call it every tick
@@ -312,78 +238,35 @@ impl Controller {
         if entry.task.set_reference(reference) {
             Ok(())
         } else {
-            Err(ControlError::Setup(format!(
-                "task '{name}' does not take a reference of dimension {}",
-                reference.position.len()
-            )))
+            Err(ControlError::ReferenceDimension {
+                task: name.to_string(),
+                dim: reference.position.len(),
+            })
         }
     }
 
     /// The tasks.
     pub fn tasks(&self) -> &[TaskEntry] {
-        &self.tasks
+        self.formulation.tasks()
     }
 
     /// Adds a contact; `ramp_time > 0` ramps its force bounds up from zero over that time.
-    pub fn add_contact(
-        &mut self,
-        mut contact: Contact,
-        ramp_time: f64,
-    ) -> Result<(), ControlError> {
-        if self.contacts.iter().any(|c| c.name == contact.name) {
-            return Err(ControlError::DuplicateName(contact.name.clone()));
-        }
-        if self.contacts.len() >= 64 {
-            return Err(ControlError::Setup("at most 64 contacts".into()));
-        }
-        if ramp_time > 0.0 {
-            contact.ramp = tasks::Ramp {
-                scale: 0.0,
-                rate: 1.0 / ramp_time,
-            };
-        }
-        self.contacts.push(contact);
-        Ok(())
+    pub fn add_contact(&mut self, contact: Contact, ramp_time: f64) -> Result<(), ControlError> {
+        self.formulation.add_contact(&self.model, contact, ramp_time)
     }
 
-    /// Breaks a contact: its normal-force bound ramps to zero over `ramp_time`, then it is removed.
-    /// With `ramp_time = 0` it is removed at once.
+    /// Breaks a contact: its normal-force bound ramps to zero over `ramp_time`, from the force
+    /// each point carried in the last command, then it is removed. With `ramp_time = 0` it is
+    /// removed at once.
     pub fn remove_contact(&mut self, name: &str, ramp_time: f64) -> Result<(), ControlError> {
-        let i = self
-            .contacts
-            .iter()
-            .position(|c| c.name == name)
-            .ok_or_else(|| ControlError::UnknownName(name.into()))?;
-        if ramp_time <= 0.0 {
-            self.contacts.remove(i);
-        } else {
-            // Ramp the bound down from the largest normal force its points carry now, so that the
-            // force starts decreasing at once and reaches zero at the end of the ramp.
-            let first: usize = self.contacts[..i].iter().map(|c| c.n_points()).sum();
-            let c = &self.contacts[i];
-            let (normal, _, _) = c.normal_and_tangents(&self.model, &self.data);
-            let from: Vec<f64> = self
-                .command
-                .forces
-                .iter()
-                .skip(first)
-                .take(c.n_points())
-                .map(|f| f.dot(&normal).clamp(0.0, c.fmax))
-                .collect();
-            let c = &mut self.contacts[i];
-            c.ramp_from = if from.len() == c.n_points() {
-                from
-            } else {
-                Vec::new()
-            };
-            c.ramp.rate = -c.ramp.scale.max(1e-9) / ramp_time;
-        }
-        Ok(())
+        let (model, data) = (&self.model, &self.data);
+        self.formulation
+            .remove_contact(model, data, name, ramp_time, &self.command.forces)
     }
 
     /// Active contacts.
     pub fn contacts(&self) -> &[Contact] {
-        &self.contacts
+        self.formulation.contacts()
     }
 
     /// The last command.
@@ -391,122 +274,24 @@ impl Controller {
         &self.command
     }
 
-    fn key(&self) -> u64 {
-        // The contact set by name hash and shape: the same names in the same order share a pattern.
-        let mut h: u64 = 1469598103934665603;
-        for c in &self.contacts {
-            for b in c.name.bytes() {
-                h = (h ^ b as u64).wrapping_mul(1099511628211);
-            }
-            h = (h ^ c.n_points() as u64).wrapping_mul(1099511628211);
-        }
-        h
+    /// The stacked problem of the last tick (what the solvers saw).
+    pub fn stacked_problem(&self) -> &StackedProblem {
+        self.formulation.problem()
     }
 
-    fn n_points(&self) -> usize {
-        self.contacts.iter().map(|c| c.n_points()).sum()
+    /// Number of priority levels (1 + the highest level of any task).
+    pub fn n_levels(&self) -> usize {
+        self.formulation.n_levels()
     }
 
-    fn build_qp(&self, level: usize) -> FixedQp {
-        let m = &self.model;
-        let (nv, na, np) = (m.nv, m.n_actuated(), self.n_points());
-        let n = nv + 3 * np + na;
-        let (f0, t0, off) = (nv, nv + 3 * np, m.actuated_offset());
-        let n_motion: usize = self.contacts.iter().map(|c| c.n_motion_rows()).sum();
-        let n_zero = nv + n_motion;
-        let per_joint = if self.settings.joint_limits { 4 } else { 2 };
-        let n_nonneg = 2 * np + per_joint * na;
-        let hier: Vec<usize> = (0..level).map(|j| 1 + self.level_dim(j)).collect();
-        let rows = n_zero + n_nonneg + 3 * np + hier.iter().sum::<usize>();
-        let mut a = DMatrix::from_element(rows, n, false);
-        for i in 0..nv {
-            for j in 0..nv {
-                let (bi, bj) = (m.dof_joint[i], m.dof_joint[j]);
-                if m.is_ancestor(bi, bj) || m.is_ancestor(bj, bi) {
-                    a[(i, j)] = true;
-                }
-            }
-        }
-        let mut p_idx = 0;
-        let mut r = nv;
-        for c in &self.contacts {
-            let body = m.frames[c.frame].parent.expect("contact on a moving body");
-            for _ in 0..c.n_points() {
-                for &d in &m.supports[body] {
-                    for k in 0..3 {
-                        a[(d, f0 + 3 * p_idx + k)] = true;
-                    }
-                }
-                p_idx += 1;
-            }
-            for k in 0..c.n_motion_rows() {
-                for &d in &m.supports[body] {
-                    a[(r + k, d)] = true;
-                }
-            }
-            r += c.n_motion_rows();
-        }
-        for i in 0..na {
-            a[(off + i, t0 + i)] = true;
-        }
-        // fmax/fmin rows
-        for p in 0..np {
-            for k in 0..3 {
-                a[(r, f0 + 3 * p + k)] = true;
-                a[(r + 1, f0 + 3 * p + k)] = true;
-            }
-            r += 2;
-        }
-        for i in 0..na {
-            a[(r, t0 + i)] = true;
-            a[(r + 1, t0 + i)] = true;
-            if self.settings.joint_limits {
-                a[(r + 2, off + i)] = true;
-                a[(r + 3, off + i)] = true;
-            }
-            r += per_joint;
-        }
-        for p in 0..np {
-            for k in 0..3 {
-                for l in 0..3 {
-                    a[(r + k, f0 + 3 * p + l)] = true;
-                }
-            }
-            r += 3;
-        }
-        for &hd in &hier {
-            for k in 1..hd {
-                for c in 0..nv {
-                    a[(r + k, c)] = true;
-                }
-            }
-            r += hd;
-        }
-        debug_assert_eq!(r, rows);
-        let mut pm = DMatrix::from_element(n, n, false);
-        for i in 0..nv {
-            for j in i..nv {
-                pm[(i, j)] = true;
-            }
-        }
-        for i in nv..n {
-            pm[(i, i)] = true;
-        }
-        let mut cones = vec![
-            SupportedConeT::ZeroConeT(n_zero),
-            SupportedConeT::NonnegativeConeT(n_nonneg),
-        ];
-        cones.extend((0..np).map(|_| SupportedConeT::SecondOrderConeT(3)));
-        cones.extend(hier.iter().map(|&d| SupportedConeT::SecondOrderConeT(d)));
-        FixedQp::new(&pm, &a, cones, self.settings.solver)
+    /// `‖W^{1/2} (A q̈ − b)‖` of the tasks of one level at q̈.
+    pub fn level_residual(&self, level: usize, qdd: &[f64]) -> f64 {
+        self.formulation.level_residual(level, qdd)
     }
 
-    fn level_dim(&self, level: usize) -> usize {
-        self.tasks
-            .iter()
-            .filter(|t| t.level == level)
-            .map(|t| t.task.dim())
-            .sum()
+    /// The optimal residual of each level in the last tick.
+    pub fn level_optima(&self) -> &[f64] {
+        self.formulation.level_optima()
     }
 
     /// One control tick: state in, command out. Never panics; a failed solve falls back (see
@@ -519,217 +304,119 @@ impl Controller {
         let t_start = Instant::now();
         dynamics::kinematics::check_state(&self.model, q, Some(v), None)?;
         compute_all_terms(&self.model, &mut self.data, q, v)?;
-        // Ramps: remove contacts whose break ramp has finished.
-        let dt = self.settings.dt;
-        self.contacts.retain_mut(|c| !c.advance_ramp(dt));
-        let np = self.n_points();
+        let tick = TickInput {
+            q,
+            v,
+            time: self.time,
+            dt: self.settings.dt,
+            joint_bounds: self.settings.joint_limits.then_some(JointBounds {
+                horizon: self.settings.limit_horizon,
+            }),
+            force_weight: self.settings.force_weight,
+        };
+        self.formulation.compute(&self.model, &self.data, &tick);
+        let np = self.formulation.problem().n_points();
         if self.command.forces.len() != np {
             self.command.forces.resize(np, Vector3::zeros());
         }
-        let n = self.model.nv + 3 * np + self.model.n_actuated();
-        if self.x_buf.len() != n {
-            self.x_buf.resize(n, 0.0);
-        }
-        {
-            let ctx = TaskContext {
-                model: &self.model,
-                data: &self.data,
-                q,
-                v,
-                time: self.time,
-            };
-            for entry in &mut self.tasks {
-                entry.task.update(&ctx);
-            }
-        }
-        self.stack
-            .fill_contacts(&self.model, &self.data, &mut self.contacts);
-        self.stack
-            .fill_joint_bounds(&self.model, q, v, self.settings.limit_horizon);
-        self.stack
-            .set_force_regulariser(&self.model, self.settings.force_weight);
-        let key = self.key();
-        if key != self.active_key {
-            self.active_set.reset();
-            self.active_key = key;
-        }
-        let levels = self.n_levels();
         let mut stats = Stats::default();
-        if levels == 1 && self.settings.active_set {
-            self.fill_cost(0);
-            let t_solve = Instant::now();
-            let settled = self.active_set.solve(
-                &self.model,
-                &self.data,
-                &self.stack,
-                self.torque_limit.as_slice(),
-                self.settings.joint_limits,
-            );
-            stats.solve_us = t_solve.elapsed().as_secs_f64() * 1e6;
-            stats.active_set_rounds = self.active_set.rounds();
-            if let Some(info) = settled {
-                let nv = self.model.nv;
-                let y = self.active_set.y();
-                self.x_buf[..nv + 3 * np].copy_from_slice(&y[..nv + 3 * np]);
-                self.x_buf[nv + 3 * np..].copy_from_slice(self.active_set.tau());
-                self.level_optimum[0] = self.level_residual(0, &self.x_buf[..nv]);
-                stats.active_rows = info.active_rows as u32;
-                stats.path = SolvePath::ActiveSet;
-                stats.r_prim = info.r_prim;
-                stats.r_dual = info.r_dual;
-                stats.objective = self.stack.objective(&y[..nv], &y[nv..nv + 3 * np]);
-                stats.solver_status = "active set";
-                let status = self.accept(Status::Solved);
-                return Ok(self.finish(status, stats, t_start));
-            }
-        }
-        let mut info = None;
-        let mut ok = true;
-        for level in 0..levels {
-            let idx = match self
-                .cache
-                .iter()
-                .position(|(k, l, _)| *k == key && *l == level)
-            {
-                Some(i) => i,
-                None => {
-                    let qp = self.build_qp(level);
-                    self.cache.push((key, level, Some(qp)));
-                    self.cache.len() - 1
-                }
-            };
-            let mut qp = self.cache[idx].2.take().expect("cached problem present");
-            self.fill_cost(level);
-            self.assemble(&mut qp, level);
-            let t_solve = Instant::now();
-            let result = qp.solve();
-            stats.solve_us += t_solve.elapsed().as_secs_f64() * 1e6;
-            let solved = matches!(&result, Ok(i) if matches!(i.status, SolverStatus::Solved | SolverStatus::AlmostSolved))
-                && qp.solution().iter().all(|x| x.is_finite());
-            info = result.as_ref().ok().copied();
-            if solved {
-                let x = qp.solution();
-                self.level_optimum[level] = self.level_residual(level, &x[..self.model.nv]);
-                self.x_buf.copy_from_slice(x);
-            }
-            self.cache[idx].2 = Some(qp);
-            if !solved {
-                ok = false;
-                break;
-            }
-        }
-        stats.iterations = info.map_or(0, |i| i.iterations);
-        stats.r_prim = info.map_or(f64::NAN, |i| i.r_prim);
-        stats.r_dual = info.map_or(f64::NAN, |i| i.r_dual);
-        stats.objective = info.map_or(f64::NAN, |i| i.objective);
-        stats.solver_status = info.map_or("setup error", |i| status_name(i.status));
-        let status = if ok {
-            if levels == 1 {
-                // The next tick's active-set guess: this solution's active constraints.
-                self.active_set.guess_from(
-                    &self.model,
-                    &self.stack,
-                    self.torque_limit.as_slice(),
-                    self.settings.joint_limits,
-                    &self.x_buf,
-                );
-            }
-            stats.path = SolvePath::Clarabel;
-            self.accept(if info.is_some_and(|i| i.status == SolverStatus::Solved) {
+        let status = match self.solve(&mut stats) {
+            Some(exact) => self.accept(if exact {
                 Status::Solved
             } else {
                 Status::AlmostSolved
-            })
-        } else {
-            self.fallback()
+            }),
+            None => {
+                stats.path = SolvePath::None;
+                self.fallback()
+            }
         };
-        Ok(self.finish(status, stats, t_start))
-    }
-
-    /// Copies the solution `x_buf = [q̈ | F | τ]` into the command (τ clamped to its limits).
-    fn accept(&mut self, status: Status) -> Status {
-        let (nv, na, np) = (self.model.nv, self.model.n_actuated(), self.n_points());
-        let t0 = nv + 3 * np;
-        let x = &self.x_buf;
-        self.command.qdd.copy_from_slice(&x[..nv]);
-        for p in 0..np {
-            self.command.forces[p] =
-                Vector3::new(x[nv + 3 * p], x[nv + 3 * p + 1], x[nv + 3 * p + 2]);
-        }
-        for i in 0..na {
-            let lim = self.torque_limit[i];
-            self.command.tau[i] = x[t0 + i].clamp(-lim, lim);
-        }
-        self.has_good = true;
-        status
-    }
-
-    fn finish(&mut self, status: Status, mut stats: Stats, t_start: Instant) -> &Command {
         stats.assemble_us = t_start.elapsed().as_secs_f64() * 1e6 - stats.solve_us;
         self.command.status = status;
         self.command.stats = stats;
         self.time += self.settings.dt;
-        &self.command
+        Ok(&self.command)
     }
 
-    /// The stacked problem of the last tick (what the solvers saw).
-    pub fn stacked_problem(&self) -> &StackedProblem {
-        &self.stack
-    }
-
-    /// Writes the cost of `level` into the stacked problem: `H = Σ w_t A_tᵀA_t + ε I`,
-    /// `g = −Σ w_t A_tᵀ b_t` over that level's tasks.
-    fn fill_cost(&mut self, level: usize) {
-        let nv = self.model.nv;
-        let h = &mut self.stack.hessian;
-        let g = &mut self.stack.gradient;
-        h.as_mut_slice().fill(0.0);
-        g.as_mut_slice().fill(0.0);
-        for entry in self.tasks.iter().filter(|t| t.level == level) {
-            entry.task.add_to_cost(entry.weight, h, g);
-        }
-        for i in 0..nv {
-            h[(i, i)] += self.settings.qdd_regularization;
-        }
-    }
-
-    /// Number of priority levels (1 + the highest level of any task).
-    pub fn n_levels(&self) -> usize {
-        self.tasks.iter().map(|t| t.level + 1).max().unwrap_or(1)
-    }
-
-    /// `‖W^{1/2} (A q̈ − b)‖` of the tasks of one level at q̈.
-    pub fn level_residual(&self, level: usize, qdd: &[f64]) -> f64 {
-        let mut s = 0.0;
-        for t in self.tasks.iter().filter(|t| t.level == level) {
-            let (a, b) = (t.task.matrix(), t.task.vector());
-            for r in 0..a.nrows() {
-                let mut e = -b[r];
-                for c in 0..a.ncols() {
-                    e += a[(r, c)] * qdd[c];
+    /// The solver policy: the active set on a single-level problem, else (or when it does not
+    /// settle) clarabel level after level. Returns whether the solution is exact, or `None` when
+    /// a level failed; the solution is then in the command's buffers via [`Self::accept`].
+    fn solve(&mut self, stats: &mut Stats) -> Option<bool> {
+        let eps = self.settings.qdd_regularization;
+        let levels = self.formulation.n_levels();
+        if levels == 1 && self.settings.active_set {
+            self.formulation.prepare_level(0, eps);
+            let t = Instant::now();
+            let result = self.active_set.solve(&self.model, self.formulation.problem());
+            stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
+            match result {
+                Ok(report) => {
+                    stats.record(&report);
+                    stats.active_set_rounds = report.rounds;
+                    self.keep_level(0, SolverChoice::ActiveSet);
+                    return Some(true);
                 }
-                s += t.weight * e * e;
+                Err(e) => stats.active_set_rounds = e.rounds(),
             }
         }
-        s.sqrt()
+        self.conic.options = self.settings.solver;
+        let mut exact = true;
+        for level in 0..levels {
+            self.formulation.prepare_level(level, eps);
+            let t = Instant::now();
+            let result = self.conic.solve(&self.model, self.formulation.problem());
+            stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
+            match result {
+                Ok(report) => {
+                    stats.record(&report);
+                    exact &= report.exact;
+                    self.keep_level(level, SolverChoice::Conic);
+                }
+                Err(e) => {
+                    stats.record_failure(&e);
+                    return None;
+                }
+            }
+        }
+        if levels == 1 {
+            // The next tick's active-set guess: this solution's active constraints.
+            let x = self.conic.solution();
+            self.active_set.warm_start(self.formulation.problem(), x);
+        }
+        Some(exact)
     }
 
-    /// The optimal residual of each level in the last tick.
-    pub fn level_optima(&self) -> &[f64] {
-        &self.level_optimum[..self.n_levels()]
+    /// Records a solved level's optimum and copies its solution into the command.
+    fn keep_level(&mut self, level: usize, solver: SolverChoice) {
+        let x = match solver {
+            SolverChoice::ActiveSet => self.active_set.solution(),
+            SolverChoice::Conic => self.conic.solution(),
+        };
+        let l = self.formulation.problem().layout;
+        self.formulation.record_optimum(level, &x[l.qdd()]);
+        self.command.qdd.copy_from_slice(&x[l.qdd()]);
+        for p in 0..l.np {
+            self.command.forces[p] = Vector3::from_column_slice(&x[l.force(p)]);
+        }
+        self.command.tau.copy_from_slice(&x[l.tau()]);
     }
 
+    /// Accepts the solution in the command's buffers (τ clamped to its limits).
+    fn accept(&mut self, status: Status) -> Status {
+        let limits = self.formulation.actuation_bounds();
+        limits.clamp(self.command.tau.as_mut_slice());
+        self.has_good = true;
+        status
+    }
+
+    /// The fallback policy: the last good command, its torques clamped to the limits, or zero
+    /// torques when there is none yet. (The buffers hold the last good command: a level's
+    /// solution is copied in only when it solved, and then the tick is accepted unless a later
+    /// level fails — in which case the earlier levels' solution of this tick is repeated.)
     fn fallback(&mut self) -> Status {
         if self.has_good {
-            for i in 0..self.command.tau.len() {
-                let lim = self.torque_limit[i];
-                let t = self.command.tau[i];
-                self.command.tau[i] = if t.is_finite() {
-                    t.clamp(-lim, lim)
-                } else {
-                    0.0
-                };
-            }
+            let limits = self.formulation.actuation_bounds();
+            limits.clamp(self.command.tau.as_mut_slice());
             Status::FallbackLastCommand
         } else {
             self.command.tau.as_mut_slice().fill(0.0);
@@ -741,124 +428,11 @@ impl Controller {
             Status::FallbackZero
         }
     }
-
-    /// Writes the conic program of `level` from the stacked problem into the cached dense scratch.
-    fn assemble(&self, qp: &mut FixedQp, level: usize) {
-        let m = &self.model;
-        let d = &self.data;
-        let st = &self.stack;
-        let (nv, na, np) = (m.nv, m.n_actuated(), st.n_points());
-        let (f0, t0, off) = (nv, nv + 3 * np, m.actuated_offset());
-        let a = &mut qp.a;
-        let b = &mut qp.b;
-        a.as_mut_slice().fill(0.0);
-        b.as_mut_slice().fill(0.0);
-        // Dynamics rows: M q̈ − J_cᵀ F − Sᵀ τ = −h.
-        a.view_mut((0, 0), (nv, nv)).copy_from(&d.mass_matrix);
-        for i in 0..nv {
-            b[i] = -d.nle[i];
-        }
-        for i in 0..na {
-            a[(off + i, t0 + i)] = -1.0;
-        }
-        for (p, jp) in st.point_jacobians.iter().enumerate() {
-            for col in 0..nv {
-                for l in 0..3 {
-                    a[(col, f0 + 3 * p + l)] = -jp[(l, col)];
-                }
-            }
-        }
-        // Contact motion rows.
-        let mut r = nv;
-        let n_motion = st.motion_jacobian.nrows();
-        a.view_mut((r, 0), (n_motion, nv))
-            .copy_from(&st.motion_jacobian);
-        b.rows_mut(r, n_motion).copy_from(&st.motion_rhs);
-        r += n_motion;
-        // Force bounds.
-        for p in 0..np {
-            let normal = st.point_frames[p][0];
-            for l in 0..3 {
-                a[(r, f0 + 3 * p + l)] = normal[l];
-                a[(r + 1, f0 + 3 * p + l)] = -normal[l];
-            }
-            b[r] = st.fmax[p];
-            b[r + 1] = -st.fmin[p];
-            r += 2;
-        }
-        // Torque and acceleration bounds.
-        for i in 0..na {
-            a[(r, t0 + i)] = 1.0;
-            b[r] = self.torque_limit[i];
-            a[(r + 1, t0 + i)] = -1.0;
-            b[r + 1] = self.torque_limit[i];
-            if self.settings.joint_limits {
-                a[(r + 2, off + i)] = 1.0;
-                b[r + 2] = st.qdd_hi[i];
-                a[(r + 3, off + i)] = -1.0;
-                b[r + 3] = -st.qdd_lo[i];
-                r += 4;
-            } else {
-                r += 2;
-            }
-        }
-        // Friction cones: (μ n·f, t₁·f, t₂·f) ∈ SOC, i.e. A rows = −[μ nᵀ; t₁ᵀ; t₂ᵀ], b = 0.
-        for p in 0..np {
-            let [n, t1, t2] = st.point_frames[p];
-            for l in 0..3 {
-                a[(r, f0 + 3 * p + l)] = -st.mu[p] * n[l];
-                a[(r + 1, f0 + 3 * p + l)] = -t1[l];
-                a[(r + 2, f0 + 3 * p + l)] = -t2[l];
-            }
-            r += 3;
-        }
-        // Earlier levels: (r_j* + ε, √w (b − A q̈)) ∈ SOC, i.e. A rows = √w A_t, b = √w b_t.
-        for j in 0..level {
-            let r_star = self.level_optimum[j];
-            b[r] = r_star + 1e-6 * r_star.max(1.0);
-            let mut k = r + 1;
-            for t in self.tasks.iter().filter(|t| t.level == j) {
-                let sw = t.weight.sqrt();
-                let (at, bt) = (t.task.matrix(), t.task.vector());
-                for row in 0..at.nrows() {
-                    for c in 0..nv {
-                        a[(k, c)] = sw * at[(row, c)];
-                    }
-                    b[k] = sw * bt[row];
-                    k += 1;
-                }
-            }
-            r = k;
-        }
-        debug_assert_eq!(r, a.nrows());
-        // Cost: H and g of this level (see `fill_cost`), the force regulariser; τ has no cost.
-        let p = &mut qp.p;
-        let qv = &mut qp.q;
-        p.as_mut_slice().fill(0.0);
-        qv.as_mut_slice().fill(0.0);
-        p.view_mut((0, 0), (nv, nv)).copy_from(&st.hessian);
-        qv.rows_mut(0, nv).copy_from(&st.gradient);
-        for k in 0..np {
-            for l in 0..3 {
-                p[(f0 + 3 * k + l, f0 + 3 * k + l)] += st.force_weight;
-            }
-            qv[f0 + 3 * k + 2] -= st.force_weight * st.force_share;
-        }
-    }
 }
 
-fn status_name(s: SolverStatus) -> &'static str {
-    match s {
-        SolverStatus::Solved => "solved",
-        SolverStatus::AlmostSolved => "almost solved",
-        SolverStatus::PrimalInfeasible => "primal infeasible",
-        SolverStatus::DualInfeasible => "dual infeasible",
-        SolverStatus::AlmostPrimalInfeasible => "almost primal infeasible",
-        SolverStatus::AlmostDualInfeasible => "almost dual infeasible",
-        SolverStatus::MaxIterations => "max iterations",
-        SolverStatus::MaxTime => "max time",
-        SolverStatus::NumericalError => "numerical error",
-        SolverStatus::InsufficientProgress => "insufficient progress",
-        _ => "unsolved",
-    }
+/// Which solver's solution to take.
+#[derive(Clone, Copy)]
+enum SolverChoice {
+    ActiveSet,
+    Conic,
 }

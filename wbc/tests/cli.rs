@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+/// A robot data file by name (`talos.json`, `panda.urdf`): the robots crate owns them.
 fn data(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../tests/data/conformance")
-        .join(name)
+    let (stem, ext) = name.rsplit_once('.').unwrap();
+    robots::robot_file(stem, ext)
 }
 
 fn wbc() -> Command {
@@ -97,7 +97,7 @@ fn check_dynamics_fails_when_tolerance_is_impossible() {
 fn check_dynamics_reports_a_missing_file() {
     let out = wbc()
         .arg("check-dynamics")
-        .arg(data("nope.json"))
+        .arg(robots::data_dir().join("nope.json"))
         .output()
         .unwrap();
     assert!(!out.status.success());
@@ -160,7 +160,7 @@ fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
         assert!(j["tick_us"][k].as_f64().unwrap() > 0.0);
     }
     // The recording: expected entity paths, one row per tick for a scalar series.
-    let rows = wbc::cli::rrd::entity_rows(&rrd.to_string_lossy()).unwrap();
+    let rows = wbc::record::readback::entity_rows(&rrd.to_string_lossy()).unwrap();
     let ticks = j["ticks"].as_u64().unwrap() as usize;
     assert_eq!(ticks, 2000);
     for path in [
@@ -234,7 +234,7 @@ fn an_interrupted_run_leaves_a_readable_recording() {
     assert!(status.success());
     let out = child.wait_with_output().unwrap();
     assert!(out.status.success(), "the run stops cleanly on SIGINT");
-    let rows = wbc::cli::rrd::entity_rows(&rrd.to_string_lossy())
+    let rows = wbc::record::readback::entity_rows(&rrd.to_string_lossy())
         .expect("the interrupted recording decodes");
     let n = rows.get("/plots/qp/time_us").copied().unwrap_or(0);
     assert!(n > 100, "ticks logged before the interrupt: {n}");
@@ -320,7 +320,7 @@ fn ellipsoids_recording_has_one_pair_of_ellipsoids_per_step() {
         "--save".as_ref(),
         rrd.as_os_str(),
     ]);
-    let rows = wbc::cli::rrd::entity_rows(&rrd.to_string_lossy()).unwrap();
+    let rows = wbc::record::readback::entity_rows(&rrd.to_string_lossy()).unwrap();
     assert_eq!(rows["/world/velocity_ellipsoid"], 30);
     assert_eq!(rows["/world/force_ellipsoid"], 30);
     assert_eq!(rows["/plots/manipulability"], 30);
@@ -351,7 +351,7 @@ fn push_sweep_record_worst_writes_readable_recordings() {
     );
     for tag in ["survived", "fell"] {
         let f = dir.join(format!("recordings/dir_000.0_{tag}.rrd"));
-        let rows = wbc::cli::rrd::entity_rows(&f.to_string_lossy()).unwrap();
+        let rows = wbc::record::readback::entity_rows(&f.to_string_lossy()).unwrap();
         assert!(rows["/plots/qp/time_us"] > 100, "{tag}");
     }
     assert!(
@@ -390,11 +390,11 @@ fn a_recording_cut_short_still_holds_what_was_written_before_the_cut() {
         .unwrap();
     assert!(out.status.success());
     let full = std::fs::read(&rrd).unwrap();
-    let (all, err) = wbc::cli::rrd::entity_rows_prefix(&rrd.to_string_lossy()).unwrap();
+    let (all, err) = wbc::record::readback::entity_rows_prefix(&rrd.to_string_lossy()).unwrap();
     assert!(err.is_none());
     let cut = tmp("cut_half.rrd");
     std::fs::write(&cut, &full[..full.len() * 6 / 10]).unwrap();
-    let (rows, _) = wbc::cli::rrd::entity_rows_prefix(&cut.to_string_lossy()).unwrap();
+    let (rows, _) = wbc::record::readback::entity_rows_prefix(&cut.to_string_lossy()).unwrap();
     // Rows of all entities together: the logger batches each entity's rows into chunks on size
     // and time thresholds, so which entity's chunk lies before the cut varies from run to run.
     let (n, total): (usize, usize) = (rows.values().sum(), all.values().sum());

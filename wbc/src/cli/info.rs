@@ -1,10 +1,13 @@
 //! `wbc info FILE.urdf`: what the model builder made of a URDF.
 
-use dynamics::{FrameKind, JointKind, Model};
+use dynamics::parsers::urdf::ParsedUrdf;
+use dynamics::{FrameKind, JointKind};
 use std::fmt::Write;
 
-/// A human-readable report: joints with type and limits, bodies and masses, nq/nv, frames, warnings.
-pub fn report(model: &Model) -> String {
+/// A human-readable report: joints with type and limits, bodies and masses, nq/nv, frames, and the
+/// parser's diagnostics as warnings.
+pub fn report(parsed: &ParsedUrdf) -> String {
+    let model = &parsed.model;
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -67,8 +70,8 @@ pub fn report(model: &Model) -> String {
             .unwrap_or("world");
         let _ = writeln!(s, "  {:<5} {:<32} on {}", kind, f.name, body);
     }
-    let _ = writeln!(s, "\nwarnings ({}):", model.warnings.len());
-    for w in &model.warnings {
+    let _ = writeln!(s, "\nwarnings ({}):", parsed.diagnostics.len());
+    for w in &parsed.diagnostics {
         let _ = writeln!(s, "  - {w}");
     }
     s

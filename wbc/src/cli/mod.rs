@@ -1,30 +1,194 @@
-//! The `wbc` command-line tool and the experiment runner (feature `cli`).
+//! The `wbc` command line (feature `cli`): argument parsing, calls into [`crate::lab`],
+//! [`crate::record`] and `dynamics`, and printing. Nothing here is an experiment of its own.
 
-pub mod balance;
-pub mod bench;
-pub mod capture_point;
-pub mod conformance;
-pub mod ellipsoids;
-pub mod faults;
+mod balance;
+mod commands;
 pub mod info;
-pub mod record;
-pub mod rrd;
-pub mod setup;
-pub mod soak;
-pub mod states;
-pub mod sweep;
+mod sweep;
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use thiserror::Error;
 
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+/// Why a command could not run (its outcome, a fall say, is not an error).
+#[derive(Debug, Error)]
+pub enum CliError {
+    /// An experiment could not run.
+    #[error(transparent)]
+    Lab(#[from] crate::lab::LabError),
+    /// A recording could not be written.
+    #[error(transparent)]
+    Record(#[from] crate::record::RecordError),
+    /// The robot config.
+    #[error(transparent)]
+    Config(#[from] robots::ConfigError),
+    /// A URDF or a dynamics call.
+    #[error(transparent)]
+    Dynamics(#[from] dynamics::Error),
+    /// A URDF file that does not build.
+    #[error("{path}: {source}")]
+    Urdf {
+        /// The file.
+        path: String,
+        /// Why.
+        source: dynamics::Error,
+    },
+    /// A flag's value.
+    #[error("{flag}: {reason}")]
+    Usage {
+        /// The flag.
+        flag: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Output could not be serialised.
+    #[error("JSON output: {0}")]
+    Json(#[from] serde_json::Error),
+}
+
+/// The `wbc` command line.
+#[derive(Parser)]
+#[command(
+    name = "wbc",
+    version,
+    about = "Whole-body force control for legged robots: balance, push recovery, dynamics checks"
+)]
+pub struct Args {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Compare the dynamics with Pinocchio reference files (URDF found next to each JSON).
+    CheckDynamics {
+        /// Reference JSON files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Largest relative error accepted.
+        #[arg(long, default_value_t = 1e-8)]
+        tol: f64,
+    },
+    /// Push-recovery balance run on the built-in biped (or a robot of your own): stand, push, keep
+    /// balance, write a Rerun recording, print a summary.
+    Balance(Box<balance::BalanceArgs>),
+    /// Largest survived impulse per push direction (bisection, parallel), with CSV, JSON and a
+    /// polar recovery map beside the capture-point bound.
+    PushSweep(Box<sweep::SweepArgs>),
+    /// Median nanoseconds per dynamics algorithm over random states.
+    BenchDynamics {
+        /// The URDF file.
+        #[arg(long)]
+        urdf: PathBuf,
+        /// Add a free-flyer root joint.
+        #[arg(long)]
+        free_flyer: bool,
+        /// Number of random states.
+        #[arg(long, default_value_t = 100)]
+        states: usize,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Record the 2R arm's velocity and force ellipsoids across its workspace (Rerun file).
+    Ellipsoids {
+        /// Recording file.
+        #[arg(long, default_value = "ellipsoids.rrd")]
+        save: PathBuf,
+        /// Number of elbow angles.
+        #[arg(long, default_value_t = 200)]
+        steps: usize,
+    },
+    /// Long run with random pushes and sensor noise: non-finite outputs, QP failures, memory, tick
+    /// percentiles.
+    Soak {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Number of control ticks.
+        #[arg(long, default_value_t = 100_000)]
+        ticks: u64,
+        /// Seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
+    /// Survival rates under plant faults (noise, delay, saturation, low friction) at a fixed push.
+    Faults {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Push directions (trials per fault).
+        #[arg(long, default_value_t = 8)]
+        directions: usize,
+        /// Push impulse as a fraction of the capture-point bound.
+        #[arg(long, default_value_t = 0.6)]
+        fraction: f64,
+        /// Also run the controller campaign with this many random states per scenario.
+        #[arg(long, default_value_t = 0)]
+        qp_states: usize,
+    },
+    /// Describe a URDF: joints, limits, bodies, masses, frames, warnings.
+    Info {
+        /// The URDF file.
+        file: PathBuf,
+        /// Add a free-flyer root joint.
+        #[arg(long)]
+        free_flyer: bool,
+    },
+}
+
+/// Robot selection flags shared by the experiment commands.
+#[derive(clap::Args, Clone)]
+struct RobotArgs {
+    /// Built-in robot: biped, solo12 or talos.
+    #[arg(long, default_value = "biped", conflicts_with = "robot_config")]
+    robot: String,
+    /// URDF of your own robot (with --robot-config; overrides the config's `urdf` key).
+    #[arg(long, requires = "robot_config")]
+    urdf: Option<PathBuf>,
+    /// Robot config TOML (DESIGN.md format).
+    #[arg(long)]
+    robot_config: Option<PathBuf>,
+}
+
+impl RobotArgs {
+    fn load(&self) -> Result<robots::Robot, CliError> {
+        Ok(match &self.robot_config {
+            Some(cfg) => robots::Robot::from_files(cfg, self.urdf.as_deref())?,
+            None => robots::Robot::builtin(&self.robot)?,
+        })
+    }
+}
 
 /// Installs a Ctrl-C / SIGTERM handler that asks running trials to stop (so recordings are
 /// flushed and closed).
-pub fn install_interrupt_handler() {
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+fn install_interrupt_handler() {
+    let _ = ctrlc::set_handler(crate::lab::request_stop);
 }
 
-/// Whether an interrupt was requested.
-pub fn interrupted() -> bool {
-    INTERRUPTED.load(Ordering::SeqCst)
+/// Runs one command; the exit status is failure only where the command's contract says so
+/// (`check-dynamics` above its tolerance).
+pub fn run(args: Args) -> Result<ExitCode, CliError> {
+    match args.command {
+        Command::Balance(a) => balance::run(*a),
+        Command::PushSweep(a) => sweep::run(*a),
+        Command::CheckDynamics { files, tol } => Ok(commands::check_dynamics(&files, tol)),
+        Command::BenchDynamics {
+            urdf,
+            free_flyer,
+            states,
+            json,
+        } => commands::bench_dynamics(&urdf, free_flyer, states, json),
+        Command::Ellipsoids { save, steps } => commands::ellipsoids(&save, steps),
+        Command::Soak { robot, ticks, seed } => {
+            install_interrupt_handler();
+            commands::soak(&robot.load()?, ticks, seed)
+        }
+        Command::Faults {
+            robot,
+            directions,
+            fraction,
+            qp_states,
+        } => commands::faults(&robot.load()?, directions, fraction, qp_states),
+        Command::Info { file, free_flyer } => commands::info(&file, free_flyer),
+    }
 }

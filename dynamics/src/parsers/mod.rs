@@ -1,0 +1,3 @@
+//! Model parsers (Pinocchio's `parsers/`).
+
+pub mod urdf;

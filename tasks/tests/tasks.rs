@@ -1,0 +1,131 @@
+//! The tasks and bounds on their own: each task's cost terms against the generic formula, the
+//! torque bounds' validation and clamping, the joint bounds' acceleration limits.
+
+use dynamics::Data;
+use nalgebra::{DVector, Vector3};
+use rand::{Rng, SeedableRng};
+use robots::Robot;
+use tasks::{ActuationBounds, BoundsError, ComTask, FrameTask, JointBounds, PostureTask};
+
+fn biped() -> Robot {
+    Robot::builtin("biped").unwrap()
+}
+
+fn perturbed_state(
+    robot: &Robot,
+    q0: &DVector<f64>,
+    seed: u64,
+    scale: f64,
+) -> (DVector<f64>, DVector<f64>) {
+    let model = &robot.model;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let dq = DVector::from_fn(model.nv, |_, _| rng.random_range(-scale..scale));
+    let mut q = q0.clone();
+    dynamics::integrate(model, q0.as_slice(), dq.as_slice(), q.as_mut_slice()).unwrap();
+    let v = DVector::from_fn(model.nv, |_, _| rng.random_range(-4.0 * scale..4.0 * scale));
+    (q, v)
+}
+
+#[test]
+fn structured_cost_terms_equal_the_generic_formula() {
+    // Each task's `add_to_cost` (a diagonal for the posture, sparse rank-1 rows for the others)
+    // must add exactly w AᵀA and −w Aᵀb.
+    let robot = biped();
+    let model = &robot.model;
+    let q0 = robot.standing_configuration();
+    let (q, v) = perturbed_state(&robot, &q0, 5, 0.05);
+    let mut data = Data::new(model);
+    dynamics::compute_all_terms(model, &mut data, q.as_slice(), v.as_slice()).unwrap();
+    let ctx = tasks::TaskContext {
+        model,
+        data: &data,
+        q: q.as_slice(),
+        v: v.as_slice(),
+        time: 0.0,
+    };
+    let torso = model.frame_id(&robot.config.torso_frame).unwrap();
+    let mut list: Vec<Box<dyn tasks::Task>> = vec![
+        Box::new(PostureTask::new(model, q0.as_slice(), 30.0)),
+        Box::new(ComTask::new(model.nv, Vector3::new(0.01, 0.0, 0.7), 40.0)),
+        Box::new(FrameTask::new(
+            "torso",
+            model,
+            torso,
+            [false, false, false, true, true, true],
+            Vector3::zeros(),
+            nalgebra::Matrix3::identity(),
+            20.0,
+        )),
+    ];
+    for task in &mut list {
+        task.update(&ctx);
+        let (a, b) = (task.matrix(), task.vector());
+        let w = 0.7;
+        let mut h = nalgebra::DMatrix::from_element(model.nv, model.nv, 0.5);
+        let mut g = DVector::from_element(model.nv, -0.25);
+        let (h0, g0) = (h.clone(), g.clone());
+        task.add_to_cost(w, &mut h, &mut g);
+        let h_ref = h0 + a.transpose() * a * w;
+        let g_ref = g0 - a.transpose() * b * w;
+        assert!(
+            (h - &h_ref).amax() <= 1e-12 * h_ref.amax(),
+            "{}",
+            task.name()
+        );
+        assert!(
+            (g - &g_ref).amax() <= 1e-12 * g_ref.amax().max(1.0),
+            "{}",
+            task.name()
+        );
+    }
+}
+
+#[test]
+fn torque_limits_are_validated_by_name_and_clamp_non_finite_torques_to_zero() {
+    let robot = biped();
+    let model = &robot.model;
+    let mut bounds = ActuationBounds::from_model(model);
+    let na = model.n_actuated();
+    assert_eq!(bounds.limits().len(), na);
+    for i in 0..na {
+        assert_eq!(bounds.limits()[i], model.actuated_joint(i).effort_limit);
+    }
+    assert_eq!(
+        bounds.set_limits(model, &[1.0]),
+        Err(BoundsError::WrongLength { expected: na, got: 1 })
+    );
+    let mut bad = vec![2.0; na];
+    bad[3] = -1.0;
+    let err = bounds.set_limits(model, &bad).unwrap_err();
+    assert!(err.to_string().contains(&model.actuated_joint(3).name), "{err}");
+    bounds.set_limits(model, &vec![2.0; na]).unwrap();
+    let mut tau = vec![0.5; na];
+    tau[0] = 5.0;
+    tau[1] = -5.0;
+    tau[2] = f64::NAN;
+    bounds.clamp(&mut tau);
+    assert_eq!(&tau[..4], &[2.0, -2.0, 0.0, 0.5]);
+}
+
+#[test]
+fn joint_bounds_admit_rest_and_brake_a_joint_towards_its_limit() {
+    let robot = biped();
+    let model = &robot.model;
+    let bounds = JointBounds { horizon: 0.05 };
+    let q0 = robot.standing_configuration();
+    let na = model.n_actuated();
+    let (mut lo, mut hi) = (vec![0.0; na], vec![0.0; na]);
+    bounds.fill(model, q0.as_slice(), &vec![0.0; model.nv], &mut lo, &mut hi);
+    for i in 0..na {
+        assert!(lo[i] <= 0.0 && 0.0 <= hi[i], "joint {i}: [{}, {}]", lo[i], hi[i]);
+    }
+    // Moving towards the upper limit at speed: the upper bound decelerates it.
+    let i = (0..na).find(|&i| model.actuated_joint(i).upper.is_finite()).unwrap();
+    let j = model.actuated_joint(i);
+    let mut q = q0.clone();
+    q[j.idx_q] = j.upper - 0.01;
+    let mut v = vec![0.0; model.nv];
+    v[model.actuated_offset() + i] = 1.0;
+    bounds.fill(model, q.as_slice(), &v, &mut lo, &mut hi);
+    assert!(hi[i] < 0.0, "upper bound {} must brake", hi[i]);
+}

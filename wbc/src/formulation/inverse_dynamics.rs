@@ -1,0 +1,369 @@
+//! [`InverseDynamics`]: the tasks, contacts and bounds of a controller, filled into the stacked
+//! problem once per tick and once per priority level.
+
+use super::{LevelRows, StackedProblem};
+use crate::error::ControlError;
+use dynamics::{Data, Model};
+use nalgebra::{DMatrix, DVector, Vector3};
+use tasks::{ActuationBounds, Contact, JointBounds, Task, TaskContext};
+
+/// Most priority levels a formulation accepts.
+pub const MAX_LEVELS: usize = 8;
+/// Most contacts a formulation accepts.
+pub const MAX_CONTACTS: usize = 64;
+
+/// A weighted task at a priority level.
+pub struct TaskEntry {
+    /// The task.
+    pub task: Box<dyn Task>,
+    /// Weight in the cost of its level.
+    pub weight: f64,
+    /// Priority level (0 highest).
+    pub level: usize,
+}
+
+/// The formulation: tasks by level, contacts, torque and joint bounds, and the stacked problem.
+pub struct InverseDynamics {
+    tasks: Vec<TaskEntry>,
+    contacts: Vec<Contact>,
+    actuation: ActuationBounds,
+    level_optimum: [f64; MAX_LEVELS],
+    stack: StackedProblem,
+}
+
+impl InverseDynamics {
+    /// An empty formulation for `model`, with its URDF torque limits.
+    pub fn new(model: &Model) -> Self {
+        InverseDynamics {
+            tasks: Vec::new(),
+            contacts: Vec::new(),
+            actuation: ActuationBounds::from_model(model),
+            level_optimum: [0.0; MAX_LEVELS],
+            stack: StackedProblem::new(model.nv, model.n_actuated()),
+        }
+    }
+
+    /// Adds a weighted task at a priority level (0 is the highest; at most [`MAX_LEVELS`]).
+    pub fn add_task(
+        &mut self,
+        task: Box<dyn Task>,
+        weight: f64,
+        level: usize,
+    ) -> Result<(), ControlError> {
+        let name = task.name();
+        if self.tasks.iter().any(|t| t.task.name() == name) {
+            return Err(ControlError::DuplicateName(name.to_string()));
+        }
+        if level >= MAX_LEVELS {
+            return Err(ControlError::TooManyLevels {
+                task: name.to_string(),
+                level,
+            });
+        }
+        if !(weight.is_finite() && weight > 0.0) {
+            return Err(ControlError::BadWeight {
+                task: name.to_string(),
+                weight,
+            });
+        }
+        self.tasks.push(TaskEntry {
+            task,
+            weight,
+            level,
+        });
+        Ok(())
+    }
+
+    /// Removes a task by name.
+    pub fn remove_task(&mut self, name: &str) -> Result<(), ControlError> {
+        let i = self
+            .tasks
+            .iter()
+            .position(|t| t.task.name() == name)
+            .ok_or_else(|| ControlError::UnknownName(name.into()))?;
+        self.tasks.remove(i);
+        Ok(())
+    }
+
+    /// A task by name, for changing its reference, gains or weight.
+    pub fn task_mut(&mut self, name: &str) -> Option<&mut TaskEntry> {
+        self.tasks.iter_mut().find(|t| t.task.name() == name)
+    }
+
+    /// The tasks.
+    pub fn tasks(&self) -> &[TaskEntry] {
+        &self.tasks
+    }
+
+    /// Adds a contact; `ramp_time > 0` ramps its force bounds up from zero over that time.
+    pub fn add_contact(
+        &mut self,
+        model: &Model,
+        mut contact: Contact,
+        ramp_time: f64,
+    ) -> Result<(), ControlError> {
+        if self.contacts.iter().any(|c| c.name == contact.name) {
+            return Err(ControlError::DuplicateName(contact.name.clone()));
+        }
+        if self.contacts.len() >= MAX_CONTACTS {
+            return Err(ControlError::TooManyContacts(contact.name.clone()));
+        }
+        let frame = model.frames.get(contact.frame);
+        if frame.and_then(|f| f.parent).is_none() {
+            return Err(ControlError::ContactOnWorld {
+                frame: frame.map_or_else(|| format!("#{}", contact.frame), |f| f.name.clone()),
+                contact: contact.name,
+            });
+        }
+        if ramp_time > 0.0 {
+            contact.ramp = tasks::Ramp {
+                scale: 0.0,
+                rate: 1.0 / ramp_time,
+            };
+        }
+        self.contacts.push(contact);
+        Ok(())
+    }
+
+    /// Breaks a contact: its normal-force bound ramps from the force each point carries now
+    /// (`forces`, the last command's, in point order) to zero over `ramp_time`, then the contact
+    /// is removed. With `ramp_time = 0` it is removed at once.
+    pub fn remove_contact(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        name: &str,
+        ramp_time: f64,
+        forces: &[Vector3<f64>],
+    ) -> Result<(), ControlError> {
+        let i = self
+            .contacts
+            .iter()
+            .position(|c| c.name == name)
+            .ok_or_else(|| ControlError::UnknownName(name.into()))?;
+        if ramp_time <= 0.0 {
+            self.contacts.remove(i);
+            return Ok(());
+        }
+        let first: usize = self.contacts[..i].iter().map(|c| c.n_points()).sum();
+        let c = &self.contacts[i];
+        let (normal, _, _) = c.normal_and_tangents(model, data);
+        let from: Vec<f64> = forces
+            .iter()
+            .skip(first)
+            .take(c.n_points())
+            .map(|f| f.dot(&normal).clamp(0.0, c.fmax))
+            .collect();
+        let c = &mut self.contacts[i];
+        c.ramp_from = if from.len() == c.n_points() {
+            from
+        } else {
+            Vec::new()
+        };
+        c.ramp.rate = -c.ramp.scale.max(1e-9) / ramp_time;
+        Ok(())
+    }
+
+    /// Active contacts.
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    /// The torque bounds.
+    pub fn actuation_bounds(&self) -> &ActuationBounds {
+        &self.actuation
+    }
+
+    /// Replaces the torque limits (one per actuated joint, finite and > 0).
+    pub fn set_torque_limits(&mut self, model: &Model, limits: &[f64]) -> Result<(), ControlError> {
+        Ok(self.actuation.set_limits(model, limits)?)
+    }
+
+    /// Number of priority levels (1 + the highest level of any task).
+    pub fn n_levels(&self) -> usize {
+        self.tasks.iter().map(|t| t.level + 1).max().unwrap_or(1)
+    }
+
+    /// The stacked problem (what the solvers see).
+    pub fn problem(&self) -> &StackedProblem {
+        &self.stack
+    }
+
+    /// Fills the level-independent part of the stacked problem for this tick: advances the
+    /// contact ramps (a finished break ramp removes its contact), updates every task, and writes
+    /// the dynamics, the contacts, the torque and joint bounds and the force regulariser.
+    pub fn compute(&mut self, model: &Model, data: &Data, tick: &TickInput) {
+        self.contacts.retain_mut(|c| !c.advance_ramp(tick.dt));
+        let ctx = TaskContext {
+            model,
+            data,
+            q: tick.q,
+            v: tick.v,
+            time: tick.time,
+        };
+        for entry in &mut self.tasks {
+            entry.task.update(&ctx);
+        }
+        let st = &mut self.stack;
+        st.mass_matrix.copy_from(&data.mass_matrix);
+        st.nle.copy_from(&data.nle);
+        fill_contacts(st, model, data, &mut self.contacts);
+        st.layout.joint_limits = tick.joint_bounds.is_some();
+        st.tau_max.as_mut_slice().copy_from_slice(self.actuation.limits());
+        if let Some(bounds) = tick.joint_bounds {
+            let (lo, hi) = (st.qdd_lo.as_mut_slice(), st.qdd_hi.as_mut_slice());
+            bounds.fill(model, tick.q, tick.v, lo, hi);
+        }
+        let np = st.n_points();
+        st.force_weight = tick.force_weight;
+        st.force_share = if np > 0 {
+            model.total_mass() * (-model.gravity.z) / np as f64
+        } else {
+            0.0
+        };
+    }
+
+    /// Writes the cost of `level` into the stacked problem, `H = Σ w_t A_tᵀA_t + ε I`,
+    /// `g = −Σ w_t A_tᵀ b_t` over that level's tasks, and the rows of every earlier level with
+    /// its optimum (see [`InverseDynamics::record_optimum`]).
+    pub fn prepare_level(&mut self, level: usize, qdd_regularization: f64) {
+        let st = &mut self.stack;
+        st.hessian.as_mut_slice().fill(0.0);
+        st.gradient.as_mut_slice().fill(0.0);
+        for entry in self.tasks.iter().filter(|t| t.level == level) {
+            entry.task.add_to_cost(entry.weight, &mut st.hessian, &mut st.gradient);
+        }
+        for i in 0..st.layout.nv {
+            st.hessian[(i, i)] += qdd_regularization;
+        }
+        st.level = level;
+        for j in 0..level {
+            let dim = level_dim(&self.tasks, j);
+            let rows = level_rows(&mut st.hierarchy, j, dim, st.layout.nv);
+            let mut k = 0;
+            for t in self.tasks.iter().filter(|t| t.level == j) {
+                let sw = t.weight.sqrt();
+                let (a, b) = (t.task.matrix(), t.task.vector());
+                for r in 0..a.nrows() {
+                    for c in 0..a.ncols() {
+                        rows.a[(k, c)] = sw * a[(r, c)];
+                    }
+                    rows.b[k] = sw * b[r];
+                    k += 1;
+                }
+            }
+            rows.optimum = self.level_optimum[j];
+        }
+    }
+
+    /// Records level `level`'s optimal residual at its solution's `q̈`, for the levels after it.
+    pub fn record_optimum(&mut self, level: usize, qdd: &[f64]) {
+        self.level_optimum[level] = self.level_residual(level, qdd);
+    }
+
+    /// `‖W^{1/2} (A q̈ − b)‖` of the tasks of one level at q̈.
+    pub fn level_residual(&self, level: usize, qdd: &[f64]) -> f64 {
+        let mut s = 0.0;
+        for t in self.tasks.iter().filter(|t| t.level == level) {
+            let (a, b) = (t.task.matrix(), t.task.vector());
+            for r in 0..a.nrows() {
+                let e: f64 = (0..a.ncols()).map(|c| a[(r, c)] * qdd[c]).sum::<f64>() - b[r];
+                s += t.weight * e * e;
+            }
+        }
+        s.sqrt()
+    }
+
+    /// The optimal residual of each level in the last tick.
+    pub fn level_optima(&self) -> &[f64] {
+        &self.level_optimum[..self.n_levels()]
+    }
+}
+
+/// What one tick brings to the formulation.
+#[derive(Clone, Copy, Debug)]
+pub struct TickInput<'a> {
+    /// Configuration.
+    pub q: &'a [f64],
+    /// Velocity.
+    pub v: &'a [f64],
+    /// Controller time (s).
+    pub time: f64,
+    /// Control period (s), for the contact ramps.
+    pub dt: f64,
+    /// The joint-limit bounds, if they are rows of the problem.
+    pub joint_bounds: Option<JointBounds>,
+    /// Weight of the force regulariser `w_F`.
+    pub force_weight: f64,
+}
+
+/// Number of task rows at `level`.
+fn level_dim(tasks: &[TaskEntry], level: usize) -> usize {
+    tasks
+        .iter()
+        .filter(|t| t.level == level)
+        .map(|t| t.task.dim())
+        .sum()
+}
+
+/// Level j's rows in `hierarchy`, sized `dim × nv` (allocates only when the size changes).
+fn level_rows(hierarchy: &mut Vec<LevelRows>, j: usize, dim: usize, nv: usize) -> &mut LevelRows {
+    while hierarchy.len() <= j {
+        hierarchy.push(LevelRows {
+            a: DMatrix::zeros(0, nv),
+            b: DVector::zeros(0),
+            optimum: 0.0,
+        });
+    }
+    let rows = &mut hierarchy[j];
+    if rows.a.nrows() != dim {
+        rows.a = DMatrix::zeros(dim, nv);
+        rows.b = DVector::zeros(dim);
+    }
+    rows
+}
+
+/// Fills the contact part: each contact's motion rows (after [`Contact::update`]), each point's
+/// Jacobian `J_p = J_lin − [R p_local]× J_ang`, body, frame, μ and force bounds. Resizes only
+/// when the contact set's shape changes.
+fn fill_contacts(st: &mut StackedProblem, model: &Model, data: &Data, contacts: &mut [Contact]) {
+    let nv = model.nv;
+    let n_motion: usize = contacts.iter().map(|c| c.n_motion_rows()).sum();
+    let np: usize = contacts.iter().map(|c| c.n_points()).sum();
+    st.resize_contacts(np, n_motion);
+    let (mut r, mut p) = (0, 0);
+    for c in contacts.iter_mut() {
+        let rhs = c.update(model, data);
+        let body = model.frames[c.frame].parent.unwrap_or(0);
+        let jf = c.frame_jacobian();
+        for k in 0..c.n_motion_rows() {
+            for col in 0..nv {
+                st.motion_jacobian[(r + k, col)] = jf[(k, col)];
+            }
+            st.motion_rhs[r + k] = rhs[k];
+            st.motion_body[r + k] = body;
+        }
+        r += c.n_motion_rows();
+        // The frame's placement once per contact: each point's lever arm is R p_local.
+        let rotation = dynamics::kinematics::frame_placement_of(model, data, c.frame).rotation;
+        let (n, t1, t2) = c.normal_and_tangents(model, data);
+        for (k, local) in c.local_points().iter().enumerate() {
+            let arm = rotation * local;
+            let jp = &mut st.point_jacobians[p];
+            for col in 0..nv {
+                let lin = Vector3::new(jf[(0, col)], jf[(1, col)], jf[(2, col)]);
+                let ang = Vector3::new(jf[(3, col)], jf[(4, col)], jf[(5, col)]);
+                let v = lin - arm.cross(&ang);
+                jp[(0, col)] = v.x;
+                jp[(1, col)] = v.y;
+                jp[(2, col)] = v.z;
+            }
+            st.point_body[p] = body;
+            st.point_frames[p] = [n, t1, t2];
+            st.mu[p] = c.mu;
+            st.fmin[p] = c.fmin * c.ramp.scale;
+            st.fmax[p] = c.max_normal_force(k);
+            p += 1;
+        }
+    }
+}

@@ -1,0 +1,169 @@
+//! Push sweeps: per push direction, the largest impulse the robot survives, found by bisection
+//! over the push magnitude at a fixed duration; directions run in parallel (rayon); a sweep can be
+//! split into shards for a cluster's job array; the result is written as JSON, CSV and a polar
+//! recovery map beside the capture-point bound.
+
+use super::bounds::standing_bound;
+use super::trial::{run_trial, TrialOptions};
+use super::LabError;
+use nalgebra::{Vector2, Vector3};
+use rayon::prelude::*;
+use robots::Robot;
+use serde::Serialize;
+use std::path::Path;
+
+/// Options of a sweep.
+#[derive(Clone, Debug)]
+pub struct SweepOptions {
+    /// Number of directions over 360°.
+    pub directions: usize,
+    /// Push duration (s).
+    pub push_duration: f64,
+    /// Bisection steps per direction.
+    pub steps: usize,
+    /// Shard `(i, n)`: this process runs directions k with k mod n = i.
+    pub shard: (usize, usize),
+    /// Trial length (s); the push starts at 0.5 s.
+    pub trial_duration: f64,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        SweepOptions {
+            directions: 16,
+            push_duration: 0.1,
+            steps: 8,
+            shard: (0, 1),
+            trial_duration: 2.5,
+        }
+    }
+}
+
+/// Progress of a sweep (a progress bar in the CLI); called from worker threads.
+pub trait Progress: Sync {
+    /// The number of trials to run.
+    fn start(&self, _trials: u64) {}
+    /// One trial done.
+    fn advance(&self) {}
+}
+
+/// No progress reporting.
+impl Progress for () {}
+
+/// One direction's result.
+#[derive(Clone, Debug, Serialize)]
+pub struct DirectionResult {
+    /// Push direction (degrees from +x, counter-clockwise).
+    pub angle_deg: f64,
+    /// Largest survived impulse found (N·s).
+    pub survived_ns: f64,
+    /// Smallest impulse found to fail (N·s): the bisection's upper end.
+    pub fell_ns: f64,
+    /// Capture-point bound for the direction (N·s).
+    pub bound_ns: f64,
+    /// survived / bound.
+    pub ratio: f64,
+}
+
+/// A sweep's result (`sweep.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepResult {
+    /// Robot name.
+    pub robot: String,
+    /// Push duration (s).
+    pub push_duration_s: f64,
+    /// Per direction.
+    pub directions: Vec<DirectionResult>,
+}
+
+/// The trial of a sweep: a push of `impulse` N·s at `angle_deg` on the torso at 0.5 s.
+pub fn direction_trial(angle_deg: f64, impulse: f64, opts: &SweepOptions) -> TrialOptions {
+    let (f, a) = (impulse / opts.push_duration, angle_deg.to_radians());
+    TrialOptions {
+        push_force: Vector3::new(f * a.cos(), f * a.sin(), 0.0),
+        push_start: 0.5,
+        push_duration: opts.push_duration,
+        duration: opts.trial_duration,
+        ..TrialOptions::default()
+    }
+}
+
+fn survives(robot: &Robot, angle_deg: f64, impulse: f64, opts: &SweepOptions) -> Result<bool, LabError> {
+    Ok(run_trial(robot, &direction_trial(angle_deg, impulse, opts), None)?.survived)
+}
+
+/// The bisection of one direction: bracket `[survived, fell]`, starting above the LIP bound and
+/// doubling while it survives, then halving, `opts.steps` trials in all.
+fn bisect(
+    robot: &Robot,
+    angle_deg: f64,
+    opts: &SweepOptions,
+    progress: &dyn Progress,
+) -> Result<DirectionResult, LabError> {
+    let a = angle_deg.to_radians();
+    let bound = standing_bound(robot, &Vector2::new(a.cos(), a.sin()));
+    let (mut lo, mut hi) = (0.0, 2.0 * bound.max(1.0));
+    let mut steps = 0;
+    while steps < opts.steps && survives(robot, angle_deg, hi, opts)? {
+        lo = hi;
+        hi *= 2.0;
+        steps += 1;
+        progress.advance();
+    }
+    while steps < opts.steps {
+        let mid = 0.5 * (lo + hi);
+        if survives(robot, angle_deg, mid, opts)? {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        steps += 1;
+        progress.advance();
+    }
+    Ok(DirectionResult {
+        angle_deg,
+        survived_ns: lo,
+        fell_ns: hi,
+        bound_ns: bound,
+        ratio: if bound > 0.0 { lo / bound } else { f64::INFINITY },
+    })
+}
+
+/// Runs the sweep (this shard's directions); a trial that cannot run is an error of the sweep.
+pub fn run_sweep(
+    robot: &Robot,
+    opts: &SweepOptions,
+    progress: &dyn Progress,
+) -> Result<SweepResult, LabError> {
+    let (i, n) = opts.shard;
+    let ks: Vec<usize> = (0..opts.directions).filter(|k| k % n.max(1) == i).collect();
+    progress.start((ks.len() * opts.steps) as u64);
+    let mut results = ks
+        .par_iter()
+        .map(|&k| bisect(robot, 360.0 * k as f64 / opts.directions as f64, opts, progress))
+        .collect::<Result<Vec<_>, _>>()?;
+    results.sort_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg));
+    Ok(SweepResult {
+        robot: robot.name.clone(),
+        push_duration_s: opts.push_duration,
+        directions: results,
+    })
+}
+
+/// Writes `sweep.json`, `sweep.csv` and `recovery_map.png` into `dir`.
+pub fn write_outputs(result: &SweepResult, dir: &Path) -> Result<(), LabError> {
+    std::fs::create_dir_all(dir).map_err(|e| LabError::io(dir, e))?;
+    let json = serde_json::to_string_pretty(result).map_err(|e| LabError::io(dir, e))?;
+    let path = dir.join("sweep.json");
+    std::fs::write(&path, json).map_err(|e| LabError::io(&path, e))?;
+    let mut csv = String::from("angle_deg,survived_ns,fell_ns,bound_ns,ratio\n");
+    for d in &result.directions {
+        csv.push_str(&format!(
+            "{:.3},{:.6},{:.6},{:.6},{:.6}\n",
+            d.angle_deg, d.survived_ns, d.fell_ns, d.bound_ns, d.ratio
+        ));
+    }
+    let path = dir.join("sweep.csv");
+    std::fs::write(&path, csv).map_err(|e| LabError::io(&path, e))?;
+    super::plot::recovery_map(result, &dir.join("recovery_map.png"))
+}

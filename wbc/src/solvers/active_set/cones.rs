@@ -1,0 +1,43 @@
+//! Friction-cone states of the active set and the force block of the Hessian: a cone on its
+//! boundary is linearised along its tangential direction and carries the Lagrangian's curvature.
+
+// The kernels index rows and columns as the formulas do.
+#![allow(clippy::needless_range_loop)]
+
+/// Where a point force sits in its friction cone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ConeState {
+    /// Strictly inside (the cone constraint is inactive).
+    Interior,
+    /// At the apex: `f_p = 0`.
+    Apex,
+    /// On the boundary `‖f_t‖ = μ f_n`, tangential force along the unit vector `u` (in (t₁, t₂)).
+    Boundary([f64; 2]),
+}
+
+/// Applies the inverse of the force block of the Hessian in place: per point
+/// `H_p = w_F I + κ_p t⊥t⊥ᵀ` on a boundary cone (κ_p = ν_p/‖f_t‖), `w_F I` otherwise; by
+/// Sherman–Morrison `H_p⁻¹ = (I − κ/(w_F + κ) t⊥t⊥ᵀ) / w_F`.
+pub(super) fn apply_force_hessian_inverse(
+    wf: f64,
+    cone: &[ConeState],
+    curvature: &[f64],
+    perp: &[[f64; 3]],
+    v: &mut [f64],
+) {
+    for (p, f) in v.chunks_exact_mut(3).enumerate() {
+        if let ConeState::Boundary(_) = cone[p] {
+            let k = curvature[p];
+            if k > 0.0 {
+                let t = &perp[p];
+                let s = k / (wf + k) * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
+                for l in 0..3 {
+                    f[l] -= s * t[l];
+                }
+            }
+        }
+        for x in f.iter_mut() {
+            *x /= wf;
+        }
+    }
+}

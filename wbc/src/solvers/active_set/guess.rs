@@ -1,0 +1,262 @@
+//! The guess of the active set: taken from a full solution (after a clarabel solve), checked
+//! against every KKT condition of the conic program, and corrected (violated constraints added,
+//! wrong-sign multipliers dropped, boundary directions re-aimed) until it holds.
+
+use super::{ActiveSet, Bound, ConeState, Row, DUAL_TOL, ENTRY_CURVATURE, PRIMAL_TOL};
+use crate::formulation::{DecisionLayout, StackedProblem};
+use nalgebra::Vector3;
+
+/// Normal and tangential components `(n·f, [t₁·f, t₂·f])` of a point force.
+fn components(frame: &[Vector3<f64>; 3], f: &[f64]) -> (f64, [f64; 2]) {
+    let dot = |v: &Vector3<f64>| v.x * f[0] + v.y * f[1] + v.z * f[2];
+    (dot(&frame[0]), [dot(&frame[1]), dot(&frame[2])])
+}
+
+fn side(upper: bool, lower: bool) -> Bound {
+    if upper {
+        Bound::Upper
+    } else if lower {
+        Bound::Lower
+    } else {
+        Bound::Free
+    }
+}
+
+/// Makes a violated inequality active; returns false when it was inactive (the guess changed).
+fn activate(bound: &mut Bound, side: Bound) -> bool {
+    let was_active = *bound != Bound::Free;
+    *bound = side;
+    was_active
+}
+
+impl ActiveSet {
+    /// Sets the guess from a solution `x = [q̈ | F | τ]` of the full problem (after a clarabel
+    /// solve): a bound or cone counts as active when within `1e-6` (relative) of it.
+    pub fn guess_from(&mut self, stack: &StackedProblem, x: &[f64]) {
+        let d = stack.layout;
+        self.ensure(d);
+        self.adopt_shape(stack);
+        let near = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b.abs().max(1.0);
+        for i in 0..d.na {
+            let (t, lim) = (x[d.tau().start + i], stack.tau_max[i]);
+            self.torque[i] = side(near(t, lim), near(t, -lim));
+            let a = x[d.actuated_dof(i)];
+            self.qdd[i] = if d.joint_limits {
+                side(near(a, stack.qdd_hi[i]), near(a, stack.qdd_lo[i]))
+            } else {
+                Bound::Free
+            };
+        }
+        for p in 0..d.np {
+            let (fn_, ft) = components(&stack.point_frames[p], &x[d.force(p)]);
+            let ftn = ft[0].hypot(ft[1]);
+            let scale = stack.fmax[p].abs().max(1.0);
+            self.cone[p] = if fn_.abs() + ftn <= 1e-6 * scale && stack.fmin[p] <= 0.0 {
+                ConeState::Apex
+            } else if ftn > 0.0 && stack.mu[p] * fn_ - ftn <= 1e-6 * scale {
+                ConeState::Boundary([ft[0] / ftn, ft[1] / ftn])
+            } else {
+                ConeState::Interior
+            };
+            self.curvature[p] = ENTRY_CURVATURE;
+            self.normal[p] = if self.cone[p] == ConeState::Apex {
+                Bound::Free
+            } else {
+                side(
+                    near(fn_, stack.fmax[p]),
+                    stack.fmin[p] > 0.0 && near(fn_, stack.fmin[p]),
+                )
+            };
+        }
+    }
+
+    /// Checks every KKT condition of the full problem at the current solution; returns true when
+    /// all hold, else corrects the guess and returns false.
+    pub(super) fn update_guess(&mut self, d: DecisionLayout, stack: &StackedProblem) -> bool {
+        let dual = self.check_multipliers(stack);
+        let bounds = self.check_joint_bounds(d, stack);
+        let points = self.check_points(d, stack);
+        dual && bounds && points
+    }
+
+    /// Multiplier signs of the active rows, and the dual-cone condition at an apex.
+    fn check_multipliers(&mut self, stack: &StackedProblem) -> bool {
+        let m = self.rows.len();
+        let lmax = self.lambda[..m].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+        let dual_ok = |l: f64| l >= -DUAL_TOL * lmax;
+        let mut ok = true;
+        let mut j = 0;
+        while j < m {
+            let lambda = self.lambda[j];
+            match self.rows[j] {
+                Row::Base | Row::Motion => {}
+                Row::Torque(i, _) if !dual_ok(lambda) => self.torque[i] = Bound::Free,
+                Row::Qdd(i, _) if !dual_ok(lambda) => self.qdd[i] = Bound::Free,
+                Row::Normal(p, _) if !dual_ok(lambda) => self.normal[p] = Bound::Free,
+                Row::Torque(..) | Row::Qdd(..) | Row::Normal(..) => {
+                    j += 1;
+                    continue;
+                }
+                Row::Apex(p) => {
+                    let z = [-lambda, -self.lambda[j + 1], -self.lambda[j + 2]];
+                    ok &= self.check_apex_dual(p, stack.mu[p], z, DUAL_TOL * lmax);
+                    j += 3;
+                    continue;
+                }
+                Row::Boundary(p) if !dual_ok(lambda) => {
+                    self.cone[p] = ConeState::Interior;
+                    self.curvature[p] = 0.0;
+                }
+                Row::Boundary(p) => {
+                    // ν, for the Newton curvature ν/‖f_t‖ of the next round.
+                    self.curvature[p] = lambda.max(0.0);
+                    j += 1;
+                    continue;
+                }
+            }
+            if !matches!(self.rows[j], Row::Base | Row::Motion) {
+                ok = false;
+            }
+            j += 1;
+        }
+        ok
+    }
+
+    /// At an apex, `z = −λ` (normal, t₁, t₂) must lie in the dual cone `z_n ≥ μ ‖z_t‖`; if not,
+    /// the force leaves the apex along −z projected on the cone: inside it when −z is, else on
+    /// its boundary in the direction −z_t.
+    fn check_apex_dual(&mut self, p: usize, mu: f64, z: [f64; 3], tol: f64) -> bool {
+        let zt = z[1].hypot(z[2]);
+        if z[0] >= mu * zt - tol {
+            return true;
+        }
+        self.cone[p] = if -z[0] * mu >= zt || zt == 0.0 {
+            ConeState::Interior
+        } else {
+            ConeState::Boundary([-z[1] / zt, -z[2] / zt])
+        };
+        self.curvature[p] = ENTRY_CURVATURE;
+        false
+    }
+
+    /// Primal feasibility of the torque and acceleration bounds; violated ones become active.
+    fn check_joint_bounds(&mut self, d: DecisionLayout, stack: &StackedProblem) -> bool {
+        let tol = |bound: f64| PRIMAL_TOL * bound.abs().max(1.0);
+        let mut ok = true;
+        for i in 0..d.na {
+            let (t, lim) = (self.tau[i], stack.tau_max[i]);
+            if t > lim + tol(lim) {
+                ok &= activate(&mut self.torque[i], Bound::Upper);
+            } else if t < -lim - tol(lim) {
+                ok &= activate(&mut self.torque[i], Bound::Lower);
+            }
+            if d.joint_limits {
+                let (a, lo, hi) = (self.y[d.actuated_dof(i)], stack.qdd_lo[i], stack.qdd_hi[i]);
+                if a > hi + tol(hi) {
+                    ok &= activate(&mut self.qdd[i], Bound::Upper);
+                } else if a < lo - tol(lo) {
+                    ok &= activate(&mut self.qdd[i], Bound::Lower);
+                }
+            }
+        }
+        ok
+    }
+
+    /// Each point's cone and normal-force bounds.
+    fn check_points(&mut self, d: DecisionLayout, stack: &StackedProblem) -> bool {
+        let tol = |bound: f64| PRIMAL_TOL * bound.abs().max(1.0);
+        let mut ok = true;
+        for p in 0..d.np {
+            let (fn_, ft) = components(&stack.point_frames[p], &self.y[d.force(p)]);
+            let (fmin, fmax) = (stack.fmin[p], stack.fmax[p]);
+            match self.check_cone(p, fn_, ft, stack.mu[p], fmin <= 0.0) {
+                CheckedCone::Settled => {}
+                CheckedCone::Moved => ok = false,
+                CheckedCone::ToApex => {
+                    ok = false;
+                    continue;
+                }
+            }
+            if self.cone[p] == ConeState::Apex {
+                continue;
+            }
+            if fn_ > fmax + tol(fmax) {
+                ok &= activate(&mut self.normal[p], Bound::Upper);
+            } else if fmin > 0.0 && fn_ < fmin - tol(fmin) {
+                ok &= activate(&mut self.normal[p], Bound::Lower);
+            }
+        }
+        ok
+    }
+
+    /// The friction cone of point p at the force `(f_n, f_t)`: a boundary cone's Newton
+    /// curvature and direction, an interior cone that the force left.
+    fn check_cone(&mut self, p: usize, fn_: f64, ft: [f64; 2], mu: f64, apex_allowed: bool) -> CheckedCone {
+        let ftn = ft[0].hypot(ft[1]);
+        let to_apex = |s: &mut Self| {
+            s.cone[p] = ConeState::Apex;
+            s.normal[p] = Bound::Free;
+            CheckedCone::ToApex
+        };
+        match self.cone[p] {
+            ConeState::Apex => CheckedCone::Settled,
+            ConeState::Boundary(u) => {
+                // ν/‖f_t‖ taken at the radius the constraint gives, μ f_n: the same at the
+                // solution, and the right curvature while f_t is still far off the cone.
+                let radius = if mu * fn_ > 0.0 { mu * fn_ } else { ftn };
+                if radius > 0.0 {
+                    self.curvature[p] /= radius;
+                }
+                // Through the apex (negative normal force, or a tangential force that turned
+                // by more than a right angle): try the apex.
+                let reversed = ft[0] * u[0] + ft[1] * u[1] < 0.0;
+                if (fn_ < 0.0 || reversed) && apex_allowed {
+                    return to_apex(self);
+                }
+                if ftn > 0.0 {
+                    let un = [ft[0] / ftn, ft[1] / ftn];
+                    if (un[0] - u[0]).hypot(un[1] - u[1]) > 1e-9 {
+                        self.cone[p] = ConeState::Boundary(damped_turn(u, un));
+                        return CheckedCone::Moved;
+                    }
+                }
+                CheckedCone::Settled
+            }
+            ConeState::Interior => {
+                if ftn - mu * fn_ <= PRIMAL_TOL * fn_.abs().max(1.0) {
+                    return CheckedCone::Settled;
+                }
+                if fn_ <= 0.0 && apex_allowed {
+                    return to_apex(self);
+                }
+                if ftn > 0.0 {
+                    self.cone[p] = ConeState::Boundary([ft[0] / ftn, ft[1] / ftn]);
+                    self.curvature[p] = ENTRY_CURVATURE;
+                }
+                CheckedCone::Moved
+            }
+        }
+    }
+}
+
+/// What checking one cone did to the guess.
+enum CheckedCone {
+    /// Its state holds.
+    Settled,
+    /// It changed state or direction.
+    Moved,
+    /// It moved to the apex (its normal bounds no longer apply).
+    ToApex,
+}
+
+/// The new boundary direction `un` from `u`; a turn of more than 45° is damped to the bisector
+/// (a Newton step from far away overshoots around the apex).
+fn damped_turn(u: [f64; 2], un: [f64; 2]) -> [f64; 2] {
+    if un[0] * u[0] + un[1] * u[1] < std::f64::consts::FRAC_1_SQRT_2 {
+        let b = [un[0] + u[0], un[1] + u[1]];
+        let nb = b[0].hypot(b[1]);
+        [b[0] / nb, b[1] / nb]
+    } else {
+        un
+    }
+}

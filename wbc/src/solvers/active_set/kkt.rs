@@ -1,0 +1,160 @@
+//! The KKT system of one guess by the Schur complement of the block-diagonal Hessian:
+//! `S = E H⁻¹ Eᵀ`, `S λ = −b − E H⁻¹ c`, `y = −H⁻¹(c + Eᵀλ)`; residuals; τ from the solution.
+
+// The kernels index rows and columns as the formulas do.
+#![allow(clippy::needless_range_loop)]
+
+use super::cones::apply_force_hessian_inverse;
+use super::{ActiveSet, ConeState};
+use crate::formulation::{DecisionLayout, StackedProblem};
+use crate::solvers::linalg::{axpy, backward, cholesky, dot, forward};
+
+impl ActiveSet {
+    /// `X = L⁻¹ E_qᵀ`, `Z = H_F⁻¹ E_Fᵀ` and the Schur complement `S = XᵀX + E_F Z`, factorised.
+    /// With `reuse_fixed`, the fixed rows' `X` and their block of `XᵀX` (kept in `s_fixed`) are
+    /// those of the tick's first round: only the active rows' are computed again, and `Z` (which
+    /// a boundary cone's curvature changes).
+    pub(super) fn factor(&mut self, d: DecisionLayout, wf: f64, reuse_fixed: bool) -> bool {
+        let (nv, ny, m, nf) = (d.nv, d.ny(), self.rows.len(), d.ny() - d.nv);
+        let n_fixed = d.actuated_offset + d.n_motion;
+        let first = if reuse_fixed { n_fixed } else { 0 };
+        for j in first..m {
+            let xj = &mut self.x[j * nv..(j + 1) * nv];
+            xj.copy_from_slice(&self.e[j * ny..j * ny + nv]);
+            forward(&self.chol, nv, xj);
+        }
+        for j in 0..m {
+            let zj = &mut self.hf_e[j * nf..(j + 1) * nf];
+            zj.copy_from_slice(&self.e[j * ny + nv..(j + 1) * ny]);
+            apply_force_hessian_inverse(wf, &self.cone, &self.curvature, &self.perp, zj);
+        }
+        if !reuse_fixed {
+            for i in 0..n_fixed {
+                for j in 0..=i {
+                    let xi = &self.x[i * nv..(i + 1) * nv];
+                    let xj = &self.x[j * nv..(j + 1) * nv];
+                    self.s_fixed[i * n_fixed + j] = dot(xi, xj);
+                }
+            }
+        }
+        for i in 0..m {
+            for j in 0..=i {
+                let ei = &self.e[i * ny + nv..(i + 1) * ny];
+                let zj = &self.hf_e[j * nf..(j + 1) * nf];
+                let xx = if i < n_fixed {
+                    self.s_fixed[i * n_fixed + j]
+                } else {
+                    dot(&self.x[i * nv..(i + 1) * nv], &self.x[j * nv..(j + 1) * nv])
+                };
+                self.s[i * m + j] = xx + dot(ei, zj);
+            }
+        }
+        cholesky(&mut self.s[..m * m], m)
+    }
+
+    /// Solves `H y + Eᵀλ = −c`, `E y = b` with the factorisations; writes `(y, λ)`, or adds the
+    /// solution to them when `accumulate`.
+    pub(super) fn kkt_solve(&mut self, d: DecisionLayout, wf: f64, c: &[f64], b: &[f64], accumulate: bool) {
+        let (nv, ny, m) = (d.nv, d.ny(), self.rows.len());
+        // w = H⁻¹ c.
+        self.w[..nv].copy_from_slice(&c[..nv]);
+        forward(&self.chol, nv, &mut self.w[..nv]);
+        backward(&self.chol, nv, &mut self.w[..nv]);
+        self.w[nv..ny].copy_from_slice(&c[nv..ny]);
+        apply_force_hessian_inverse(
+            wf,
+            &self.cone,
+            &self.curvature,
+            &self.perp,
+            &mut self.w[nv..ny],
+        );
+        // S λ = −b − E w.
+        let lam = &mut self.dlambda[..m];
+        for j in 0..m {
+            lam[j] = -b[j] - dot(&self.e[j * ny..(j + 1) * ny], &self.w[..ny]);
+        }
+        forward(&self.s[..m * m], m, lam);
+        backward(&self.s[..m * m], m, lam);
+        // y = −w − H⁻¹ Eᵀ λ: q̈ part −w − L⁻ᵀ (X λ), force part −w − E_Fᵀ λ / w_F.
+        let t = &mut self.tmp[..nv];
+        t.fill(0.0);
+        for j in 0..m {
+            axpy(lam[j], &self.x[j * nv..(j + 1) * nv], t);
+        }
+        backward(&self.chol, nv, t);
+        let dy = &mut self.dy[..ny];
+        for k in 0..nv {
+            dy[k] = -self.w[k] - t[k];
+        }
+        for k in nv..ny {
+            dy[k] = -self.w[k];
+        }
+        let nf = ny - nv;
+        for j in 0..m {
+            axpy(-lam[j], &self.hf_e[j * nf..(j + 1) * nf], &mut dy[nv..]);
+        }
+        if accumulate {
+            axpy(1.0, dy, &mut self.y[..ny]);
+            axpy(1.0, lam, &mut self.lambda[..m]);
+        } else {
+            self.y[..ny].copy_from_slice(dy);
+            self.lambda[..m].copy_from_slice(lam);
+        }
+    }
+
+    /// KKT residuals into `res_d = H y + c + Eᵀλ` and `res_p = E y − b`; returns their largest
+    /// entries relative to max(1, ‖b‖∞) and max(1, ‖c‖∞).
+    pub(super) fn residuals(&mut self, d: DecisionLayout, stack: &StackedProblem, c: &[f64], b: &[f64]) -> (f64, f64) {
+        let (nv, ny, m) = (d.nv, d.ny(), self.rows.len());
+        let y = &self.y[..ny];
+        for i in 0..nv {
+            let mut s = c[i];
+            for j in 0..nv {
+                s += stack.hessian[(i, j)] * y[j];
+            }
+            self.res_d[i] = s;
+        }
+        for k in nv..ny {
+            self.res_d[k] = c[k] + stack.force_weight * y[k];
+        }
+        for p in 0..d.np {
+            if let ConeState::Boundary(_) = self.cone[p] {
+                let (t, f) = (&self.perp[p], &y[nv + 3 * p..nv + 3 * p + 3]);
+                let s = self.curvature[p] * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
+                for l in 0..3 {
+                    self.res_d[nv + 3 * p + l] += s * t[l];
+                }
+            }
+        }
+        let mut rp: f64 = 0.0;
+        for j in 0..m {
+            let row = &self.e[j * ny..(j + 1) * ny];
+            axpy(self.lambda[j], row, &mut self.res_d[..ny]);
+            self.res_p[j] = dot(row, y) - b[j];
+            rp = rp.max(self.res_p[j].abs());
+        }
+        let rd = self.res_d[..ny].iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        let scale_b = b.iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+        let scale_c = c[..ny].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+        (rp / scale_b, rd / scale_c)
+    }
+
+    /// `τ = (M q̈ + h − J_cᵀ F)_a`.
+    pub(super) fn compute_tau(&mut self, d: DecisionLayout, stack: &StackedProblem) {
+        let nv = d.nv;
+        let y = &self.y;
+        for i in 0..d.na {
+            let k = d.actuated_offset + i;
+            let mut t = stack.nle[k];
+            for j in 0..nv {
+                t += stack.mass_matrix[(k, j)] * y[j];
+            }
+            for (p, jp) in stack.point_jacobians.iter().enumerate() {
+                let f = &y[nv + 3 * p..nv + 3 * p + 3];
+                t -= jp[(0, k)] * f[0] + jp[(1, k)] * f[1] + jp[(2, k)] * f[2];
+            }
+            self.tau[i] = t;
+        }
+    }
+
+}

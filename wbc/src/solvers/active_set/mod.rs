@@ -1,0 +1,318 @@
+//! Exact solve of a single-level tick by a primal–dual active-set method: a guess of which
+//! inequalities hold with equality (warm-started from the last tick) turns the conic program into
+//! an equality-constrained QP, solved in closed form on its KKT system; the guess is accepted only
+//! when the solution satisfies every KKT condition of the full conic problem, so that it *is* the
+//! problem's unique optimum (convex problem, positive-definite Hessian in y = [q̈ | F]). Otherwise
+//! the guess is corrected and solved again, and after a few rounds the caller falls back to clarabel.
+//!
+//! τ is eliminated through the actuated rows of the dynamics, `τ = (M q̈ + h − J_cᵀF)_a` (its cost
+//! is zero, so this is exact). What remains, over y:
+//!
+//! ```text
+//! minimise   ½ yᵀ diag(H, w_F I) y + cᵀy
+//! subject to (M q̈ + h − J_cᵀF)_u = 0,  J_c q̈ = r_c                       (always)
+//!            active rows aᵢᵀ y = bᵢ of the inequalities aᵢᵀ y ≤ bᵢ                 (multiplier λᵢ ≥ 0)
+//!            f_p = 0 for a cone at its apex                         (−λ_p in the dual cone: −λ_n ≥ μ‖λ_t‖)
+//!            uᵀ(t₁, t₂)ᵀ f_p − μ nᵀf_p ≤ 0 for a cone on its boundary, u = f_t/‖f_t‖      (λ ≥ 0)
+//! ```
+//!
+//! KKT by the Schur complement of the block-diagonal Hessian (Cholesky `H = L Lᵀ` once per tick):
+//! `S = E H⁻¹ Eᵀ`, `S λ = −b − E H⁻¹ c`, `y = −H⁻¹(c + Eᵀλ)`, with one step of iterative refinement
+//! when the residual asks for it. A cone on its boundary is the nonlinear case, `φ_p(f) = ‖f_t‖ − μ f_n
+//! = 0`, taken by Newton's method on the KKT system (SQP): since φ is positively homogeneous, its
+//! linearisation at the current force is the supporting half-space row `∇φᵀ f = ûᵀ f_t − μ f_n = 0`
+//! (û = f_t/‖f_t‖), and the Lagrangian's curvature `ν ∇²φ = (ν/‖f_t‖) t⊥t⊥ᵀ` (t⊥ the tangent
+//! orthogonal to û) enters the point's 3 × 3 force Hessian; rounds repeat until û agrees with the
+//! solution's direction (quadratic convergence), where the row's KKT conditions are the cone's.
+//! ‖f_t‖ is taken as the radius the constraint gives, μ f_n (the same at the solution), and a cone
+//! that has just reached its boundary starts with a stiff curvature ([`ENTRY_CURVATURE`]) until its
+//! multiplier is known, so that its tangential force does not swing across on the first round.
+
+
+
+mod cones;
+mod guess;
+mod kkt;
+mod rows;
+
+pub use cones::ConeState;
+
+use super::linalg::{cholesky, grow};
+use super::{HqpSolver, SolveError, SolvePath, SolveReport};
+use crate::formulation::{DecisionLayout, StackedProblem};
+use dynamics::Model;
+
+/// Largest number of corrected guesses before giving up (then clarabel decides).
+pub const MAX_ROUNDS: usize = 10;
+/// Primal tolerance: a constraint may be violated by this much, relative to max(1, |bound|).
+pub const PRIMAL_TOL: f64 = 1e-9;
+/// Dual tolerance: a multiplier may have the wrong sign by this much, relative to max(1, max |λ|).
+pub const DUAL_TOL: f64 = 1e-9;
+/// Curvature a cone gets on its first round on the boundary, before its multiplier is known: stiff,
+/// so that the tangential force stays along the chosen direction instead of swinging across.
+pub const ENTRY_CURVATURE: f64 = 1.0;
+/// Largest accepted KKT residual (relative).
+pub const KKT_TOL: f64 = 1e-9;
+
+/// Which side of a two-sided bound holds with equality.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bound {
+    /// Neither.
+    Free,
+    /// The upper bound.
+    Upper,
+    /// The lower bound.
+    Lower,
+}
+
+/// What one KKT row is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Row {
+    Base,
+    Motion,
+    Torque(usize, f64),
+    Qdd(usize, f64),
+    Normal(usize, f64),
+    Apex(usize),
+    Boundary(usize),
+}
+
+/// The result of an accepted solve.
+#[derive(Clone, Copy, Debug)]
+pub struct ActiveSetInfo {
+    /// Number of active inequality rows at the solution.
+    pub active_rows: usize,
+    /// Largest primal residual of the equality rows (relative).
+    pub r_prim: f64,
+    /// Largest stationarity residual (relative).
+    pub r_dual: f64,
+}
+
+/// The active-set solver: the active set (kept between ticks as the next guess) and preallocated
+/// work space.
+#[derive(Clone, Debug, Default)]
+pub struct ActiveSet {
+    rounds: u32,
+    /// The body of each force point the guess was made for (a new contact set resets it).
+    point_body: Vec<usize>,
+    /// The solution `x = [q̈ | F | τ]` of the last accepted solve.
+    solution: Vec<f64>,
+    torque: Vec<Bound>,
+    qdd: Vec<Bound>,
+    normal: Vec<Bound>,
+    cone: Vec<ConeState>,
+    curvature: Vec<f64>,
+    perp: Vec<[f64; 3]>,
+    rows: Vec<Row>,
+    hf_e: Vec<f64>,
+    s_fixed: Vec<f64>,
+    chol: Vec<f64>,
+    e: Vec<f64>,
+    b: Vec<f64>,
+    x: Vec<f64>,
+    s: Vec<f64>,
+    lambda: Vec<f64>,
+    c: Vec<f64>,
+    w: Vec<f64>,
+    y: Vec<f64>,
+    dy: Vec<f64>,
+    dlambda: Vec<f64>,
+    res_d: Vec<f64>,
+    res_p: Vec<f64>,
+    tmp: Vec<f64>,
+    mq: Vec<f64>,
+    tau: Vec<f64>,
+}
+
+impl ActiveSet {
+    /// Forgets the active set (every inequality inactive), for a new contact set.
+    pub fn reset(&mut self) {
+        self.torque.iter_mut().for_each(|b| *b = Bound::Free);
+        self.qdd.iter_mut().for_each(|b| *b = Bound::Free);
+        self.normal.iter_mut().for_each(|b| *b = Bound::Free);
+        self.cone.iter_mut().for_each(|c| *c = ConeState::Interior);
+        self.curvature.iter_mut().for_each(|c| *c = 0.0);
+    }
+
+    /// KKT solves (rounds) the last [`ActiveSet::solve`] used, settled or not.
+    pub fn rounds(&self) -> u32 {
+        self.rounds
+    }
+
+    /// The solution's `[q̈ | F]` (valid after an accepted [`ActiveSet::solve`]).
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// The solution's torques (valid after an accepted [`ActiveSet::solve`]).
+    pub fn tau(&self) -> &[f64] {
+        &self.tau
+    }
+
+    pub(crate) fn ensure(&mut self, d: DecisionLayout) {
+        let max_rows = d.actuated_offset + d.n_motion + 2 * d.na + 3 * d.np;
+        grow(&mut self.torque, d.na, Bound::Free);
+        grow(&mut self.qdd, d.na, Bound::Free);
+        grow(&mut self.normal, d.np, Bound::Free);
+        grow(&mut self.cone, d.np, ConeState::Interior);
+        grow(&mut self.curvature, d.np, 0.0);
+        grow(&mut self.perp, d.np, [0.0; 3]);
+        grow(&mut self.hf_e, max_rows * 3 * d.np, 0.0);
+        if self.rows.capacity() < max_rows {
+            self.rows.reserve(max_rows - self.rows.len());
+        }
+        grow(&mut self.chol, d.nv * d.nv, 0.0);
+        grow(&mut self.e, max_rows * d.ny(), 0.0);
+        grow(&mut self.x, max_rows * d.nv, 0.0);
+        grow(&mut self.s, max_rows * max_rows, 0.0);
+        grow(&mut self.s_fixed, (d.actuated_offset + d.n_motion).pow(2), 0.0);
+        for v in [
+            &mut self.b,
+            &mut self.lambda,
+            &mut self.dlambda,
+            &mut self.res_p,
+        ] {
+            grow(v, max_rows, 0.0);
+        }
+        for v in [
+            &mut self.c,
+            &mut self.w,
+            &mut self.y,
+            &mut self.dy,
+            &mut self.res_d,
+            &mut self.tmp,
+        ] {
+            grow(v, d.ny().max(max_rows), 0.0);
+        }
+        grow(&mut self.mq, d.nv, 0.0);
+        grow(&mut self.tau, d.na, 0.0);
+        grow(&mut self.solution, d.n(), 0.0);
+    }
+
+    /// Sets the guess from a solution `x = [q̈ | F | τ]` of the full problem (after a clarabel
+
+    /// Resets the guess when the contact set (the bodies of the force points) changed.
+    fn adopt_shape(&mut self, stack: &StackedProblem) {
+        if self.point_body != stack.point_body {
+            self.reset();
+            self.point_body.clear();
+            self.point_body.extend_from_slice(&stack.point_body);
+        }
+    }
+
+    /// Factorises `H = L Lᵀ` and writes the linear cost `c = [g | −w_F share e_z]`; false when
+    /// H is not numerically positive definite.
+    fn prepare_cost(&mut self, d: DecisionLayout, stack: &StackedProblem) -> bool {
+        let nv = d.nv;
+        for i in 0..nv {
+            for j in 0..=i {
+                self.chol[i * nv + j] = stack.hessian[(i, j)];
+            }
+        }
+        if !cholesky(&mut self.chol, nv) {
+            return false;
+        }
+        self.c[..nv].copy_from_slice(stack.gradient.as_slice());
+        for p in 0..d.np {
+            self.c[nv + 3 * p] = 0.0;
+            self.c[nv + 3 * p + 1] = 0.0;
+            self.c[nv + 3 * p + 2] = -stack.force_weight * stack.force_share;
+        }
+        true
+    }
+
+    /// Solves the single-level problem of `stack` exactly: up to [`MAX_ROUNDS`] guesses, each an
+    /// equality-constrained QP solved on its KKT system and accepted only when every KKT
+    /// condition of the conic program holds. Allocates only when the problem grew.
+    pub fn solve_stack(&mut self, stack: &StackedProblem) -> Result<ActiveSetInfo, SolveError> {
+        let d = stack.layout;
+        self.ensure(d);
+        self.adopt_shape(stack);
+        self.rounds = 0;
+        if stack.level > 0 || !(stack.force_weight > 0.0) || !self.prepare_cost(d, stack) {
+            return Err(SolveError::NotApplicable);
+        }
+        self.build_fixed_rows(d, stack);
+        for round in 1..=MAX_ROUNDS {
+            self.rounds = round as u32;
+            self.build_active_rows(d, stack);
+            let m = self.rows.len();
+            if m > d.ny() || !self.factor(d, stack.force_weight, round > 1) {
+                return Err(SolveError::Singular { rounds: self.rounds });
+            }
+            let (rp, rd) = self.solve_refined(d, stack);
+            if !(rp <= KKT_TOL && rd <= KKT_TOL) {
+                return Err(SolveError::Inaccurate { rounds: self.rounds });
+            }
+            self.compute_tau(d, stack);
+            if self.update_guess(d, stack) {
+                return Ok(ActiveSetInfo {
+                    active_rows: m - d.n_equality() + d.nv - d.actuated_offset,
+                    r_prim: rp,
+                    r_dual: rd,
+                });
+            }
+        }
+        Err(SolveError::NotSettled { rounds: self.rounds })
+    }
+
+    /// One KKT solve of the current guess, refined once when the residual asks for it; returns
+    /// the relative primal and dual residuals.
+    fn solve_refined(&mut self, d: DecisionLayout, stack: &StackedProblem) -> (f64, f64) {
+        let m = self.rows.len();
+        let (c, b) = (std::mem::take(&mut self.c), std::mem::take(&mut self.b));
+        self.kkt_solve(d, stack.force_weight, &c, &b[..m], false);
+        let (mut rp, mut rd) = self.residuals(d, stack, &c, &b[..m]);
+        if rp > KKT_TOL * 1e-3 || rd > KKT_TOL * 1e-3 {
+            let (rd_v, mut rp_v) = (
+                std::mem::take(&mut self.res_d),
+                std::mem::take(&mut self.res_p),
+            );
+            rp_v[..m].iter_mut().for_each(|r| *r = -*r);
+            self.kkt_solve(d, stack.force_weight, &rd_v, &rp_v[..m], true);
+            self.res_d = rd_v;
+            self.res_p = rp_v;
+            (rp, rd) = self.residuals(d, stack, &c, &b[..m]);
+        }
+        self.c = c;
+        self.b = b;
+        (rp, rd)
+    }
+}
+
+impl HqpSolver for ActiveSet {
+    fn name(&self) -> &'static str {
+        "active set"
+    }
+
+    /// Single-level problems only (strict hierarchies go to the conic program).
+    fn accepts(&self, problem: &StackedProblem) -> bool {
+        problem.level == 0 && problem.earlier_levels().is_empty()
+    }
+
+    fn solve(&mut self, _model: &Model, problem: &StackedProblem) -> Result<SolveReport, SolveError> {
+        let info = self.solve_stack(problem)?;
+        let l = problem.layout;
+        self.solution[..l.ny()].copy_from_slice(&self.y[..l.ny()]);
+        self.solution[l.tau()].copy_from_slice(&self.tau[..l.na]);
+        Ok(SolveReport {
+            path: SolvePath::ActiveSet,
+            exact: true,
+            rounds: self.rounds,
+            active_rows: info.active_rows as u32,
+            iterations: 0,
+            r_prim: info.r_prim,
+            r_dual: info.r_dual,
+            objective: problem.objective(&self.y[l.qdd()], &self.y[l.forces()]),
+            status: "active set",
+        })
+    }
+
+    fn solution(&self) -> &[f64] {
+        &self.solution[..]
+    }
+
+    fn warm_start(&mut self, problem: &StackedProblem, x: &[f64]) {
+        self.guess_from(problem, x);
+    }
+}

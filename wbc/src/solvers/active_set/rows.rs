@@ -1,0 +1,132 @@
+//! The rows of the KKT system: the fixed ones (unactuated dynamics, contact motion) and those of
+//! the guessed active inequalities (τ eliminated through the actuated dynamics rows).
+
+// The rows are written entry by entry as the formulas index them.
+#![allow(clippy::needless_range_loop)]
+
+use super::{ActiveSet, Bound, ConeState, Row};
+use crate::formulation::{DecisionLayout, StackedProblem};
+
+impl ActiveSet {
+    /// Writes the rows every guess shares, the unactuated dynamics and the contact motion, into
+    /// `e` (row-major, ny per row).
+    pub(super) fn build_fixed_rows(&mut self, d: DecisionLayout, stack: &StackedProblem) {
+        self.rows.clear();
+        let mut r = 0;
+        // Unactuated dynamics rows: (M q̈ − J_cᵀ F)_k = −h_k.
+        for k in 0..d.actuated_offset {
+            let row = self.row_mut(d, r);
+            dynamics_row(row, d, stack, k, 1.0);
+            self.b[r] = -stack.nle[k];
+            self.rows.push(Row::Base);
+            r += 1;
+        }
+        for k in 0..d.n_motion {
+            let row = self.row_mut(d, r);
+            row.fill(0.0);
+            for col in 0..d.nv {
+                row[col] = stack.motion_jacobian[(k, col)];
+            }
+            self.b[r] = stack.motion_rhs[k];
+            self.rows.push(Row::Motion);
+            r += 1;
+        }
+    }
+
+    /// Appends the rows of the current guess's active inequalities after the fixed ones.
+    pub(super) fn build_active_rows(&mut self, d: DecisionLayout, stack: &StackedProblem) {
+        let n_fixed = d.actuated_offset + d.n_motion;
+        self.rows.truncate(n_fixed);
+        let mut r = n_fixed;
+        for i in 0..d.na {
+            let sign = match self.torque[i] {
+                Bound::Free => continue,
+                Bound::Upper => 1.0,
+                Bound::Lower => -1.0,
+            };
+            let row = self.row_mut(d, r);
+            dynamics_row(row, d, stack, d.actuated_offset + i, sign);
+            self.b[r] = stack.tau_max[i] - sign * stack.nle[d.actuated_offset + i];
+            self.rows.push(Row::Torque(i, sign));
+            r += 1;
+        }
+        for i in 0..d.na {
+            let (sign, bound) = match self.qdd[i] {
+                Bound::Free => continue,
+                Bound::Upper => (1.0, stack.qdd_hi[i]),
+                Bound::Lower => (-1.0, -stack.qdd_lo[i]),
+            };
+            let row = self.row_mut(d, r);
+            row.fill(0.0);
+            row[d.actuated_offset + i] = sign;
+            self.b[r] = bound;
+            self.rows.push(Row::Qdd(i, sign));
+            r += 1;
+        }
+        for p in 0..d.np {
+            let [n, t1, t2] = stack.point_frames[p];
+            let f0 = d.nv + 3 * p;
+            match self.cone[p] {
+                ConeState::Apex => {
+                    for axis in [n, t1, t2] {
+                        let row = self.row_mut(d, r);
+                        row.fill(0.0);
+                        row[f0..f0 + 3].copy_from_slice(axis.as_slice());
+                        self.b[r] = 0.0;
+                        self.rows.push(Row::Apex(p));
+                        r += 1;
+                    }
+                    continue;
+                }
+                ConeState::Boundary(u) => {
+                    let a = t1 * u[0] + t2 * u[1] - n * stack.mu[p];
+                    let perp = t2 * u[0] - t1 * u[1];
+                    self.perp[p] = [perp.x, perp.y, perp.z];
+                    let row = self.row_mut(d, r);
+                    row.fill(0.0);
+                    row[f0..f0 + 3].copy_from_slice(a.as_slice());
+                    self.b[r] = 0.0;
+                    self.rows.push(Row::Boundary(p));
+                    r += 1;
+                }
+                ConeState::Interior => {}
+            }
+            let (sign, bound) = match self.normal[p] {
+                Bound::Free => continue,
+                Bound::Upper => (1.0, stack.fmax[p]),
+                Bound::Lower => (-1.0, -stack.fmin[p]),
+            };
+            let row = self.row_mut(d, r);
+            row.fill(0.0);
+            for l in 0..3 {
+                row[f0 + l] = sign * n[l];
+            }
+            self.b[r] = bound;
+            self.rows.push(Row::Normal(p, sign));
+            r += 1;
+        }
+    }
+
+    fn row_mut(&mut self, d: DecisionLayout, r: usize) -> &mut [f64] {
+        &mut self.e[r * d.ny()..(r + 1) * d.ny()]
+    }
+
+}
+
+/// Row `sign · [M_k | −J_{p,k}ᵀ …]` of the dynamics (row k of `M q̈ − J_cᵀF`).
+fn dynamics_row(
+    row: &mut [f64],
+    d: DecisionLayout,
+    stack: &StackedProblem,
+    k: usize,
+    sign: f64,
+) {
+    for col in 0..d.nv {
+        row[col] = sign * stack.mass_matrix[(k, col)];
+    }
+    for (p, jp) in stack.point_jacobians.iter().enumerate() {
+        for l in 0..3 {
+            row[d.nv + 3 * p + l] = -sign * jp[(l, k)];
+        }
+    }
+}

@@ -1,0 +1,183 @@
+//! The clarabel conic program of a stacked problem: zero cone (dynamics, contact motion),
+//! nonnegative cone (force, torque and acceleration bounds), one exact SOC(3) friction cone per
+//! force point, and one SOC epigraph per earlier priority level. One [`ConicProgram`] per
+//! problem shape, cached; its pattern and values come from one writer ([`rows`]).
+
+mod program;
+pub mod rows;
+
+pub use program::ConicProgram;
+
+use super::{HqpSolver, SolveError, SolvePath, SolveReport};
+use crate::formulation::{DecisionLayout, StackedProblem};
+use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder};
+use dynamics::Model;
+
+/// Most program shapes kept (contact sets × levels); the oldest is dropped beyond it.
+pub const MAX_CACHED_PROGRAMS: usize = 16;
+
+/// The solver options the controller exposes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverOptions {
+    /// Gap and feasibility tolerance (absolute and relative).
+    pub tolerance: f64,
+    /// Ruiz equilibration of the problem data.
+    pub equilibrate: bool,
+    /// Iterative refinement of the KKT solves.
+    pub iterative_refinement: bool,
+    /// Interior-point iteration limit.
+    pub max_iter: u32,
+}
+
+impl Default for SolverOptions {
+    /// Tuned for control (each choice measured, see the README): tolerances 1e-6 (an accuracy the
+    /// plant cannot tell from exact), equilibration on, iterative refinement off.
+    fn default() -> Self {
+        SolverOptions {
+            tolerance: 1e-6,
+            equilibrate: true,
+            iterative_refinement: false,
+            max_iter: 60,
+        }
+    }
+}
+
+/// Clarabel settings from the options: no presolve and no zero dropping, so that values can be
+/// updated in place.
+pub fn clarabel_settings(o: &SolverOptions) -> DefaultSettings<f64> {
+    DefaultSettingsBuilder::default()
+        .verbose(false)
+        .presolve_enable(false)
+        .input_sparse_dropzeros(false)
+        .tol_gap_abs(o.tolerance)
+        .tol_gap_rel(o.tolerance)
+        .tol_feas(o.tolerance)
+        .tol_ktratio(o.tolerance.sqrt() * 0.1)
+        .iterative_refinement_enable(o.iterative_refinement)
+        .equilibrate_enable(o.equilibrate)
+        .max_iter(o.max_iter)
+        .build()
+        .expect("valid settings")
+}
+
+/// What clarabel reported for one solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConicInfo {
+    /// Clarabel's status as text.
+    pub status: &'static str,
+    /// `Solved` (not `AlmostSolved`).
+    pub exact: bool,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// Primal residual.
+    pub r_prim: f64,
+    /// Dual residual.
+    pub r_dual: f64,
+    /// Objective value.
+    pub objective: f64,
+}
+
+/// Everything a program's sparsity pattern depends on: the layout (contact points, motion rows,
+/// joint limits), the body behind every force point and motion row, the earlier levels' row
+/// counts, and the solver options. Two problems with equal shapes share a program.
+#[derive(Clone, Debug, PartialEq)]
+struct Shape {
+    layout: DecisionLayout,
+    point_body: Vec<usize>,
+    motion_body: Vec<usize>,
+    level_rows: Vec<usize>,
+    options: SolverOptions,
+}
+
+impl Shape {
+    fn of(st: &StackedProblem, options: SolverOptions) -> Shape {
+        Shape {
+            layout: st.layout,
+            point_body: st.point_body.clone(),
+            motion_body: st.motion_body.clone(),
+            level_rows: st.earlier_levels().iter().map(|j| j.a.nrows()).collect(),
+            options,
+        }
+    }
+
+    /// Equality with `Shape::of(st, options)`, without building it (no allocation).
+    fn matches(&self, st: &StackedProblem, options: &SolverOptions) -> bool {
+        let levels = st.earlier_levels();
+        self.layout == st.layout
+            && self.options == *options
+            && self.point_body == st.point_body
+            && self.motion_body == st.motion_body
+            && self.level_rows.len() == levels.len()
+            && self.level_rows.iter().zip(levels).all(|(&d, j)| d == j.a.nrows())
+    }
+}
+
+/// The clarabel solver with its cache of programs, one per problem shape.
+#[derive(Default)]
+pub struct ConicSolver {
+    /// Clarabel's options; a change builds new programs.
+    pub options: SolverOptions,
+    cache: Vec<(Shape, ConicProgram)>,
+    last: Option<usize>,
+}
+
+impl ConicSolver {
+    /// A solver with these options.
+    pub fn new(options: SolverOptions) -> Self {
+        ConicSolver {
+            options,
+            cache: Vec::new(),
+            last: None,
+        }
+    }
+
+    /// The cached program of this problem's shape, built on first use.
+    fn program(&mut self, model: &Model, st: &StackedProblem) -> usize {
+        if let Some(i) = self.cache.iter().position(|(s, _)| s.matches(st, &self.options)) {
+            return i;
+        }
+        if self.cache.len() >= MAX_CACHED_PROGRAMS {
+            self.cache.remove(0);
+        }
+        let program = ConicProgram::new(model, st, self.options);
+        self.cache.push((Shape::of(st, self.options), program));
+        self.cache.len() - 1
+    }
+
+    /// Number of programs built and kept.
+    pub fn cached_programs(&self) -> usize {
+        self.cache.len()
+    }
+}
+
+impl HqpSolver for ConicSolver {
+    fn name(&self) -> &'static str {
+        "clarabel"
+    }
+
+    fn accepts(&self, _problem: &StackedProblem) -> bool {
+        true
+    }
+
+    fn solve(&mut self, model: &Model, problem: &StackedProblem) -> Result<SolveReport, SolveError> {
+        let i = self.program(model, problem);
+        self.last = None;
+        let info = self.cache[i].1.solve(model, problem)?;
+        self.last = Some(i);
+        Ok(SolveReport {
+            path: SolvePath::Clarabel,
+            exact: info.exact,
+            rounds: 0,
+            active_rows: 0,
+            iterations: info.iterations,
+            r_prim: info.r_prim,
+            r_dual: info.r_dual,
+            objective: info.objective,
+            status: info.status,
+        })
+    }
+
+    fn solution(&self) -> &[f64] {
+        self.last.map_or(&[], |i| self.cache[i].1.solution())
+    }
+}

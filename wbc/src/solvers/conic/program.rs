@@ -1,0 +1,241 @@
+//! A conic program with a fixed sparsity pattern: the row writer ([`super::rows`]) marks the
+//! pattern once, then writes each tick's values into dense scratch that is gathered into CSC value
+//! arrays and handed to clarabel with `update_P/q/A/b` (presolve off, structural zeros kept), so
+//! the symbolic factorisation is reused.
+
+use super::rows::{write_program, ProgramSink};
+use super::{ConicInfo, SolverOptions};
+use crate::formulation::StackedProblem;
+use crate::solvers::SolveError;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use dynamics::Model;
+use nalgebra::DMatrix;
+
+/// One structural pattern: `(row, col)` of every entry in CSC order.
+#[derive(Clone, Debug)]
+struct Pattern {
+    rows: usize,
+    cols: usize,
+    colptr: Vec<usize>,
+    rowval: Vec<usize>,
+}
+
+impl Pattern {
+    /// From a boolean mask (`mask[(r, c)]` marks a structural entry).
+    fn from_mask(mask: &DMatrix<bool>) -> Pattern {
+        let (rows, cols) = mask.shape();
+        let mut colptr = Vec::with_capacity(cols + 1);
+        let mut rowval = Vec::new();
+        colptr.push(0);
+        for c in 0..cols {
+            rowval.extend((0..rows).filter(|&r| mask[(r, c)]));
+            colptr.push(rowval.len());
+        }
+        Pattern {
+            rows,
+            cols,
+            colptr,
+            rowval,
+        }
+    }
+
+    /// Gathers the pattern's values from a dense matrix into `out` (no allocation).
+    fn gather(&self, dense: &DMatrix<f64>, out: &mut [f64]) {
+        for c in 0..self.cols {
+            for k in self.colptr[c]..self.colptr[c + 1] {
+                out[k] = dense[(self.rowval[k], c)];
+            }
+        }
+    }
+
+    /// A CSC matrix with this pattern and the given values.
+    fn to_csc(&self, values: &[f64]) -> CscMatrix<f64> {
+        CscMatrix::new(
+            self.rows,
+            self.cols,
+            self.colptr.clone(),
+            self.rowval.clone(),
+            values.to_vec(),
+        )
+    }
+}
+
+/// Marks the positions the writer touches.
+struct PatternSink {
+    a: DMatrix<bool>,
+    p: DMatrix<bool>,
+}
+
+impl ProgramSink for PatternSink {
+    fn a(&mut self, r: usize, c: usize, _: f64) {
+        self.a[(r, c)] = true;
+    }
+    fn b(&mut self, _: usize, _: f64) {}
+    fn p(&mut self, r: usize, c: usize, _: f64) {
+        self.p[(r, c)] = true;
+    }
+    fn q(&mut self, _: usize, _: f64) {}
+}
+
+/// Stores the values the writer produces into dense scratch.
+struct ValueSink<'a> {
+    a: &'a mut DMatrix<f64>,
+    b: &'a mut [f64],
+    p: &'a mut DMatrix<f64>,
+    q: &'a mut [f64],
+}
+
+impl ProgramSink for ValueSink<'_> {
+    fn a(&mut self, r: usize, c: usize, v: f64) {
+        self.a[(r, c)] = v;
+    }
+    fn b(&mut self, r: usize, v: f64) {
+        self.b[r] = v;
+    }
+    fn p(&mut self, r: usize, c: usize, v: f64) {
+        self.p[(r, c)] = v;
+    }
+    fn q(&mut self, c: usize, v: f64) {
+        self.q[c] = v;
+    }
+}
+
+/// A cached program: patterns, dense scratch, value arrays and the clarabel solver built on them.
+pub struct ConicProgram {
+    p: DMatrix<f64>,
+    q: Vec<f64>,
+    a: DMatrix<f64>,
+    b: Vec<f64>,
+    p_pattern: Pattern,
+    a_pattern: Pattern,
+    p_vals: Vec<f64>,
+    a_vals: Vec<f64>,
+    cones: Vec<SupportedConeT<f64>>,
+    solver: Option<DefaultSolver<f64>>,
+    options: SolverOptions,
+}
+
+impl ConicProgram {
+    /// The program of `st`'s shape (contact set, joint limits, level): its pattern from the row
+    /// writer and its cones in row order.
+    pub fn new(model: &Model, st: &StackedProblem, options: SolverOptions) -> ConicProgram {
+        let l = st.layout;
+        let levels: usize = st.earlier_levels().iter().map(|j| 1 + j.a.nrows()).sum();
+        let (m, n) = (l.hierarchy_start() + levels, l.n());
+        let mut marks = PatternSink {
+            a: DMatrix::from_element(m, n, false),
+            p: DMatrix::from_element(n, n, false),
+        };
+        write_program(model, st, &mut marks);
+        let mut cones = vec![
+            SupportedConeT::ZeroConeT(l.n_equality()),
+            SupportedConeT::NonnegativeConeT(l.n_inequality()),
+        ];
+        cones.extend((0..l.np).map(|_| SupportedConeT::SecondOrderConeT(3)));
+        cones.extend(
+            st.earlier_levels()
+                .iter()
+                .map(|j| SupportedConeT::SecondOrderConeT(1 + j.a.nrows())),
+        );
+        let (p_pattern, a_pattern) = (Pattern::from_mask(&marks.p), Pattern::from_mask(&marks.a));
+        ConicProgram {
+            p: DMatrix::zeros(n, n),
+            q: vec![0.0; n],
+            a: DMatrix::zeros(m, n),
+            b: vec![0.0; m],
+            p_vals: vec![0.0; p_pattern.rowval.len()],
+            a_vals: vec![0.0; a_pattern.rowval.len()],
+            p_pattern,
+            a_pattern,
+            cones,
+            solver: None,
+            options,
+        }
+    }
+
+    /// Writes this tick's values and solves; the first call builds the solver (symbolic
+    /// analysis), later calls only update values.
+    pub fn solve(&mut self, model: &Model, st: &StackedProblem) -> Result<ConicInfo, SolveError> {
+        let mut values = ValueSink {
+            a: &mut self.a,
+            b: &mut self.b,
+            p: &mut self.p,
+            q: &mut self.q,
+        };
+        write_program(model, st, &mut values);
+        self.p_pattern.gather(&self.p, &mut self.p_vals);
+        self.a_pattern.gather(&self.a, &mut self.a_vals);
+        let update = |stage: &'static str| {
+            move |e: clarabel::solver::DataUpdateError| SolveError::Clarabel {
+                stage,
+                reason: format!("{e:?}"),
+            }
+        };
+        match &mut self.solver {
+            Some(s) => {
+                s.update_P(&self.p_vals).map_err(update("update P"))?;
+                s.update_q(&self.q).map_err(update("update q"))?;
+                s.update_A(&self.a_vals).map_err(update("update A"))?;
+                s.update_b(&self.b).map_err(update("update b"))?;
+            }
+            None => {
+                let s = DefaultSolver::new(
+                    &self.p_pattern.to_csc(&self.p_vals),
+                    &self.q,
+                    &self.a_pattern.to_csc(&self.a_vals),
+                    &self.b,
+                    &self.cones,
+                    super::clarabel_settings(&self.options),
+                )
+                .map_err(|e| SolveError::Clarabel {
+                    stage: "setup",
+                    reason: format!("{e:?}"),
+                })?;
+                self.solver = Some(s);
+            }
+        }
+        let s = self.solver.as_mut().expect("built above");
+        s.solve();
+        let sol = &s.solution;
+        let info = ConicInfo {
+            status: status_name(sol.status),
+            exact: sol.status == SolverStatus::Solved,
+            iterations: sol.iterations,
+            r_prim: sol.r_prim,
+            r_dual: sol.r_dual,
+            objective: sol.obj_val,
+        };
+        let usable = matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved)
+            && sol.x.iter().all(|x| x.is_finite());
+        if usable {
+            Ok(info)
+        } else {
+            Err(SolveError::Unsolved { info })
+        }
+    }
+
+    /// The primal solution of the last solve (empty before the first).
+    pub fn solution(&self) -> &[f64] {
+        self.solver
+            .as_ref()
+            .map_or(&[], |s| s.solution.x.as_slice())
+    }
+}
+
+/// Clarabel's status as text.
+fn status_name(s: SolverStatus) -> &'static str {
+    match s {
+        SolverStatus::Solved => "solved",
+        SolverStatus::AlmostSolved => "almost solved",
+        SolverStatus::PrimalInfeasible => "primal infeasible",
+        SolverStatus::DualInfeasible => "dual infeasible",
+        SolverStatus::AlmostPrimalInfeasible => "almost primal infeasible",
+        SolverStatus::AlmostDualInfeasible => "almost dual infeasible",
+        SolverStatus::MaxIterations => "max iterations",
+        SolverStatus::MaxTime => "max time",
+        SolverStatus::NumericalError => "numerical error",
+        SolverStatus::InsufficientProgress => "insufficient progress",
+        _ => "unsolved",
+    }
+}

@@ -1,0 +1,89 @@
+//! Small dense kernels of the solvers on row-major slices: Cholesky, triangular solves, `dot`,
+//! `axpy`. Allocation-free; the matrices are the few-dozen-row KKT blocks of one tick.
+
+// The kernels index rows and columns as the formulas do.
+#![allow(clippy::needless_range_loop)]
+
+/// Grows `v` to at least `n` entries (allocates only when it is shorter).
+pub fn grow<T: Clone>(v: &mut Vec<T>, n: usize, value: T) {
+    if v.len() < n {
+        v.resize(n, value);
+    }
+}
+
+/// `aᵀb`.
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `y += α x`.
+pub fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += alpha * xi;
+    }
+}
+
+/// In-place Cholesky `A = L Lᵀ` of a row-major n × n matrix (lower triangle read and written).
+/// Fails on a pivot below `1e-13` of its diagonal entry (numerically singular).
+pub fn cholesky(a: &mut [f64], n: usize) -> bool {
+    for j in 0..n {
+        let diag = a[j * n + j];
+        let d = diag - dot(&a[j * n..j * n + j], &a[j * n..j * n + j]);
+        if !(d > 1e-13 * diag.abs() && d.is_finite()) {
+            return false;
+        }
+        let ljj = d.sqrt();
+        a[j * n + j] = ljj;
+        for i in j + 1..n {
+            let s = a[i * n + j] - dot(&a[i * n..i * n + j], &a[j * n..j * n + j]);
+            a[i * n + j] = s / ljj;
+        }
+    }
+    true
+}
+
+/// Solves `L x = b` in place (L row-major lower).
+pub fn forward(l: &[f64], n: usize, b: &mut [f64]) {
+    for i in 0..n {
+        let s = dot(&l[i * n..i * n + i], &b[..i]);
+        b[i] = (b[i] - s) / l[i * n + i];
+    }
+}
+
+/// Solves `Lᵀ x = b` in place (L row-major lower).
+pub fn backward(l: &[f64], n: usize, b: &mut [f64]) {
+    for i in (0..n).rev() {
+        b[i] /= l[i * n + i];
+        let bi = b[i];
+        axpy(-bi, &l[i * n..i * n + i], &mut b[..i]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cholesky_solves_a_spd_system() {
+        let n = 5;
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                a[i * n + j] = 1.0 / (1.0 + i as f64 + j as f64) + if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let full = a.clone();
+        assert!(cholesky(&mut a, n));
+        let mut x: Vec<f64> = (0..n).map(|i| i as f64 - 2.0).collect();
+        let b = x.clone();
+        forward(&a, n, &mut x);
+        backward(&a, n, &mut x);
+        for i in 0..n {
+            let r: f64 = (0..n).map(|j| full[i * n + j] * x[j]).sum();
+            assert!((r - b[i]).abs() < 1e-12);
+        }
+        let mut singular = vec![1.0, 1.0, 1.0, 1.0];
+        assert!(!cholesky(&mut singular, 2));
+    }
+}
+
