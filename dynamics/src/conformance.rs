@@ -100,10 +100,7 @@ fn matrix(v: &Value, what: &str) -> Result<DMatrix<f64>> {
     let rows = v
         .as_array()
         .ok_or_else(|| err(format!("'{what}' is not a matrix")))?;
-    let data: Vec<Vec<f64>> = rows
-        .iter()
-        .map(|r| f64s(r, what))
-        .collect::<Result<_>>()?;
+    let data: Vec<Vec<f64>> = rows.iter().map(|r| f64s(r, what)).collect::<Result<_>>()?;
     let (nr, nc) = (data.len(), data.first().map_or(0, |r| r.len()));
     if data.iter().any(|r| r.len() != nc) {
         return Err(err(format!("'{what}' is ragged")));
@@ -237,9 +234,7 @@ pub fn check_file(path: &Path) -> Result<FileReport> {
     let mut tally = Tally {
         entries: Vec::new(),
     };
-    let cases = doc["cases"]
-        .as_array()
-        .ok_or_else(|| err("no 'cases'"))?;
+    let cases = doc["cases"].as_array().ok_or_else(|| err("no 'cases'"))?;
     let frames: Vec<&str> = doc["frames"]
         .as_array()
         .map(|a| a.iter().filter_map(|x| x.as_str()).collect())
@@ -276,7 +271,8 @@ fn check_case(
     let nv = model.nv;
     let (q, v, perm) = case_state(model, doc, case)?;
     let (q, v) = (q.as_slice(), v.as_slice());
-    let vector = |key: &str| -> Result<DVector<f64>> { Ok(permute_vec(&perm, &f64s(&case[key], key)?)) };
+    let vector =
+        |key: &str| -> Result<DVector<f64>> { Ok(permute_vec(&perm, &f64s(&case[key], key)?)) };
     let (a, tau_in) = (vector("a")?, vector("tau_in")?);
     let mref = matrix(&case["M"], "M")?;
     if mref.shape() != (nv, nv) {
@@ -290,18 +286,25 @@ fn check_case(
     compute_generalized_gravity(model, data, q)?;
     tally.add("g", data.gravity.as_slice(), vector("g")?.as_slice())?;
     rnea(model, data, q, v, a.as_slice(), None)?;
-    tally.add("tau_rnea", data.tau.as_slice(), vector("tau_rnea")?.as_slice())?;
+    tally.add(
+        "tau_rnea",
+        data.tau.as_slice(),
+        vector("tau_rnea")?.as_slice(),
+    )?;
     crate::aba(model, data, q, v, tau_in.as_slice(), None)?;
-    tally.add("ddq_aba", data.ddq.as_slice(), vector("ddq_aba")?.as_slice())?;
+    tally.add(
+        "ddq_aba",
+        data.ddq.as_slice(),
+        vector("ddq_aba")?.as_slice(),
+    )?;
     forward_kinematics(model, data, q, v, a.as_slice())?;
     crate::com::center_of_mass_position(model, data);
     tally.add("com", data.com.as_slice(), &f64s(&case["com"], "com")?)?;
     update_frame_placements(model, data);
     crba(model, data, q)?;
     let mut jac = Matrix6xX::zeros(nv);
-    let row_major = |m: &nalgebra::Matrix4<f64>| -> Vec<f64> {
-        (0..16).map(|k| m[(k / 4, k % 4)]).collect()
-    };
+    let row_major =
+        |m: &nalgebra::Matrix4<f64>| -> Vec<f64> { (0..16).map(|k| m[(k / 4, k % 4)]).collect() };
     for name in frames {
         let id = model.frame_id(name)?;
         let pose = data.o_m_f[id].to_homogeneous();

@@ -217,7 +217,13 @@ impl Model {
 }
 
 /// Appends a frame; the first frame of a name keeps it in the name index.
-pub(crate) fn push_frame(m: &mut Model, name: &str, kind: FrameKind, parent: Option<usize>, placement: Se3) {
+pub(crate) fn push_frame(
+    m: &mut Model,
+    name: &str,
+    kind: FrameKind,
+    parent: Option<usize>,
+    placement: Se3,
+) {
     m.frames.push(Frame {
         name: name.to_string(),
         kind,

@@ -1,7 +1,6 @@
 //! Every quantity of every case of every Pinocchio reference file at 1e-9 relative error
 //! (error = max |ours − ref| / max(1, max |ref|), as the conformance README defines it).
 
-
 fn check(robot: &str) {
     let path = robots::robot_file(robot, "json");
     let report = dynamics::conformance::check_file(&path).expect("reference file loads");

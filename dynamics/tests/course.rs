@@ -274,8 +274,7 @@ fn a_biped_estimates_its_foot_wrenches_from_joint_torques() {
 fn lagrange_matches_crba_rnea_and_coriolis_on_every_conformance_robot() {
     for robot in ["talos", "solo12", "panda", "double_pendulum_continuous"] {
         let (model, doc) =
-            dynamics::conformance::load_model(&robots::robot_file(robot, "json"))
-                .unwrap();
+            dynamics::conformance::load_model(&robots::robot_file(robot, "json")).unwrap();
         let mut data = Data::new(&model);
         for case in doc["cases"].as_array().unwrap().iter().take(6) {
             let (q, v, _) = dynamics::conformance::case_state(&model, &doc, case).unwrap();

@@ -6,10 +6,10 @@ use dynamics::{
     BuildOptions, Data, Model, ReferenceFrame,
 };
 mod support;
-use support::{random_tree_urdf, strategies, RandomLink};
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
+use support::{random_tree_urdf, strategies, RandomLink};
 
 fn build(links: &[RandomLink], floating: bool) -> Model {
     Model::from_urdf_str(
@@ -215,11 +215,7 @@ proptest! {
 
 #[test]
 fn wrong_length_and_non_finite_states_are_errors() {
-    let model = Model::from_urdf_file(
-        robots::robot_file("solo12", "urdf"),
-        true,
-    )
-    .unwrap();
+    let model = Model::from_urdf_file(robots::robot_file("solo12", "urdf"), true).unwrap();
     let mut data = Data::new(&model);
     let q = dynamics::neutral(&model);
     let v = DVector::zeros(model.nv);

@@ -202,4 +202,3 @@ fn a_huge_tree_builds_without_overflowing_the_stack() {
     let m = Model::from_urdf_str(&s, BuildOptions::default()).unwrap();
     assert_eq!(m.nv, n - 1);
 }
-

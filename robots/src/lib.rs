@@ -204,7 +204,8 @@ pub fn data_dir() -> PathBuf {
 
 /// The Pinocchio conformance references shipped with the robots, by robot name:
 /// `talos`, `solo12`, `panda`, `double_pendulum_continuous`.
-pub const CONFORMANCE_ROBOTS: [&str; 4] = ["talos", "solo12", "panda", "double_pendulum_continuous"];
+pub const CONFORMANCE_ROBOTS: [&str; 4] =
+    ["talos", "solo12", "panda", "double_pendulum_continuous"];
 
 /// Path of a robot's file in [`data_dir`]: `robot_file("talos", "urdf")` is `talos/talos.urdf`,
 /// `robot_file("double_pendulum_continuous", "json")` is

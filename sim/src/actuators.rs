@@ -15,7 +15,6 @@ pub struct Actuators {
     pub torque_noise_std: f64,
 }
 
-
 impl Simulator {
     /// The torques the joints receive this period from the command: through the delay line of
     /// whole periods (zero torque until the first command has travelled through it), with

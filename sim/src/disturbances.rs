@@ -23,4 +23,3 @@ impl Push {
         t >= self.start && t < self.start + self.duration
     }
 }
-

@@ -22,4 +22,3 @@ pub enum SimError {
     #[error("unknown frame '{0}'")]
     UnknownFrame(String),
 }
-

@@ -124,5 +124,4 @@ impl Simulator {
         self.t = self.steps as f64 * h;
         Ok(())
     }
-
 }

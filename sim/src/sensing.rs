@@ -58,5 +58,4 @@ impl Simulator {
         }
         (q, v)
     }
-
 }

@@ -153,9 +153,7 @@ impl Simulator {
                 })
             }
             Some(l) => DVector::from_vec(l.clone()),
-            None => DVector::from_fn(na, |i, _| {
-                model.actuated_joint(i).effort_limit
-            }),
+            None => DVector::from_fn(na, |i, _| model.actuated_joint(i).effort_limit),
         };
         let mut foot_bodies = vec![false; model.njoints()];
         for p in &points {

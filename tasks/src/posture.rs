@@ -23,9 +23,7 @@ impl PostureTask {
     pub fn new(model: &Model, q_ref: &[f64], kp: f64) -> Self {
         let off = model.actuated_offset();
         let na = model.n_actuated();
-        let qidx: Vec<usize> = (0..na)
-            .map(|i| model.actuated_joint(i).idx_q)
-            .collect();
+        let qidx: Vec<usize> = (0..na).map(|i| model.actuated_joint(i).idx_q).collect();
         let mut rows = TaskRows::zeros(na, model.nv);
         for i in 0..na {
             rows.a[(i, off + i)] = 1.0;

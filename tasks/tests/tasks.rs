@@ -92,12 +92,18 @@ fn torque_limits_are_validated_by_name_and_clamp_non_finite_torques_to_zero() {
     }
     assert_eq!(
         bounds.set_limits(model, &[1.0]),
-        Err(BoundsError::WrongLength { expected: na, got: 1 })
+        Err(BoundsError::WrongLength {
+            expected: na,
+            got: 1
+        })
     );
     let mut bad = vec![2.0; na];
     bad[3] = -1.0;
     let err = bounds.set_limits(model, &bad).unwrap_err();
-    assert!(err.to_string().contains(&model.actuated_joint(3).name), "{err}");
+    assert!(
+        err.to_string().contains(&model.actuated_joint(3).name),
+        "{err}"
+    );
     bounds.set_limits(model, &vec![2.0; na]).unwrap();
     let mut tau = vec![0.5; na];
     tau[0] = 5.0;
@@ -117,10 +123,17 @@ fn joint_bounds_admit_rest_and_brake_a_joint_towards_its_limit() {
     let (mut lo, mut hi) = (vec![0.0; na], vec![0.0; na]);
     bounds.fill(model, q0.as_slice(), &vec![0.0; model.nv], &mut lo, &mut hi);
     for i in 0..na {
-        assert!(lo[i] <= 0.0 && 0.0 <= hi[i], "joint {i}: [{}, {}]", lo[i], hi[i]);
+        assert!(
+            lo[i] <= 0.0 && 0.0 <= hi[i],
+            "joint {i}: [{}, {}]",
+            lo[i],
+            hi[i]
+        );
     }
     // Moving towards the upper limit at speed: the upper bound decelerates it.
-    let i = (0..na).find(|&i| model.actuated_joint(i).upper.is_finite()).unwrap();
+    let i = (0..na)
+        .find(|&i| model.actuated_joint(i).upper.is_finite())
+        .unwrap();
     let j = model.actuated_joint(i);
     let mut q = q0.clone();
     q[j.idx_q] = j.upper - 0.01;

@@ -89,7 +89,7 @@ fn a_short_sweep_writes_json_csv_and_png() {
             directions: 4,
             steps: 0,
             shard: (0, 2),
-                ..Default::default()
+            ..Default::default()
         },
         &(),
     )
@@ -100,7 +100,7 @@ fn a_short_sweep_writes_json_csv_and_png() {
             directions: 4,
             steps: 0,
             shard: (1, 2),
-                ..Default::default()
+            ..Default::default()
         },
         &(),
     )

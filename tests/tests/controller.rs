@@ -67,11 +67,7 @@ proptest! {
 
 #[test]
 fn fixed_base_arm_torques_are_rnea_of_the_planned_accelerations() {
-    let model = Model::from_urdf_file(
-        robots::robot_file("panda", "urdf"),
-        false,
-    )
-    .unwrap();
+    let model = Model::from_urdf_file(robots::robot_file("panda", "urdf"), false).unwrap();
     let mut rng = rand::rngs::StdRng::seed_from_u64(3);
     let q = dynamics::random_configuration(&model, &mut rng);
     let v = DVector::from_fn(model.nv, |_, _| rng.random_range(-0.5..0.5));
@@ -222,11 +218,7 @@ fn panda_tasks(ctrl: &mut Controller, model: &Model, q: &DVector<f64>, levels: &
 
 #[test]
 fn strict_hierarchy_keeps_each_level_at_its_optimum() {
-    let model = Model::from_urdf_file(
-        robots::robot_file("panda", "urdf"),
-        false,
-    )
-    .unwrap();
+    let model = Model::from_urdf_file(robots::robot_file("panda", "urdf"), false).unwrap();
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
     let q = dynamics::random_configuration(&model, &mut rng);
     let v = DVector::zeros(model.nv);
@@ -376,4 +368,3 @@ fn unknown_names_are_errors() {
     let dup = PostureTask::new(&robot.model, robot.standing_configuration().as_slice(), 1.0);
     assert!(ctrl.add_task(Box::new(dup), 1.0).is_err());
 }
-

@@ -54,23 +54,38 @@ fn a_changed_solver_option_takes_effect_after_the_first_tick() {
     assert_eq!(cmd.status, Status::FallbackLastCommand);
     assert!(cmd.tau.iter().all(|t| t.is_finite()));
     ctrl.settings.solver.max_iter = 60;
-    assert_eq!(ctrl.step(q.as_slice(), v.as_slice()).unwrap().status, Status::Solved);
+    assert_eq!(
+        ctrl.step(q.as_slice(), v.as_slice()).unwrap().status,
+        Status::Solved
+    );
 }
 
 #[test]
-fn a_contact_re_added_under_its_name_on_another_body_gets_its_own_pattern() {
-    let (robot, mut ctrl, q, v) = clarabel_controller();
-    assert!(ctrl.step(q.as_slice(), v.as_slice()).unwrap().status.is_solved());
-    // The same name and number of points, on the right shin instead of the left sole: the
-    // Jacobian's columns are the right leg's, not the left leg's.
-    let model = &robot.model;
-    let old = ctrl.contacts()[0].clone();
-    assert_eq!(old.name, "left_foot");
+fn contacts_re_added_under_their_names_on_other_bodies_get_their_own_pattern() {
+    let (_, mut ctrl, q, v) = clarabel_controller();
+    assert!(ctrl
+        .step(q.as_slice(), v.as_slice())
+        .unwrap()
+        .status
+        .is_solved());
+    // The same names, order and point counts, on swapped feet: each point's Jacobian columns are
+    // now the other leg's.
+    let [left, right] = [0, 1].map(|k| ctrl.contacts()[k].clone());
+    assert_eq!(
+        (left.name.as_str(), right.name.as_str()),
+        ("left_foot", "right_foot")
+    );
     ctrl.remove_contact("left_foot", 0.0).unwrap();
-    let corners = old.local_points().to_vec();
-    let shin = model.frame_id("r_shin").unwrap();
-    let moved = Contact::new(model, "left_foot", shin, ContactShape::Surface(corners), 0.8, 0.0, 1500.0);
-    ctrl.add_contact(moved, 0.0).unwrap();
+    ctrl.remove_contact("right_foot", 0.0).unwrap();
+    for (name, frame) in [("left_foot", right.frame), ("right_foot", left.frame)] {
+        let shape = ContactShape::Surface(left.local_points().to_vec());
+        let model = ctrl.model().clone();
+        ctrl.add_contact(
+            Contact::new(&model, name, frame, shape, 0.8, 0.0, 1500.0),
+            0.0,
+        )
+        .unwrap();
+    }
     let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
     assert!(cmd.status.is_solved(), "{:?}", cmd.status);
     check_constraints(&ctrl, q.as_slice(), v.as_slice()).unwrap();
@@ -98,7 +113,11 @@ fn a_contact_on_a_frame_fixed_to_the_world_is_an_error_naming_it() {
         dynamics::BuildOptions::default(),
     )
     .unwrap();
-    let base = model.frames.iter().position(|f| f.parent.is_none()).unwrap();
+    let base = model
+        .frames
+        .iter()
+        .position(|f| f.parent.is_none())
+        .unwrap();
     let mut ctrl = Controller::new(model.clone(), wbc::Settings::default());
     let c = Contact::new(&model, "base", base, ContactShape::Point, 0.8, 0.0, 100.0);
     let err = ctrl.add_contact(c, 0.0).unwrap_err();

@@ -13,16 +13,22 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
         let path = entry.unwrap().path();
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         if path.is_dir() {
-            if !name.starts_with('.') && !["target", "artifacts", "corpus"].contains(&name.as_str()) {
+            if !name.starts_with('.') && !["target", "artifacts", "corpus"].contains(&name.as_str())
+            {
                 files(&path, out);
             }
-        } else if ["rs", "md", "toml"].iter().any(|e| name.ends_with(&format!(".{e}"))) {
+        } else if ["rs", "md", "toml"]
+            .iter()
+            .any(|e| name.ends_with(&format!(".{e}")))
+        {
             out.push(path);
         }
     }
 }
 
-const EXTENSIONS: [&str; 9] = ["rs", "toml", "json", "urdf", "md", "tsv", "png", "py", "ttf"];
+const EXTENSIONS: [&str; 9] = [
+    "rs", "toml", "json", "urdf", "md", "tsv", "png", "py", "ttf",
+];
 
 /// Path-like tokens: at least one `/`, a known extension, no URL scheme.
 fn path_tokens(text: &str) -> Vec<String> {
@@ -53,8 +59,12 @@ fn every_path_the_docs_name_exists() {
             // Outside the repository: the shared steering folder, a user's files, Python packages;
             // placeholders (`DIR/sweep.json`, `OUT/recordings`).
             if token.starts_with(|c: char| c.is_uppercase())
-                || token.starts_with("../shared") || token.starts_with("shared/") || token.starts_with('/')
-                || token.starts_with("~") || token.starts_with("package:") || token.contains("site-packages")
+                || token.starts_with("../shared")
+                || token.starts_with("shared/")
+                || token.starts_with('/')
+                || token.starts_with("~")
+                || token.starts_with("package:")
+                || token.contains("site-packages")
             {
                 continue;
             }

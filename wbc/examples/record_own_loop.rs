@@ -27,7 +27,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     for (name, frame) in [("left_foot", "l_sole"), ("right_foot", "r_sole")] {
         let shape = ContactShape::Surface(corners.clone());
-        let contact = Contact::new(&model, name, model.frame_id(frame)?, shape, 0.8, 0.0, 1500.0);
+        let contact = Contact::new(
+            &model,
+            name,
+            model.frame_id(frame)?,
+            shape,
+            0.8,
+            0.0,
+            1500.0,
+        );
         ctrl.add_contact(contact, 0.0)?;
     }
     let mut q = dynamics::neutral(&model);
@@ -69,6 +77,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         recorder.log_tick(&TickFrame::of_controller(tick, t, &ctrl));
     }
     recorder.flush()?;
-    println!("wrote own_loop.rrd ({} ticks); view it with `rerun own_loop.rrd`", 2000);
+    println!(
+        "wrote own_loop.rrd ({} ticks); view it with `rerun own_loop.rrd`",
+        2000
+    );
     Ok(())
 }

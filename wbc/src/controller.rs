@@ -252,7 +252,8 @@ impl Controller {
 
     /// Adds a contact; `ramp_time > 0` ramps its force bounds up from zero over that time.
     pub fn add_contact(&mut self, contact: Contact, ramp_time: f64) -> Result<(), ControlError> {
-        self.formulation.add_contact(&self.model, contact, ramp_time)
+        self.formulation
+            .add_contact(&self.model, contact, ramp_time)
     }
 
     /// Breaks a contact: its normal-force bound ramps to zero over `ramp_time`, from the force
@@ -347,7 +348,9 @@ impl Controller {
         if levels == 1 && self.settings.active_set {
             self.formulation.prepare_level(0, eps);
             let t = Instant::now();
-            let result = self.active_set.solve(&self.model, self.formulation.problem());
+            let result = self
+                .active_set
+                .solve(&self.model, self.formulation.problem());
             stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
             match result {
                 Ok(report) => {

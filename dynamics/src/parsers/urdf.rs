@@ -232,7 +232,11 @@ fn check_reached(robot: &urdf_rs::Robot, model: &Model) -> Result<()> {
         .filter(|f| f.kind == FrameKind::Link)
         .map(|f| f.name.as_str())
         .collect();
-    match robot.links.iter().find(|l| !reached.contains(l.name.as_str())) {
+    match robot
+        .links
+        .iter()
+        .find(|l| !reached.contains(l.name.as_str()))
+    {
         Some(missing) => Err(Error::Cycle(missing.name.clone())),
         None => Ok(()),
     }
@@ -436,4 +440,3 @@ enum Attach {
         placement: Se3,
     },
 }
-

@@ -118,4 +118,3 @@ pub mod strategies {
         })
     }
 }
-

@@ -90,7 +90,12 @@ impl BalanceArgs {
             None
         } else if self.spawn || self.connect.is_some() {
             let addr = self.connect.as_deref();
-            Some(Recorder::live(self.spawn, addr, &robot.model, &robot.urdf_text)?)
+            Some(Recorder::live(
+                self.spawn,
+                addr,
+                &robot.model,
+                &robot.urdf_text,
+            )?)
         } else {
             let path = self.save.to_string_lossy();
             Some(Recorder::create(&path, &robot.model, &robot.urdf_text)?)

@@ -49,10 +49,11 @@ pub fn bench_dynamics(
     states: usize,
     json: bool,
 ) -> Result<ExitCode, CliError> {
-    let model = dynamics::Model::from_urdf_file(urdf, free_flyer).map_err(|source| CliError::Urdf {
-        path: urdf.display().to_string(),
-        source,
-    })?;
+    let model =
+        dynamics::Model::from_urdf_file(urdf, free_flyer).map_err(|source| CliError::Urdf {
+            path: urdf.display().to_string(),
+            source,
+        })?;
     let r = crate::lab::bench::bench_dynamics(&model, states.max(1));
     if json {
         println!("{}", serde_json::to_string_pretty(&r)?);
@@ -66,7 +67,8 @@ pub fn bench_dynamics(
 
 /// `wbc ellipsoids`.
 pub fn ellipsoids(save: &Path, steps: usize) -> Result<ExitCode, CliError> {
-    let model = dynamics::Model::from_urdf_str(robots::course::ARM_2R_URDF, BuildOptions::default())?;
+    let model =
+        dynamics::Model::from_urdf_str(robots::course::ARM_2R_URDF, BuildOptions::default())?;
     crate::record::ellipsoids::record_2r_ellipsoids(&model, &save.to_string_lossy(), steps)?;
     println!("wrote {}", save.display());
     Ok(ExitCode::SUCCESS)

@@ -2,7 +2,9 @@
 //! the worst survived and the first failed trial of each direction.
 
 use super::{CliError, RobotArgs};
-use crate::lab::sweep::{direction_trial, run_sweep, write_outputs, Progress, SweepOptions, SweepResult};
+use crate::lab::sweep::{
+    direction_trial, run_sweep, write_outputs, Progress, SweepOptions, SweepResult,
+};
 use crate::lab::trial::run_trial;
 use crate::record::Recorder;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -117,8 +119,13 @@ fn record_worst(
     for d in &result.directions {
         for (tag, impulse) in [("survived", d.survived_ns), ("fell", d.fell_ns)] {
             let path = dir.join(format!("dir_{:05.1}_{tag}.rrd", d.angle_deg));
-            let mut rec = Recorder::create(&path.to_string_lossy(), &robot.model, &robot.urdf_text)?;
-            run_trial(robot, &direction_trial(d.angle_deg, impulse, opts), Some(&mut rec))?;
+            let mut rec =
+                Recorder::create(&path.to_string_lossy(), &robot.model, &robot.urdf_text)?;
+            run_trial(
+                robot,
+                &direction_trial(d.angle_deg, impulse, opts),
+                Some(&mut rec),
+            )?;
             rec.flush()?;
         }
     }
@@ -126,7 +133,10 @@ fn record_worst(
 }
 
 fn print_table(result: &SweepResult) {
-    println!("{:>9} {:>12} {:>10} {:>7}", "angle", "survived", "bound", "ratio");
+    println!(
+        "{:>9} {:>12} {:>10} {:>7}",
+        "angle", "survived", "bound", "ratio"
+    );
     for d in &result.directions {
         println!(
             "{:>8.1}° {:>9.2} N·s {:>6.2} N·s {:>7.2}",

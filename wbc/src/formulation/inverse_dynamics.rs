@@ -209,7 +209,9 @@ impl InverseDynamics {
         st.nle.copy_from(&data.nle);
         fill_contacts(st, model, data, &mut self.contacts);
         st.layout.joint_limits = tick.joint_bounds.is_some();
-        st.tau_max.as_mut_slice().copy_from_slice(self.actuation.limits());
+        st.tau_max
+            .as_mut_slice()
+            .copy_from_slice(self.actuation.limits());
         if let Some(bounds) = tick.joint_bounds {
             let (lo, hi) = (st.qdd_lo.as_mut_slice(), st.qdd_hi.as_mut_slice());
             bounds.fill(model, tick.q, tick.v, lo, hi);
@@ -231,7 +233,9 @@ impl InverseDynamics {
         st.hessian.as_mut_slice().fill(0.0);
         st.gradient.as_mut_slice().fill(0.0);
         for entry in self.tasks.iter().filter(|t| t.level == level) {
-            entry.task.add_to_cost(entry.weight, &mut st.hessian, &mut st.gradient);
+            entry
+                .task
+                .add_to_cost(entry.weight, &mut st.hessian, &mut st.gradient);
         }
         for i in 0..st.layout.nv {
             st.hessian[(i, i)] += qdd_regularization;

@@ -61,13 +61,27 @@ fn rigid_body_timings(model: &Model, st: &RandomStates, out: &mut BTreeMap<Strin
         out.insert(name.into(), median_ns(n, reps, |s| f(&mut data, s)));
     };
     time("rnea_ns", &mut |d, s| {
-        let _ = dynamics::rnea(model, d, qs[s].as_slice(), vs[s].as_slice(), as_[s].as_slice(), None);
+        let _ = dynamics::rnea(
+            model,
+            d,
+            qs[s].as_slice(),
+            vs[s].as_slice(),
+            as_[s].as_slice(),
+            None,
+        );
     });
     time("crba_ns", &mut |d, s| {
         let _ = dynamics::crba(model, d, qs[s].as_slice());
     });
     time("aba_ns", &mut |d, s| {
-        let _ = dynamics::aba(model, d, qs[s].as_slice(), vs[s].as_slice(), as_[s].as_slice(), None);
+        let _ = dynamics::aba(
+            model,
+            d,
+            qs[s].as_slice(),
+            vs[s].as_slice(),
+            as_[s].as_slice(),
+            None,
+        );
     });
     time("nle_ns", &mut |d, s| {
         let _ = dynamics::nonlinear_effects(model, d, qs[s].as_slice(), vs[s].as_slice());
@@ -103,19 +117,29 @@ fn kinematic_timings(model: &Model, st: &RandomStates, out: &mut BTreeMap<String
         median_ns(n, reps, |s| {
             let _ = dynamics::crba(model, &mut data, qs[s].as_slice());
             dynamics::com::center_of_mass_position(model, &mut data);
-            dynamics::centroidal::centroidal_map_from_composites(model, &mut data, vs[s].as_slice());
+            dynamics::centroidal::centroidal_map_from_composites(
+                model,
+                &mut data,
+                vs[s].as_slice(),
+            );
         }),
     );
     out.insert(
         "compute_all_terms_ns".into(),
         median_ns(n, reps, |s| {
-            let _ = dynamics::compute_all_terms(model, &mut data, qs[s].as_slice(), vs[s].as_slice());
+            let _ =
+                dynamics::compute_all_terms(model, &mut data, qs[s].as_slice(), vs[s].as_slice());
         }),
     );
     out.insert(
         "coriolis_ns".into(),
         median_ns(n, reps / 4, |s| {
-            let _ = dynamics::compute_coriolis_matrix(model, &mut data, qs[s].as_slice(), vs[s].as_slice());
+            let _ = dynamics::compute_coriolis_matrix(
+                model,
+                &mut data,
+                qs[s].as_slice(),
+                vs[s].as_slice(),
+            );
         }),
     );
 }

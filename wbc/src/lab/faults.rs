@@ -88,7 +88,11 @@ pub fn standard_faults(robot: &Robot) -> Vec<(&'static str, TrialOptions)> {
 
 /// Runs `directions` trials per fault of [`standard_faults`] with a push of `fraction` × the
 /// bound per direction.
-pub fn campaign(robot: &Robot, directions: usize, fraction: f64) -> Result<Vec<FaultResult>, LabError> {
+pub fn campaign(
+    robot: &Robot,
+    directions: usize,
+    fraction: f64,
+) -> Result<Vec<FaultResult>, LabError> {
     run_faults(robot, directions, fraction, standard_faults(robot))
 }
 
@@ -228,7 +232,14 @@ fn scenario_controller(
     }
     let mut base_q = robot.standing_configuration();
     if name.starts_with("straight knees") {
-        let legs = ["l_knee", "r_knee", "l_hip_pitch", "r_hip_pitch", "l_ankle_pitch", "r_ankle_pitch"];
+        let legs = [
+            "l_knee",
+            "r_knee",
+            "l_hip_pitch",
+            "r_hip_pitch",
+            "l_ankle_pitch",
+            "r_ankle_pitch",
+        ];
         for j in legs {
             if let Ok(id) = model.joint_id(j) {
                 base_q[model.joints[id].idx_q] = 0.0;

@@ -35,14 +35,12 @@ fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Err
         .margin(20)
         .x_label_area_size(40)
         .y_label_area_size(50)
-        .build_cartesian_2d(-r..r, -r..r)
-        ?;
+        .build_cartesian_2d(-r..r, -r..r)?;
     chart
         .configure_mesh()
         .x_desc("impulse x (N·s)")
         .y_desc("impulse y (N·s)")
-        .draw()
-        ?;
+        .draw()?;
     let curve = |f: &dyn Fn(&DirectionResult) -> f64| -> Vec<(f64, f64)> {
         let mut pts: Vec<(f64, f64)> = result
             .directions
@@ -58,31 +56,26 @@ fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Err
         pts
     };
     chart
-        .draw_series(LineSeries::new(curve(&|d| d.bound_ns), RED.stroke_width(2)))
-        ?
+        .draw_series(LineSeries::new(curve(&|d| d.bound_ns), RED.stroke_width(2)))?
         .label("capture-point bound (LIP, no stepping)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
     chart
         .draw_series(LineSeries::new(
             curve(&|d| d.survived_ns),
             BLUE.stroke_width(3),
-        ))
-        ?
+        ))?
         .label("survived (wbc, bisection)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-    chart
-        .draw_series(
-            curve(&|d| d.survived_ns)
-                .into_iter()
-                .map(|p| Circle::new(p, 4, BLUE.filled())),
-        )
-        ?;
+    chart.draw_series(
+        curve(&|d| d.survived_ns)
+            .into_iter()
+            .map(|p| Circle::new(p, 4, BLUE.filled())),
+    )?;
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
-        .draw()
-        ?;
+        .draw()?;
     root.present()?;
     Ok(())
 }

@@ -21,7 +21,12 @@ pub fn push_trial_states(robot: &Robot, push: f64, ticks: usize) -> Result<State
         ..sim::SimConfig::default()
     };
     let mut plant = scenario::simulator(robot, q0.as_slice(), config, None)?;
-    plant.add_push(scenario::torso_push(robot, Vector3::new(0.0, push, 0.0), 0.3, 0.1)?);
+    plant.add_push(scenario::torso_push(
+        robot,
+        Vector3::new(0.0, push, 0.0),
+        0.3,
+        0.1,
+    )?);
     let mut states = Vec::with_capacity(ticks);
     for _ in 0..ticks {
         let (q, v) = plant.sense();

@@ -88,7 +88,12 @@ pub fn direction_trial(angle_deg: f64, impulse: f64, opts: &SweepOptions) -> Tri
     }
 }
 
-fn survives(robot: &Robot, angle_deg: f64, impulse: f64, opts: &SweepOptions) -> Result<bool, LabError> {
+fn survives(
+    robot: &Robot,
+    angle_deg: f64,
+    impulse: f64,
+    opts: &SweepOptions,
+) -> Result<bool, LabError> {
     Ok(run_trial(robot, &direction_trial(angle_deg, impulse, opts), None)?.survived)
 }
 
@@ -125,7 +130,11 @@ fn bisect(
         survived_ns: lo,
         fell_ns: hi,
         bound_ns: bound,
-        ratio: if bound > 0.0 { lo / bound } else { f64::INFINITY },
+        ratio: if bound > 0.0 {
+            lo / bound
+        } else {
+            f64::INFINITY
+        },
     })
 }
 
@@ -140,7 +149,14 @@ pub fn run_sweep(
     progress.start((ks.len() * opts.steps) as u64);
     let mut results = ks
         .par_iter()
-        .map(|&k| bisect(robot, 360.0 * k as f64 / opts.directions as f64, opts, progress))
+        .map(|&k| {
+            bisect(
+                robot,
+                360.0 * k as f64 / opts.directions as f64,
+                opts,
+                progress,
+            )
+        })
         .collect::<Result<Vec<_>, _>>()?;
     results.sort_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg));
     Ok(SweepResult {

@@ -199,7 +199,10 @@ fn plant(robot: &Robot, q0: &[f64], opts: &TrialOptions, dt: f64) -> Result<Simu
             plant.set_point_friction(i, Some(*mu));
         }
     }
-    let frame = opts.push_link.as_deref().unwrap_or(&robot.config.torso_frame);
+    let frame = opts
+        .push_link
+        .as_deref()
+        .unwrap_or(&robot.config.torso_frame);
     let (body, point) = scenario::push_target(robot, frame)?;
     plant.add_push(Push {
         body,
@@ -225,7 +228,9 @@ pub fn run_trial(
     let ticks = (opts.duration / dt).round() as usize;
     let mut metrics = TrialMetrics::with_capacity(ticks);
     let mut fell: Option<(f64, String)> = None;
-    let ramp_tick = opts.ramp_at_push.map(|_| (opts.push_start / dt).round() as usize);
+    let ramp_tick = opts
+        .ramp_at_push
+        .map(|_| (opts.push_start / dt).round() as usize);
     for tick in 0..ticks {
         if let (true, Some(ramp)) = (Some(tick) == ramp_tick, opts.ramp_at_push) {
             remake_first_contact(&mut ctrl, ramp)?;

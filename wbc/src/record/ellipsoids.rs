@@ -13,7 +13,7 @@ pub fn record_2r_ellipsoids(model: &Model, path: &str, steps: usize) -> Result<(
     let mut data = Data::new(model);
     let ee = model.frame_id("ee")?;
     let elbow = model.frame_id("link2")?;
-    std::fs::File::create(path).map_err(|e| RecordError::Io {
+    std::fs::File::create(path).map_err(|e| RecordError::Unwritable {
         path: path.to_string(),
         reason: e.to_string(),
     })?;

@@ -42,7 +42,15 @@ use thiserror::Error;
 /// Why a recording could not be written or read.
 #[derive(Debug, Error)]
 pub enum RecordError {
-    /// The file cannot be created or read.
+    /// The file cannot be created.
+    #[error("cannot write recording '{path}': {reason}")]
+    Unwritable {
+        /// The file.
+        path: String,
+        /// The reason.
+        reason: String,
+    },
+    /// The file cannot be read.
     #[error("recording '{path}': {reason}")]
     Io {
         /// The file.
@@ -78,7 +86,7 @@ impl Recorder {
     /// Opens `path` for writing (fails at once on an unwritable path) and logs the static scene:
     /// the robot's visual geometry from its URDF text, the plot names and the default layout.
     pub fn create(path: &str, model: &Model, urdf_text: &str) -> Result<Recorder, RecordError> {
-        std::fs::File::create(path).map_err(|e| RecordError::Io {
+        std::fs::File::create(path).map_err(|e| RecordError::Unwritable {
             path: path.to_string(),
             reason: e.to_string(),
         })?;
@@ -106,8 +114,12 @@ impl Recorder {
             })?;
             (rec, "viewer".to_string())
         } else {
-            let url = addr.unwrap_or("rerun+http://127.0.0.1:9876/proxy").to_string();
-            let rec = b.connect_grpc_opts(url.clone()).map_err(|e| rerun_error(&url, e))?;
+            let url = addr
+                .unwrap_or("rerun+http://127.0.0.1:9876/proxy")
+                .to_string();
+            let rec = b
+                .connect_grpc_opts(url.clone())
+                .map_err(|e| rerun_error(&url, e))?;
             (rec, url)
         };
         Self::with_stream(rec, path, model, urdf_text)

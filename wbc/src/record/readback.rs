@@ -1,13 +1,15 @@
 //! Reading a recording back (for tests and scripts): rows logged per entity path, with the pinned
 //! rerun crates' own decoder.
 
+use super::{rerun_error, RecordError};
 use rerun::external::re_log_encoding::{Decoder, DecoderIterator};
 use rerun::external::re_log_types::LogMsg;
 use rerun::log::Chunk;
-use super::{rerun_error, RecordError};
 use std::collections::BTreeMap;
 
-fn open(path: &str) -> Result<DecoderIterator<LogMsg, std::io::BufReader<std::fs::File>>, RecordError> {
+fn open(
+    path: &str,
+) -> Result<DecoderIterator<LogMsg, std::io::BufReader<std::fs::File>>, RecordError> {
     let file = std::fs::File::open(path).map_err(|e| RecordError::Io {
         path: path.to_string(),
         reason: e.to_string(),

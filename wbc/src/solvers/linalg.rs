@@ -86,4 +86,3 @@ mod tests {
         assert!(!cholesky(&mut singular, 2));
     }
 }
-

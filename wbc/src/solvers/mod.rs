@@ -113,7 +113,8 @@ pub trait HqpSolver: Send {
     /// Whether the solver takes this problem at all (it is not tried otherwise).
     fn accepts(&self, problem: &StackedProblem) -> bool;
     /// Solves the problem's current level; the solution is then in [`HqpSolver::solution`].
-    fn solve(&mut self, model: &Model, problem: &StackedProblem) -> Result<SolveReport, SolveError>;
+    fn solve(&mut self, model: &Model, problem: &StackedProblem)
+        -> Result<SolveReport, SolveError>;
     /// `x` of the last successful solve.
     fn solution(&self) -> &[f64];
     /// Takes another solver's solution of the same problem as the next starting point.

@@ -191,7 +191,14 @@ impl ActiveSet {
 
     /// The friction cone of point p at the force `(f_n, f_t)`: a boundary cone's Newton
     /// curvature and direction, an interior cone that the force left.
-    fn check_cone(&mut self, p: usize, fn_: f64, ft: [f64; 2], mu: f64, apex_allowed: bool) -> CheckedCone {
+    fn check_cone(
+        &mut self,
+        p: usize,
+        fn_: f64,
+        ft: [f64; 2],
+        mu: f64,
+        apex_allowed: bool,
+    ) -> CheckedCone {
         let ftn = ft[0].hypot(ft[1]);
         let to_apex = |s: &mut Self| {
             s.cone[p] = ConeState::Apex;

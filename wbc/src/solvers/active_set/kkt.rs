@@ -54,7 +54,14 @@ impl ActiveSet {
 
     /// Solves `H y + Eᵀλ = −c`, `E y = b` with the factorisations; writes `(y, λ)`, or adds the
     /// solution to them when `accumulate`.
-    pub(super) fn kkt_solve(&mut self, d: DecisionLayout, wf: f64, c: &[f64], b: &[f64], accumulate: bool) {
+    pub(super) fn kkt_solve(
+        &mut self,
+        d: DecisionLayout,
+        wf: f64,
+        c: &[f64],
+        b: &[f64],
+        accumulate: bool,
+    ) {
         let (nv, ny, m) = (d.nv, d.ny(), self.rows.len());
         // w = H⁻¹ c.
         self.w[..nv].copy_from_slice(&c[..nv]);
@@ -104,7 +111,13 @@ impl ActiveSet {
 
     /// KKT residuals into `res_d = H y + c + Eᵀλ` and `res_p = E y − b`; returns their largest
     /// entries relative to max(1, ‖b‖∞) and max(1, ‖c‖∞).
-    pub(super) fn residuals(&mut self, d: DecisionLayout, stack: &StackedProblem, c: &[f64], b: &[f64]) -> (f64, f64) {
+    pub(super) fn residuals(
+        &mut self,
+        d: DecisionLayout,
+        stack: &StackedProblem,
+        c: &[f64],
+        b: &[f64],
+    ) -> (f64, f64) {
         let (nv, ny, m) = (d.nv, d.ny(), self.rows.len());
         let y = &self.y[..ny];
         for i in 0..nv {
@@ -156,5 +169,4 @@ impl ActiveSet {
             self.tau[i] = t;
         }
     }
-
 }

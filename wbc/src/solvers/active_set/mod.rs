@@ -28,8 +28,6 @@
 //! that has just reached its boundary starts with a stiff curvature ([`ENTRY_CURVATURE`]) until its
 //! multiplier is known, so that its tangential force does not swing across on the first round.
 
-
-
 mod cones;
 mod guess;
 mod kkt;
@@ -165,7 +163,11 @@ impl ActiveSet {
         grow(&mut self.e, max_rows * d.ny(), 0.0);
         grow(&mut self.x, max_rows * d.nv, 0.0);
         grow(&mut self.s, max_rows * max_rows, 0.0);
-        grow(&mut self.s_fixed, (d.actuated_offset + d.n_motion).pow(2), 0.0);
+        grow(
+            &mut self.s_fixed,
+            (d.actuated_offset + d.n_motion).pow(2),
+            0.0,
+        );
         for v in [
             &mut self.b,
             &mut self.lambda,
@@ -188,8 +190,6 @@ impl ActiveSet {
         grow(&mut self.tau, d.na, 0.0);
         grow(&mut self.solution, d.n(), 0.0);
     }
-
-    /// Sets the guess from a solution `x = [q̈ | F | τ]` of the full problem (after a clarabel
 
     /// Resets the guess when the contact set (the bodies of the force points) changed.
     fn adopt_shape(&mut self, stack: &StackedProblem) {
@@ -229,7 +229,8 @@ impl ActiveSet {
         self.ensure(d);
         self.adopt_shape(stack);
         self.rounds = 0;
-        if stack.level > 0 || !(stack.force_weight > 0.0) || !self.prepare_cost(d, stack) {
+        let positive_force_weight = stack.force_weight > 0.0;
+        if stack.level > 0 || !positive_force_weight || !self.prepare_cost(d, stack) {
             return Err(SolveError::NotApplicable);
         }
         self.build_fixed_rows(d, stack);
@@ -238,11 +239,15 @@ impl ActiveSet {
             self.build_active_rows(d, stack);
             let m = self.rows.len();
             if m > d.ny() || !self.factor(d, stack.force_weight, round > 1) {
-                return Err(SolveError::Singular { rounds: self.rounds });
+                return Err(SolveError::Singular {
+                    rounds: self.rounds,
+                });
             }
             let (rp, rd) = self.solve_refined(d, stack);
             if !(rp <= KKT_TOL && rd <= KKT_TOL) {
-                return Err(SolveError::Inaccurate { rounds: self.rounds });
+                return Err(SolveError::Inaccurate {
+                    rounds: self.rounds,
+                });
             }
             self.compute_tau(d, stack);
             if self.update_guess(d, stack) {
@@ -253,7 +258,9 @@ impl ActiveSet {
                 });
             }
         }
-        Err(SolveError::NotSettled { rounds: self.rounds })
+        Err(SolveError::NotSettled {
+            rounds: self.rounds,
+        })
     }
 
     /// One KKT solve of the current guess, refined once when the residual asks for it; returns
@@ -290,7 +297,11 @@ impl HqpSolver for ActiveSet {
         problem.level == 0 && problem.earlier_levels().is_empty()
     }
 
-    fn solve(&mut self, _model: &Model, problem: &StackedProblem) -> Result<SolveReport, SolveError> {
+    fn solve(
+        &mut self,
+        _model: &Model,
+        problem: &StackedProblem,
+    ) -> Result<SolveReport, SolveError> {
         let info = self.solve_stack(problem)?;
         let l = problem.layout;
         self.solution[..l.ny()].copy_from_slice(&self.y[..l.ny()]);

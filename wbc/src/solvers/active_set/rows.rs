@@ -110,17 +110,10 @@ impl ActiveSet {
     fn row_mut(&mut self, d: DecisionLayout, r: usize) -> &mut [f64] {
         &mut self.e[r * d.ny()..(r + 1) * d.ny()]
     }
-
 }
 
 /// Row `sign · [M_k | −J_{p,k}ᵀ …]` of the dynamics (row k of `M q̈ − J_cᵀF`).
-fn dynamics_row(
-    row: &mut [f64],
-    d: DecisionLayout,
-    stack: &StackedProblem,
-    k: usize,
-    sign: f64,
-) {
+fn dynamics_row(row: &mut [f64], d: DecisionLayout, stack: &StackedProblem, k: usize, sign: f64) {
     for col in 0..d.nv {
         row[col] = sign * stack.mass_matrix[(k, col)];
     }

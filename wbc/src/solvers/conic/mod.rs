@@ -108,7 +108,11 @@ impl Shape {
             && self.point_body == st.point_body
             && self.motion_body == st.motion_body
             && self.level_rows.len() == levels.len()
-            && self.level_rows.iter().zip(levels).all(|(&d, j)| d == j.a.nrows())
+            && self
+                .level_rows
+                .iter()
+                .zip(levels)
+                .all(|(&d, j)| d == j.a.nrows())
     }
 }
 
@@ -133,7 +137,11 @@ impl ConicSolver {
 
     /// The cached program of this problem's shape, built on first use.
     fn program(&mut self, model: &Model, st: &StackedProblem) -> usize {
-        if let Some(i) = self.cache.iter().position(|(s, _)| s.matches(st, &self.options)) {
+        if let Some(i) = self
+            .cache
+            .iter()
+            .position(|(s, _)| s.matches(st, &self.options))
+        {
             return i;
         }
         if self.cache.len() >= MAX_CACHED_PROGRAMS {
@@ -159,7 +167,11 @@ impl HqpSolver for ConicSolver {
         true
     }
 
-    fn solve(&mut self, model: &Model, problem: &StackedProblem) -> Result<SolveReport, SolveError> {
+    fn solve(
+        &mut self,
+        model: &Model,
+        problem: &StackedProblem,
+    ) -> Result<SolveReport, SolveError> {
         let i = self.program(model, problem);
         self.last = None;
         let info = self.cache[i].1.solve(model, problem)?;

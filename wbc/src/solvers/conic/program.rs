@@ -206,8 +206,10 @@ impl ConicProgram {
             r_dual: sol.r_dual,
             objective: sol.obj_val,
         };
-        let usable = matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved)
-            && sol.x.iter().all(|x| x.is_finite());
+        let usable = matches!(
+            sol.status,
+            SolverStatus::Solved | SolverStatus::AlmostSolved
+        ) && sol.x.iter().all(|x| x.is_finite());
         if usable {
             Ok(info)
         } else {

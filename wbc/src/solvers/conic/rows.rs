@@ -96,7 +96,11 @@ fn write_force_bounds(st: &StackedProblem, sink: &mut impl ProgramSink) {
 fn write_joint_bounds(st: &StackedProblem, sink: &mut impl ProgramSink) {
     let l = st.layout;
     for i in 0..l.na {
-        let (r, t, a) = (l.joint_bound_rows(i).start, l.tau().start + i, l.actuated_dof(i));
+        let (r, t, a) = (
+            l.joint_bound_rows(i).start,
+            l.tau().start + i,
+            l.actuated_dof(i),
+        );
         sink.a(r, t, 1.0);
         sink.b(r, st.tau_max[i]);
         sink.a(r + 1, t, -1.0);
@@ -153,7 +157,14 @@ fn write_cost(st: &StackedProblem, sink: &mut impl ProgramSink) {
         let f = l.force(p).start;
         for k in 0..3 {
             sink.p(f + k, f + k, st.force_weight);
-            sink.q(f + k, if k == 2 { -st.force_weight * st.force_share } else { 0.0 });
+            sink.q(
+                f + k,
+                if k == 2 {
+                    -st.force_weight * st.force_share
+                } else {
+                    0.0
+                },
+            );
         }
     }
     for t in l.tau() {
