@@ -50,7 +50,7 @@ fn talos() -> (Simulator, DVector<f64>) {
 fn pd(sim: &Simulator, q0: &DVector<f64>, tau: &mut [f64]) {
     let m = sim.model();
     for (i, t) in tau.iter_mut().enumerate() {
-        let j = &m.joints[m.dof_joint[6 + i]];
+        let j = m.actuated_joint(i);
         *t = 800.0 * (q0[j.idx_q] - sim.q()[j.idx_q]) - 20.0 * sim.v()[6 + i];
     }
 }

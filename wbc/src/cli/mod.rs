@@ -145,7 +145,7 @@ struct RobotArgs {
     /// URDF of your own robot (with --robot-config; overrides the config's `urdf` key).
     #[arg(long, requires = "robot_config")]
     urdf: Option<PathBuf>,
-    /// Robot config TOML (DESIGN.md format).
+    /// Robot config TOML (the format of the README's "Bring your own robot").
     #[arg(long)]
     robot_config: Option<PathBuf>,
 }

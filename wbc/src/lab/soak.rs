@@ -2,13 +2,13 @@
 //! non-finite outputs, QP failures and falls (the robot is reset to standing after a fall), with
 //! resident memory at the start, peak and end and tick-time percentiles.
 
+use super::trial::closed_loop_step;
 use super::{scenario, LabError};
 use nalgebra::{Vector2, Vector3};
 use rand::{Rng, SeedableRng};
 use robots::Robot;
 use serde::Serialize;
 use sim::{SimConfig, Simulator};
-use std::time::Instant;
 
 /// Soak figures.
 #[derive(Clone, Debug, Serialize)]
@@ -121,13 +121,10 @@ pub fn soak(robot: &Robot, ticks: u64, seed: u64) -> Result<SoakReport, LabError
             pushes += 1;
             next_push = t + rng.random_range(1.5..3.0);
         }
-        let (q, v) = plant.sense();
-        let start = Instant::now();
-        let cmd = ctrl.step(q.as_slice(), v.as_slice())?;
-        hist.add(start.elapsed().as_secs_f64() * 1e6);
+        hist.add(closed_loop_step(&mut ctrl, &mut plant)?.tick_us);
+        let cmd = ctrl.command();
         non_finite += !cmd.tau.iter().all(|x| x.is_finite()) as u64;
         failures += !cmd.status.is_solved() as u64;
-        plant.step(cmd.tau.as_slice())?;
         if plant.fallen().is_some() || plant.pushes().len() > 64 {
             falls += plant.fallen().is_some() as u64;
             // Reset: a fresh plant (its push list too) and controller state.

@@ -29,10 +29,8 @@ pub fn push_trial_states(robot: &Robot, push: f64, ticks: usize) -> Result<State
     )?);
     let mut states = Vec::with_capacity(ticks);
     for _ in 0..ticks {
-        let (q, v) = plant.sense();
-        let cmd = ctrl.step(q.as_slice(), v.as_slice())?;
-        plant.step(cmd.tau.as_slice())?;
-        states.push((q, v));
+        let sensed = super::trial::closed_loop_step(&mut ctrl, &mut plant)?;
+        states.push((sensed.q, sensed.v));
     }
     match plant.fallen() {
         Some(reason) => Err(LabError::Fell(reason.to_string())),

@@ -274,20 +274,41 @@ fn remake_first_contact(ctrl: &mut Controller, ramp: f64) -> Result<(), LabError
     Ok(())
 }
 
-/// sense → step → actuate, timed; the prediction compared when the plant applied exactly what
-/// was commanded (`undelayed`) and the tick solved.
+/// What one closed-loop tick sensed, and how long the controller took.
+pub struct SensedTick {
+    /// The sensed configuration the controller saw.
+    pub q: nalgebra::DVector<f64>,
+    /// The sensed velocity.
+    pub v: nalgebra::DVector<f64>,
+    /// Wall-clock time of `Controller::step` (µs).
+    pub tick_us: f64,
+}
+
+/// The closed loop, wired once: sense → [`Controller::step`] (timed) → actuate one control period.
+/// The command is then `ctrl.command()`, the plant's period `plant.last_report()`.
+pub fn closed_loop_step(
+    ctrl: &mut Controller,
+    plant: &mut Simulator,
+) -> Result<SensedTick, LabError> {
+    let (q, v) = plant.sense();
+    let t0 = Instant::now();
+    let cmd = ctrl.step(q.as_slice(), v.as_slice())?;
+    let tick_us = t0.elapsed().as_secs_f64() * 1e6;
+    plant.step(cmd.tau.as_slice())?;
+    Ok(SensedTick { q, v, tick_us })
+}
+
+/// One tick of a trial: [`closed_loop_step`], its metrics, and the prediction compared when the
+/// plant applied exactly what was commanded (`undelayed`) and the tick solved.
 fn closed_loop_tick(
     ctrl: &mut Controller,
     plant: &mut Simulator,
     metrics: &mut TrialMetrics,
     undelayed: bool,
 ) -> Result<(), LabError> {
-    let (q, v) = plant.sense();
-    let t0 = Instant::now();
-    let cmd = ctrl.step(q.as_slice(), v.as_slice())?;
-    metrics.record_command(t0.elapsed().as_secs_f64() * 1e6, cmd);
-    plant.step(cmd.tau.as_slice())?;
+    let sensed = closed_loop_step(ctrl, plant)?;
     let cmd = ctrl.command();
+    metrics.record_command(sensed.tick_us, cmd);
     if cmd.status.is_solved() && undelayed {
         let dt = plant.config.control_period;
         let pushed = plant.pushes().iter().any(|p| p.active(plant.time() - dt));

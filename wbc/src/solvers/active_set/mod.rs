@@ -132,17 +132,17 @@ impl ActiveSet {
         self.curvature.iter_mut().for_each(|c| *c = 0.0);
     }
 
-    /// KKT solves (rounds) the last [`ActiveSet::solve`] used, settled or not.
+    /// KKT solves (rounds) the last [`ActiveSet::solve_stack`] used, settled or not.
     pub fn rounds(&self) -> u32 {
         self.rounds
     }
 
-    /// The solution's `[q̈ | F]` (valid after an accepted [`ActiveSet::solve`]).
+    /// The solution's `[q̈ | F]` (valid after an accepted [`ActiveSet::solve_stack`]).
     pub fn y(&self) -> &[f64] {
         &self.y
     }
 
-    /// The solution's torques (valid after an accepted [`ActiveSet::solve`]).
+    /// The solution's torques (valid after an accepted [`ActiveSet::solve_stack`]).
     pub fn tau(&self) -> &[f64] {
         &self.tau
     }
