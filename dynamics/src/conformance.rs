@@ -49,6 +49,18 @@ pub enum ConformanceError {
 
 type Result<T> = std::result::Result<T, ConformanceError>;
 
+/// The quantities compared per case, in report order.
+pub const QUANTITIES: [&str; 8] = [
+    "M",
+    "nle",
+    "g",
+    "tau_rnea",
+    "ddq_aba",
+    "com",
+    "frame_poses",
+    "frame_jacobians",
+];
+
 /// Largest errors of one quantity over all cases of a file.
 #[derive(Clone, Debug)]
 pub struct QuantityError {

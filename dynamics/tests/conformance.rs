@@ -5,17 +5,7 @@ fn check(robot: &str) {
     let path = robots::robot_file(robot, "json");
     let report = dynamics::conformance::check_file(&path).expect("reference file loads");
     assert!(report.cases >= 2, "{robot}: too few cases");
-    let expected = [
-        "M",
-        "nle",
-        "g",
-        "tau_rnea",
-        "ddq_aba",
-        "com",
-        "frame_poses",
-        "frame_jacobians",
-    ];
-    for q in expected {
+    for q in dynamics::conformance::QUANTITIES {
         let e = report
             .quantities
             .iter()

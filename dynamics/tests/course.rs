@@ -272,7 +272,7 @@ fn a_biped_estimates_its_foot_wrenches_from_joint_torques() {
 
 #[test]
 fn lagrange_matches_crba_rnea_and_coriolis_on_every_conformance_robot() {
-    for robot in ["talos", "solo12", "panda", "double_pendulum_continuous"] {
+    for robot in robots::CONFORMANCE_ROBOTS {
         let (model, doc) =
             dynamics::conformance::load_model(&robots::robot_file(robot, "json")).unwrap();
         let mut data = Data::new(&model);

@@ -162,7 +162,7 @@ proptest! {
 
     /// Any mutation of a real URDF either builds a model whose dynamics run, or is a typed error.
     #[test]
-    fn mutated_real_urdfs_never_panic(robot in prop::sample::select(vec!["talos", "solo12", "panda", "double_pendulum_continuous"]), muts in prop::collection::vec(mutation(), 1..4), floating: bool) {
+    fn mutated_real_urdfs_never_panic(robot in prop::sample::select(robots::CONFORMANCE_ROBOTS.to_vec()), muts in prop::collection::vec(mutation(), 1..4), floating: bool) {
         let mut text = std::fs::read_to_string(robots::robot_file(robot, "urdf")).unwrap();
         for m in &muts {
             text = mutate(&text, m);

@@ -345,8 +345,9 @@ impl Controller {
     fn solve(&mut self, stats: &mut Stats) -> Option<bool> {
         let eps = self.settings.qdd_regularization;
         let levels = self.formulation.n_levels();
+        // Level 0's cost, shared by the active set and clarabel's first level.
+        self.formulation.prepare_level(0, eps);
         if levels == 1 && self.settings.active_set {
-            self.formulation.prepare_level(0, eps);
             let t = Instant::now();
             let result = self
                 .active_set
@@ -365,7 +366,9 @@ impl Controller {
         self.conic.options = self.settings.solver;
         let mut exact = true;
         for level in 0..levels {
-            self.formulation.prepare_level(level, eps);
+            if level > 0 {
+                self.formulation.prepare_level(level, eps);
+            }
             let t = Instant::now();
             let result = self.conic.solve(&self.model, self.formulation.problem());
             stats.solve_us += t.elapsed().as_secs_f64() * 1e6;

@@ -48,12 +48,14 @@
 //! ctrl.add_task(Box::new(ComTask::new(model.nv, data.com, 50.0)), 1.0)?;
 //! ctrl.add_task(Box::new(PostureTask::new(&model, q.as_slice(), 30.0)), 0.05)?;
 //!
-//! let cmd = ctrl.step(q.as_slice(), v.as_slice())?;
+//! let cmd = ctrl.step(q.as_slice(), v.as_slice())?.clone();
 //! assert_eq!(cmd.status, Status::Solved);
-//! // Newton for the whole robot: the feet carry its weight plus m c̈_z.
-//! let weight = model.total_mass() * 9.81;
+//! // Newton for the whole robot at rest: Σ f = m (c̈ − g), with c̈ = J_com q̈ the QP's prediction.
+//! let (m, g) = (model.total_mass(), 9.81);
 //! let fz: f64 = cmd.forces.iter().map(|f| f.z).sum();
-//! assert!((fz - weight).abs() < 1e-2 * weight, "Σ f_z = {fz} N, m g = {weight} N");
+//! let com_acc = ctrl.data().jcom.clone() * &cmd.qdd;
+//! assert!((fz - m * (g + com_acc.z)).abs() < 1e-6 * m * g, "Σ f_z = {fz} N");
+//! assert!(com_acc.norm() < 0.1, "standing still: c̈ = {com_acc}");
 //! # Ok(())
 //! # }
 //! ```

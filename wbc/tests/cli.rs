@@ -43,13 +43,7 @@ where
 
 #[test]
 fn check_dynamics_passes_on_every_reference_at_1e9() {
-    let files = [
-        "talos.json",
-        "solo12.json",
-        "panda.json",
-        "double_pendulum_continuous.json",
-    ]
-    .map(data);
+    let files = robots::CONFORMANCE_ROBOTS.map(|r| robots::robot_file(r, "json"));
     let out = wbc()
         .arg("check-dynamics")
         .args(&files)
@@ -62,16 +56,7 @@ fn check_dynamics_passes_on_every_reference_at_1e9() {
         "{text}\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    for q in [
-        "M",
-        "nle",
-        "g",
-        "tau_rnea",
-        "ddq_aba",
-        "com",
-        "frame_poses",
-        "frame_jacobians",
-    ] {
+    for q in dynamics::conformance::QUANTITIES {
         assert!(
             text.lines()
                 .any(|l| l.starts_with("talos") && l.split_whitespace().nth(1) == Some(q)),

@@ -118,7 +118,6 @@ pub struct ActiveSet {
     res_d: Vec<f64>,
     res_p: Vec<f64>,
     tmp: Vec<f64>,
-    mq: Vec<f64>,
     tau: Vec<f64>,
 }
 
@@ -186,7 +185,6 @@ impl ActiveSet {
         ] {
             grow(v, d.ny().max(max_rows), 0.0);
         }
-        grow(&mut self.mq, d.nv, 0.0);
         grow(&mut self.tau, d.na, 0.0);
         grow(&mut self.solution, d.n(), 0.0);
     }
