@@ -87,7 +87,7 @@ fn backward_pass(model: &Model, data: &mut Data, tau: &[f64]) {
             ref kind => {
                 let s = kind.subspace(0).to_vector();
                 let u_col = ia * s;
-                let d = s.dot(&u_col);
+                let d = s.dot(&u_col) + j.armature;
                 let d_inv = 1.0 / d;
                 let u = tau[iv] - s.dot(&pa);
                 data.u_col[iv] = u_col;

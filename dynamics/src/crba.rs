@@ -63,6 +63,9 @@ pub(crate) fn crba_from_placements(model: &Model, data: &mut Data) {
                 m[k * nv + d] = v;
                 m[d * nv + k] = v;
             }
+            if jm.kind.nv() == 1 {
+                m[jm.idx_v * nv + jm.idx_v] += jm.armature;
+            }
         }
     }
 }

@@ -40,6 +40,11 @@ pub struct JointModel {
     pub effort_limit: f64,
     /// The URDF had a `<mimic>` tag: modelled as an independent DoF.
     pub mimic: bool,
+    /// Rotor inertia reflected through the gear, `I_r n²` (kg·m² or kg), added to the joint's
+    /// diagonal of M (Pinocchio's `model.armature`; 0 from URDF, which cannot state it): CRBA adds
+    /// it to `M_ii`, RNEA adds `armature · q̈_i`, ABA adds it to `D_i = Sᵀ Iᴬ S`. The free-flyer has
+    /// none.
+    pub armature: f64,
 }
 
 /// What a frame stands for.

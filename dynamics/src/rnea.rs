@@ -110,6 +110,9 @@ pub(crate) fn rnea_passes(
             &fi,
             &mut data.tau.as_mut_slice()[j.idx_v..j.idx_v + j.kind.nv()],
         );
+        if j.kind.nv() == 1 {
+            data.tau[j.idx_v] += j.armature * a[j.idx_v];
+        }
         if let Some(p) = j.parent {
             let fp = data.li_m_i[i].act_force(&fi);
             data.f[p] += fp;

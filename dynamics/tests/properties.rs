@@ -95,6 +95,38 @@ proptest! {
     }
 
     #[test]
+    fn armature_enters_crba_rnea_and_aba_alike(links in strategies::tree(8), floating: bool, seed: u64) {
+        let bare = build(&links, floating);
+        prop_assume!(bare.nv > 0);
+        let mut model = bare.clone();
+        for (k, j) in model.joints.iter_mut().enumerate() {
+            if j.kind.nv() == 1 {
+                j.armature = 0.01 + 0.05 * ((seed.wrapping_add(k as u64) % 7) as f64);
+            }
+        }
+        let mut data = Data::new(&model);
+        let (q, v, a) = state(&model, seed);
+        // M(armature) = M(0) + diag(armature).
+        let m = mass_matrix(&model, &mut data, &q);
+        let m0 = mass_matrix(&bare, &mut Data::new(&bare), &q);
+        let mut diag = DMatrix::zeros(model.nv, model.nv);
+        for j in &model.joints {
+            if j.kind.nv() == 1 {
+                diag[(j.idx_v, j.idx_v)] = j.armature;
+            }
+        }
+        prop_assert!(rel((&m - &m0 - &diag).as_slice(), &vec![0.0; m.len()]) < 1e-12);
+        // RNEA = M a + nle (armature does not change nle), and RNEA inverts ABA.
+        nonlinear_effects(&model, &mut data, q.as_slice(), v.as_slice()).unwrap();
+        let expected = &m * &a + &data.nle;
+        rnea(&model, &mut data, q.as_slice(), v.as_slice(), a.as_slice(), None).unwrap();
+        prop_assert!(rel(data.tau.as_slice(), expected.as_slice()) < 1e-10);
+        let tau = data.tau.clone();
+        aba(&model, &mut data, q.as_slice(), v.as_slice(), tau.as_slice(), None).unwrap();
+        prop_assert!(rel(data.ddq.as_slice(), a.as_slice()) < 1e-9, "{} vs {}", data.ddq, a);
+    }
+
+    #[test]
     fn kinetic_energy_is_half_vt_m_v(links in strategies::tree(8), floating: bool, seed: u64) {
         let model = build(&links, floating);
         prop_assume!(model.nv > 0);

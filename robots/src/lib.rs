@@ -75,13 +75,20 @@ pub struct ContactConfig {
     /// Friction coefficient μ.
     #[serde(default = "default_friction")]
     pub friction: f64,
-    /// Minimum normal force per contact point (N).
+    /// Minimum normal force per contact point (N); default [`DEFAULT_MIN_LOAD_SHARE`] of the
+    /// robot's weight (see [`ContactConfig::min_normal_force_for`]).
     #[serde(default)]
-    pub min_normal_force: f64,
+    pub min_normal_force: Option<f64>,
     /// Maximum normal force per contact point (N).
     #[serde(default = "default_fmax")]
     pub max_normal_force: f64,
 }
+
+/// The default minimum normal force per contact point as a share of the robot's weight (1 %):
+/// a corner at zero load holds no friction, so a foot the controller lets unload completely
+/// slides and twists under the leg's reaction (the biped's trailing foot slid 9 mm under a
+/// 0.36-of-the-bound sideways push with no minimum, 0.4 mm with 5 N).
+pub const DEFAULT_MIN_LOAD_SHARE: f64 = 0.01;
 
 fn default_friction() -> f64 {
     0.8
@@ -91,6 +98,13 @@ fn default_fmax() -> f64 {
 }
 
 impl ContactConfig {
+    /// The minimum normal force per point for a robot of weight `weight` (N): the configured
+    /// value, else [`DEFAULT_MIN_LOAD_SHARE`] × weight.
+    pub fn min_normal_force_for(&self, weight: f64) -> f64 {
+        self.min_normal_force
+            .unwrap_or(DEFAULT_MIN_LOAD_SHARE * weight)
+    }
+
     /// The contact points in the contact frame: the four corners of a surface (front-left,
     /// front-right, back-left, back-right) or the origin.
     pub fn points(&self) -> Vec<Vector3<f64>> {
@@ -174,6 +188,10 @@ pub struct RobotConfig {
     /// Controller gains and weights.
     #[serde(default)]
     pub gains: Gains,
+    /// How the simulated plant differs from this model (`[plant]`; parsed and validated by the
+    /// lab's plant module, whose errors name the key).
+    #[serde(default)]
+    pub plant: Option<toml::Table>,
 }
 
 fn yes() -> bool {
@@ -396,7 +414,8 @@ fn validate_contact(k: usize, c: &ContactConfig, model: &Model) -> Result<(), Co
             format!("must be > 0, got {}", c.friction),
         );
     }
-    if !(c.min_normal_force >= 0.0 && c.max_normal_force > c.min_normal_force) {
+    let fmin = c.min_normal_force.unwrap_or(0.0);
+    if !(fmin >= 0.0 && c.max_normal_force > fmin) {
         return invalid(
             format!("contacts[{k}].max_normal_force"),
             "must exceed min_normal_force ≥ 0".into(),

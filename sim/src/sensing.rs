@@ -1,5 +1,6 @@
 //! Sensing: the state the controller sees, the true state plus seeded Gaussian noise on the
-//! encoders, joint velocities, IMU orientation and gyro.
+//! encoders, joint velocities, IMU orientation and gyro, and the base-state estimator's noise and
+//! bias (orientation and linear velocity of the root).
 
 use crate::simulator::Simulator;
 use nalgebra::{DVector, UnitQuaternion, Vector3};
@@ -17,6 +18,12 @@ pub struct Sensors {
     pub orientation_std: f64,
     /// IMU gyro noise (rad/s).
     pub gyro_std: f64,
+    /// Base linear-velocity estimation noise (m/s, root frame).
+    pub base_velocity_std: f64,
+    /// Constant orientation bias of the base estimate (rad, a rotation vector in the root frame).
+    pub orientation_bias: [f64; 3],
+    /// Constant bias of the base linear-velocity estimate (m/s, root frame).
+    pub base_velocity_bias: [f64; 3],
 }
 
 impl Simulator {
@@ -28,12 +35,10 @@ impl Simulator {
         let s = self.config.sensors;
         let off = self.model.actuated_offset();
         let ff = self.model.has_free_flyer();
-        let draw = |rng: &mut StdRng, std: f64| {
-            if std > 0.0 {
-                Normal::new(0.0, std).expect("finite std").sample(rng)
-            } else {
-                0.0
-            }
+        // A non-finite or non-positive standard deviation draws nothing.
+        let draw = |rng: &mut StdRng, std: f64| match Normal::new(0.0, std) {
+            Ok(n) if std > 0.0 => n.sample(rng),
+            _ => 0.0,
         };
         for i in 0..self.model.n_actuated() {
             let j = self.model.actuated_joint(i);
@@ -45,13 +50,16 @@ impl Simulator {
                 draw(&mut self.rng, s.orientation_std),
                 draw(&mut self.rng, s.orientation_std),
                 draw(&mut self.rng, s.orientation_std),
-            );
+            ) + Vector3::from(s.orientation_bias);
             let quat = dynamics::configuration::base_quaternion(q.as_slice())
                 * UnitQuaternion::from_scaled_axis(e);
             q[3] = quat.i;
             q[4] = quat.j;
             q[5] = quat.k;
             q[6] = quat.w;
+            for k in 0..3 {
+                v[k] += draw(&mut self.rng, s.base_velocity_std) + s.base_velocity_bias[k];
+            }
             for k in 3..6 {
                 v[k] += draw(&mut self.rng, s.gyro_std);
             }

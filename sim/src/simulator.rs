@@ -73,6 +73,10 @@ pub struct SimConfig {
     pub min_base_height: f64,
     /// A non-foot body origin closer than this to the ground (m) counts as a fall.
     pub body_clearance: f64,
+    /// Hard joint stops at the URDF position limits: beyond a limit the joint meets a stiff
+    /// spring–damper that only pushes back, `τ = −max(0, k δ + b δ̇)` with `k = M_ii ω_s²`,
+    /// `b = 2 M_ii ω_s` (critically damped), `ω_s = 300 rad/s` (resolved by the 1 ms step).
+    pub joint_stops: bool,
 }
 
 impl Default for SimConfig {
@@ -89,6 +93,7 @@ impl Default for SimConfig {
             seed: 0,
             min_base_height: f64::NEG_INFINITY,
             body_clearance: 0.02,
+            joint_stops: false,
         }
     }
 }
@@ -102,6 +107,30 @@ pub struct StepReport {
     pub saturated: usize,
     /// Mean acceleration over the period, `(v_end ⊖ v_start)/T` (nv).
     pub qdd_mean: DVector<f64>,
+}
+
+/// Stiffness frequency of the hard joint stops (rad/s).
+const STOP_OMEGA: f64 = 300.0;
+
+/// Adds the hard joint stops' torques at `(q, v)` to `tau` (see [`SimConfig::joint_stops`]).
+fn joint_stop_torques(
+    model: &Model,
+    inertia: &DVector<f64>,
+    q: &[f64],
+    v: &[f64],
+    tau: &mut DVector<f64>,
+) {
+    let off = model.actuated_offset();
+    for i in 0..model.n_actuated() {
+        let j = model.actuated_joint(i);
+        let (qi, vi, m) = (q[j.idx_q], v[off + i], inertia[off + i]);
+        let (k, b) = (m * STOP_OMEGA * STOP_OMEGA, 2.0 * m * STOP_OMEGA);
+        if qi > j.upper {
+            tau[off + i] -= (k * (qi - j.upper) + b * vi).max(0.0);
+        } else if qi < j.lower {
+            tau[off + i] += (k * (j.lower - qi) - b * vi).max(0.0);
+        }
+    }
 }
 
 /// The plant.
@@ -119,8 +148,12 @@ pub struct Simulator {
     pub(crate) mean_forces: Vec<Vector3<f64>>,
     pub(crate) pushes: Vec<Push>,
     pub(crate) effort: DVector<f64>,
-    pub(crate) delay: nalgebra::DMatrix<f64>,
-    pub(crate) delay_head: usize,
+    pub(crate) commands: crate::actuators::CommandQueue,
+    pub(crate) tau_arrived: DVector<f64>,
+    pub(crate) tau_motor: DVector<f64>,
+    /// Diagonal of M at the last stability update (friction cap, joint-stop stiffness).
+    pub(crate) joint_inertia: DVector<f64>,
+    pub(crate) tau_stage: DVector<f64>,
     pub(crate) rng: StdRng,
     pub(crate) fext: Vec<Force>,
     pub(crate) tau_full: DVector<f64>,
@@ -181,8 +214,11 @@ impl Simulator {
             points,
             pushes: Vec::new(),
             effort,
-            delay: nalgebra::DMatrix::zeros(na, config.actuators.delay_periods + 1),
-            delay_head: 0,
+            commands: Default::default(),
+            tau_arrived: DVector::zeros(na),
+            tau_motor: DVector::zeros(na),
+            joint_inertia: DVector::zeros(nv),
+            tau_stage: DVector::zeros(nv),
             rng,
             fext: vec![Force::zero(); nj],
             tau_full: DVector::zeros(nv),
@@ -283,9 +319,20 @@ impl Simulator {
         &self.report
     }
 
-    /// Advances one control period with commanded joint torques (actuated dofs): delay, saturation
-    /// and noise, then `substeps` integration steps.
+    /// Advances one control period with commanded joint torques (actuated dofs): the command
+    /// joins the actuators' queue (latency), then `substeps` integration steps, each with the
+    /// actuator model of [`crate::Actuators`].
     pub fn step(&mut self, tau_cmd: &[f64]) -> Result<&StepReport, SimError> {
+        self.step_with_latency(tau_cmd, 0.0)
+    }
+
+    /// [`Self::step`] with a command that arrives `extra_latency` seconds later than the
+    /// configured latency (a controller tick that overran its period).
+    pub fn step_with_latency(
+        &mut self,
+        tau_cmd: &[f64],
+        extra_latency: f64,
+    ) -> Result<&StepReport, SimError> {
         let na = self.model.n_actuated();
         if tau_cmd.len() != na {
             return Err(SimError::Dimension {
@@ -294,7 +341,7 @@ impl Simulator {
                 got: tau_cmd.len(),
             });
         }
-        self.actuate(tau_cmd);
+        self.queue_command(tau_cmd, extra_latency);
         self.v_start.copy_from(&self.v);
         for f in &mut self.mean_forces {
             *f = Vector3::zeros();
@@ -308,7 +355,17 @@ impl Simulator {
         }
         self.periods += 1;
         for _ in 0..self.config.substeps {
-            self.substep(h)?;
+            self.actuate(h);
+            match self.substep(h) {
+                Ok(()) => {}
+                // A state (or an integration stage) that blew up is a fall, not an error: the
+                // state is marked non-finite, [`Self::fallen`] reports it and the trial ends.
+                Err(SimError::Dynamics(dynamics::Error::NonFinite { .. })) => {
+                    self.q[0] = f64::NAN;
+                    break;
+                }
+                Err(e) => return Err(e),
+            }
             for (m, s) in self.mean_forces.iter_mut().zip(&self.states) {
                 *m += s.force / self.config.substeps as f64;
             }
@@ -322,10 +379,13 @@ impl Simulator {
     /// Effective mass of every contact point, `m = 1/λ_max(J M⁻¹ Jᵀ)` (the lightest direction), and the
     /// contact-law caps it implies at step h. Once per control period.
     fn update_stability_limits(&mut self, h: f64) -> Result<(), SimError> {
+        dynamics::crba(&self.model, &mut self.data, self.q.as_slice())?;
+        for k in 0..self.model.nv {
+            self.joint_inertia[k] = self.data.mass_matrix[(k, k)];
+        }
         if self.points.is_empty() {
             return Ok(());
         }
-        dynamics::crba(&self.model, &mut self.data, self.q.as_slice())?;
         let Some(chol) = self.data.mass_matrix.clone().cholesky() else {
             return Ok(());
         };
@@ -413,14 +473,14 @@ impl Simulator {
                 self.fext[push.body] += Force::new(fl, push.point.cross(&fl));
             }
         }
-        dynamics::aba(
-            model,
-            data,
-            q,
-            v,
-            self.tau_full.as_slice(),
-            Some(&self.fext),
-        )?;
+        let tau = if self.config.joint_stops {
+            self.tau_stage.copy_from(&self.tau_full);
+            joint_stop_torques(model, &self.joint_inertia, q, v, &mut self.tau_stage);
+            &self.tau_stage
+        } else {
+            &self.tau_full
+        };
+        dynamics::aba(model, data, q, v, tau.as_slice(), Some(&self.fext))?;
         accel.copy_from(&data.ddq);
         Ok(())
     }

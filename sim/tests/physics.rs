@@ -328,27 +328,6 @@ fn torques_above_the_limit_are_clipped_and_reported() {
     assert_eq!(report.tau_applied.as_slice(), &[2.0, -0.5]);
 }
 
-#[test]
-fn actuator_delay_shifts_commands_by_whole_periods() {
-    let model = Model::from_urdf_file(
-        robots::robot_file("double_pendulum_continuous", "urdf"),
-        false,
-    )
-    .unwrap();
-    let cfg = SimConfig {
-        actuators: sim::Actuators {
-            delay_periods: 2,
-            ..Default::default()
-        },
-        ..SimConfig::default()
-    };
-    let mut sim = Simulator::new(model, cfg, vec![]).unwrap();
-    let applied: Vec<f64> = (1..=5)
-        .map(|k| sim.step(&[k as f64 * 0.01, 0.0]).unwrap().tau_applied[0])
-        .collect();
-    assert_eq!(applied, vec![0.0, 0.0, 0.01, 0.02, 0.03]);
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 12, .. ProptestConfig::default() })]
     #[test]

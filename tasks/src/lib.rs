@@ -21,7 +21,7 @@ pub use angular_momentum::AngularMomentumTask;
 pub use com::ComTask;
 pub use contact::{Contact, ContactShape, Ramp};
 pub use frame::FrameTask;
-pub use joint_bounds::JointBounds;
+pub use joint_bounds::{JointBounds, JointBoundsReport};
 pub use posture::PostureTask;
 pub use reference::{MinJerk, VectorReference};
 pub use task::{Task, TaskContext, TaskRows};

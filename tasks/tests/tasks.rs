@@ -117,11 +117,15 @@ fn torque_limits_are_validated_by_name_and_clamp_non_finite_torques_to_zero() {
 fn joint_bounds_admit_rest_and_brake_a_joint_towards_its_limit() {
     let robot = biped();
     let model = &robot.model;
-    let bounds = JointBounds { horizon: 0.05 };
+    let bounds = JointBounds {
+        dt: 1e-3,
+        max_acceleration: 20.0,
+    };
     let q0 = robot.standing_configuration();
     let na = model.n_actuated();
     let (mut lo, mut hi) = (vec![0.0; na], vec![0.0; na]);
-    bounds.fill(model, q0.as_slice(), &vec![0.0; model.nv], &mut lo, &mut hi);
+    let report = bounds.fill(model, q0.as_slice(), &vec![0.0; model.nv], &mut lo, &mut hi);
+    assert_eq!(report.conflicts, 0);
     for i in 0..na {
         assert!(
             lo[i] <= 0.0 && 0.0 <= hi[i],
@@ -130,7 +134,8 @@ fn joint_bounds_admit_rest_and_brake_a_joint_towards_its_limit() {
             hi[i]
         );
     }
-    // Moving towards the upper limit at speed: the upper bound decelerates it.
+    // 1 cm before the upper limit at 1 rad/s: the braking distance v²/(2ā) = 2.5 cm is more than
+    // is left, so the bound decelerates at more than ā.
     let i = (0..na)
         .find(|&i| model.actuated_joint(i).upper.is_finite())
         .unwrap();
@@ -140,5 +145,53 @@ fn joint_bounds_admit_rest_and_brake_a_joint_towards_its_limit() {
     let mut v = vec![0.0; model.nv];
     v[model.actuated_offset() + i] = 1.0;
     bounds.fill(model, q.as_slice(), &v, &mut lo, &mut hi);
-    assert!(hi[i] < 0.0, "upper bound {} must brake", hi[i]);
+    assert!(hi[i] < -20.0, "upper bound {} must brake", hi[i]);
+}
+
+/// One joint as the discrete-time double integrator the bounds assume, driven by the worst
+/// admissible acceleration (always the upper bound, or always the lower one).
+fn drive(
+    bounds: &JointBounds,
+    mut q: f64,
+    mut v: f64,
+    upper_side: bool,
+    steps: usize,
+) -> (f64, f64) {
+    let (lower, upper, v_max) = (-1.0, 1.0, 3.0);
+    let (mut q_min, mut q_max) = (q, q);
+    for _ in 0..steps {
+        let (lo, hi, _) = bounds.joint(q, v, lower, upper, v_max);
+        assert!(lo <= hi, "swapped bounds at q={q}, v={v}: [{lo}, {hi}]");
+        let a = if upper_side { hi } else { lo };
+        let dt = bounds.dt;
+        q += dt * v + 0.5 * dt * dt * a;
+        v += dt * a;
+        q_min = q_min.min(q);
+        q_max = q_max.max(q);
+    }
+    (q_min, q_max)
+}
+
+proptest::proptest! {
+    /// Viability (Del Prete 2018): from any state that can still stop before the limit with the
+    /// assumed deceleration, pushing against the bound for 2 s never leaves [q_min, q_max]
+    /// (to rounding); and the bounds are never swapped, even from states outside the limits.
+    #[test]
+    fn joint_bounds_are_viable_and_never_swapped(
+        q in -1.0f64..1.0,
+        v in -3.0f64..3.0,
+        a_max in 5.0f64..200.0,
+        upper_side: bool,
+    ) {
+        let bounds = JointBounds { dt: 1e-3, max_acceleration: a_max };
+        let gap = if v > 0.0 { 1.0 - q } else { q + 1.0 };
+        let viable = v * v <= 2.0 * a_max * gap;
+        let (q_lo, q_hi) = drive(&bounds, q, v, upper_side, 2000);
+        if viable {
+            proptest::prop_assert!(q_hi <= 1.0 + 1e-9 && q_lo >= -1.0 - 1e-9, "left [-1, 1]: [{q_lo}, {q_hi}] from q={q}, v={v}");
+        }
+        // From outside the limits, at any speed, the bounds stay ordered.
+        let _ = drive(&bounds, 1.0 + q.abs(), 4.0 * v, upper_side, 50);
+        let _ = drive(&bounds, -1.0 - q.abs(), 4.0 * v, upper_side, 50);
+    }
 }

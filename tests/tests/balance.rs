@@ -67,19 +67,39 @@ fn a_short_sweep_writes_json_csv_and_png() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
     assert_eq!(json["directions"].as_array().unwrap().len(), 4);
     for d in json["directions"].as_array().unwrap() {
-        for key in ["angle_deg", "survived_ns", "fell_ns", "bound_ns", "ratio"] {
+        for key in [
+            "angle_deg",
+            "survived_ns",
+            "fell_ns",
+            "bound_ns",
+            "ratio",
+            "bound_impulsive_ns",
+            "ratio_impulsive",
+            "steps",
+        ] {
             assert!(d[key].is_number(), "{key}");
         }
-        // The robot survives at least the LIP bound's order of magnitude in every direction.
-        assert!(d["survived_ns"].as_f64().unwrap() > 0.0);
+        // Without stepping there is no 1-step bound.
+        assert!(d["bound_one_step_ns"].is_null() && d["ratio_one_step"].is_null());
+        // The finite-push bound is above the impulsive one.
+        assert!(d["bound_ns"].as_f64().unwrap() > d["bound_impulsive_ns"].as_f64().unwrap());
     }
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines[0], "angle_deg,survived_ns,fell_ns,bound_ns,ratio");
+    assert_eq!(
+        lines[0],
+        "angle_deg,survived_ns,fell_ns,bound_ns,ratio,bound_impulsive_ns,ratio_impulsive,\
+         bound_one_step_ns,ratio_one_step,steps"
+    );
     assert_eq!(lines.len(), 5);
     for l in &lines[1..] {
-        assert!(l.split(',').all(|x| x.parse::<f64>().is_ok()), "{l}");
+        assert!(
+            l.split(',')
+                .all(|x| x.is_empty() || x.parse::<f64>().is_ok()),
+            "{l}"
+        );
     }
+    assert_eq!(json["strategy"], "ankle");
     let png = std::fs::read(dir.join("recovery_map.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     // Shards partition the directions.
@@ -116,7 +136,8 @@ fn a_short_sweep_writes_json_csv_and_png() {
 }
 
 #[test]
-fn trials_with_plant_faults_run_and_name_bad_patches() {
+fn trials_with_plant_faults_run_and_name_bad_keys() {
+    use wbc::lab::plant::{FrictionPatch, PlantConfig, StateNoise};
     let robot = Robot::builtin("biped").unwrap();
     let base = wbc::lab::trial::TrialOptions {
         push_force: Vector3::new(0.0, 60.0, 0.0),
@@ -124,29 +145,41 @@ fn trials_with_plant_faults_run_and_name_bad_patches() {
         push_start: 0.5,
         ..Default::default()
     };
-    let patched = wbc::lab::trial::TrialOptions {
-        patch: Some(("left_foot".into(), 0.2)),
+    let with = |p: PlantConfig| wbc::lab::trial::TrialOptions {
+        plant: p,
         ..base.clone()
     };
-    assert!(
-        wbc::lab::trial::run_trial(&robot, &patched, None)
-            .unwrap()
-            .survived
-    );
-    let delayed = wbc::lab::trial::TrialOptions {
-        delay: 2,
+    let patch = |contact: &str| PlantConfig {
+        patches: vec![FrictionPatch {
+            contact: contact.into(),
+            friction: 0.2,
+        }],
+        ..PlantConfig::ideal()
+    };
+    let s = wbc::lab::trial::run_trial(&robot, &with(patch("left_foot")), None).unwrap();
+    assert!(s.survived && s.plant_mismatch, "{s:?}");
+    // Too short a run after the push to judge recovery: not judged, not claimed.
+    assert_eq!(s.recovered, None);
+    let faulty = PlantConfig {
+        latency: 2e-3,
         effort_scale: 0.5,
-        noise: true,
-        ..base.clone()
+        state_noise: StateNoise::typical(),
+        ..PlantConfig::ideal()
     };
-    let s = wbc::lab::trial::run_trial(&robot, &delayed, None).unwrap();
+    let s = wbc::lab::trial::run_trial(&robot, &with(faulty), None).unwrap();
     assert!(s.survived, "{s:?}");
-    let bad = wbc::lab::trial::TrialOptions {
-        patch: Some(("nope".into(), 0.2)),
-        ..base
-    };
-    let err = wbc::lab::trial::run_trial(&robot, &bad, None).unwrap_err();
+    let err = wbc::lab::trial::run_trial(&robot, &with(patch("nope")), None).unwrap_err();
     assert!(err.to_string().contains("nope"), "{err}");
+    // Plant tables: unknown keys and bad values are errors naming the key.
+    let err = PlantConfig::from_toml("mass_scal = 1.1").unwrap_err();
+    assert!(err.to_string().contains("mass_scal"), "{err}");
+    let err = PlantConfig::from_toml("joint_friction = { coulomb = -1.0 }").unwrap_err();
+    assert!(err.to_string().contains("joint_friction.coulomb"), "{err}");
+    let err = PlantConfig::from_toml("[links.nope]\nmass_scale = 2.0")
+        .unwrap()
+        .perturbed_model(&robot.model, 0)
+        .unwrap_err();
+    assert!(err.to_string().contains("links.nope"), "{err}");
 }
 
 #[test]

@@ -97,7 +97,13 @@ fn a_fault_campaign_whose_trial_cannot_run_is_an_error_not_a_fall() {
     let faults = vec![(
         "a patch under a foot the robot does not have",
         wbc::lab::trial::TrialOptions {
-            patch: Some(("no_such_foot".into(), 0.2)),
+            plant: wbc::lab::plant::PlantConfig {
+                patches: vec![wbc::lab::plant::FrictionPatch {
+                    contact: "no_such_foot".into(),
+                    friction: 0.2,
+                }],
+                ..Default::default()
+            },
             ..Default::default()
         },
     )];

@@ -19,8 +19,16 @@ pub enum Status {
     /// The problem was solved to the requested tolerance (exactly by the active-set method, or by
     /// clarabel; see [`Stats::path`]).
     Solved,
-    /// Clarabel solved it to reduced accuracy (still within the cones to ~1e-5).
+    /// Clarabel solved it to reduced accuracy, and the constraint check at the solution passed
+    /// (every row within [`crate::formulation::FEASIBILITY_TOL`]).
     AlmostSolved,
+    /// A strict hierarchy's level `level` (≥ 1) failed: the command is the solution of the
+    /// levels before it, this tick (every constraint holds; the lower-priority tasks are not
+    /// served).
+    LevelFailed {
+        /// The first level that failed.
+        level: usize,
+    },
     /// The solve failed (infeasible, iteration limit, numerical error): the last good command is
     /// repeated, torques clamped to their limits.
     FallbackLastCommand,
@@ -29,9 +37,29 @@ pub enum Status {
 }
 
 impl Status {
-    /// Whether the command comes from a solved QP.
+    /// Whether the command comes from a QP solved this tick (all levels, or the levels before
+    /// a failed one): its constraints hold and its prediction is this tick's.
     pub fn is_solved(&self) -> bool {
-        matches!(self, Status::Solved | Status::AlmostSolved)
+        matches!(
+            self,
+            Status::Solved | Status::AlmostSolved | Status::LevelFailed { .. }
+        )
+    }
+
+    /// Whether it is a fallback (a failed solve: the last good command or zero torques).
+    pub fn is_fallback(&self) -> bool {
+        !self.is_solved()
+    }
+
+    /// A short name (for logs and JSON).
+    pub fn name(&self) -> String {
+        match self {
+            Status::Solved => "solved".into(),
+            Status::AlmostSolved => "almost solved".into(),
+            Status::LevelFailed { level } => format!("level {level} failed"),
+            Status::FallbackLastCommand => "fallback: last command".into(),
+            Status::FallbackZero => "fallback: zero torque".into(),
+        }
     }
 }
 
@@ -61,6 +89,9 @@ pub struct Stats {
     pub objective: f64,
     /// The status of the solve that decided the tick, as text ("active set" or clarabel's).
     pub solver_status: &'static str,
+    /// Joints whose velocity bound was dropped this tick because it conflicted with the
+    /// position bound (the position bound wins; see [`tasks::JointBounds`]).
+    pub joint_bound_conflicts: u32,
 }
 
 impl Stats {
@@ -112,8 +143,9 @@ pub struct Settings {
     pub force_weight: f64,
     /// Regularisation of q̈ (keeps the Hessian positive definite).
     pub qdd_regularization: f64,
-    /// Horizon (s) over which joint position limits are made viable as acceleration bounds.
-    pub limit_horizon: f64,
+    /// The deceleration (rad/s² or m/s²) each joint is assumed able to produce when braking
+    /// before a position limit (the viability bound of [`tasks::JointBounds`]).
+    pub joint_max_acceleration: f64,
     /// Whether joint position/velocity limits enter the QP as acceleration bounds.
     pub joint_limits: bool,
     /// Clarabel options.
@@ -129,7 +161,7 @@ impl Default for Settings {
             dt: 1e-3,
             force_weight: 1e-5,
             qdd_regularization: 1e-6,
-            limit_horizon: 0.05,
+            joint_max_acceleration: 20.0,
             joint_limits: true,
             solver: Default::default(),
             active_set: true,
@@ -311,7 +343,8 @@ impl Controller {
             time: self.time,
             dt: self.settings.dt,
             joint_bounds: self.settings.joint_limits.then_some(JointBounds {
-                horizon: self.settings.limit_horizon,
+                dt: self.settings.dt,
+                max_acceleration: self.settings.joint_max_acceleration,
             }),
             force_weight: self.settings.force_weight,
         };
@@ -320,14 +353,15 @@ impl Controller {
         if self.command.forces.len() != np {
             self.command.forces.resize(np, Vector3::zeros());
         }
-        let mut stats = Stats::default();
+        let mut stats = Stats {
+            joint_bound_conflicts: self.formulation.problem().joint_bound_conflicts,
+            ..Stats::default()
+        };
         let status = match self.solve(&mut stats) {
-            Some(exact) => self.accept(if exact {
-                Status::Solved
-            } else {
-                Status::AlmostSolved
-            }),
-            None => {
+            Outcome::Solved { exact: true } => self.accept(Status::Solved),
+            Outcome::Solved { exact: false } => self.accept(Status::AlmostSolved),
+            Outcome::LevelFailed { level } => self.accept(Status::LevelFailed { level }),
+            Outcome::Failed => {
                 stats.path = SolvePath::None;
                 self.fallback()
             }
@@ -340,9 +374,9 @@ impl Controller {
     }
 
     /// The solver policy: the active set on a single-level problem, else (or when it does not
-    /// settle) clarabel level after level. Returns whether the solution is exact, or `None` when
-    /// a level failed; the solution is then in the command's buffers via [`Self::accept`].
-    fn solve(&mut self, stats: &mut Stats) -> Option<bool> {
+    /// settle) clarabel level after level. Every solved level's solution is copied into the
+    /// command's buffers, so when level k ≥ 1 fails they hold levels 0..k's solution.
+    fn solve(&mut self, stats: &mut Stats) -> Outcome {
         let eps = self.settings.qdd_regularization;
         let levels = self.formulation.n_levels();
         // Level 0's cost, shared by the active set and clarabel's first level.
@@ -358,7 +392,7 @@ impl Controller {
                     stats.record(&report);
                     stats.active_set_rounds = report.rounds;
                     self.keep_level(0, SolverChoice::ActiveSet);
-                    return Some(true);
+                    return Outcome::Solved { exact: true };
                 }
                 Err(e) => stats.active_set_rounds = e.rounds(),
             }
@@ -380,7 +414,11 @@ impl Controller {
                 }
                 Err(e) => {
                     stats.record_failure(&e);
-                    return None;
+                    return if level == 0 {
+                        Outcome::Failed
+                    } else {
+                        Outcome::LevelFailed { level }
+                    };
                 }
             }
         }
@@ -389,7 +427,7 @@ impl Controller {
             let x = self.conic.solution();
             self.active_set.warm_start(self.formulation.problem(), x);
         }
-        Some(exact)
+        Outcome::Solved { exact }
     }
 
     /// Records a solved level's optimum and copies its solution into the command.
@@ -417,8 +455,7 @@ impl Controller {
 
     /// The fallback policy: the last good command, its torques clamped to the limits, or zero
     /// torques when there is none yet. (The buffers hold the last good command: a level's
-    /// solution is copied in only when it solved, and then the tick is accepted unless a later
-    /// level fails — in which case the earlier levels' solution of this tick is repeated.)
+    /// solution is copied in only when it solved.)
     fn fallback(&mut self) -> Status {
         if self.has_good {
             let limits = self.formulation.actuation_bounds();
@@ -434,6 +471,16 @@ impl Controller {
             Status::FallbackZero
         }
     }
+}
+
+/// What the solver policy achieved this tick.
+enum Outcome {
+    /// Every level solved (`exact`: no `AlmostSolved` among them).
+    Solved { exact: bool },
+    /// Level `level` ≥ 1 failed; the levels before it solved.
+    LevelFailed { level: usize },
+    /// Level 0 failed.
+    Failed,
 }
 
 /// Which solver's solution to take.

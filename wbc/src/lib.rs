@@ -61,6 +61,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod contact_wrench;
 pub mod controller;
 pub mod error;
 pub mod formulation;

@@ -312,6 +312,7 @@ impl<'a> Builder<'a> {
             velocity_limit,
             effort_limit,
             mimic,
+            armature: 0.0,
         });
         m.nq += kind.nq();
         m.nv += kind.nv();

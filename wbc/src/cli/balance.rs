@@ -23,8 +23,8 @@ pub struct BalanceArgs {
     /// Frame the push acts on (default: the config's torso_frame).
     #[arg(long)]
     push_link: Option<String>,
-    /// Length of the run (s).
-    #[arg(long, default_value_t = 4.0)]
+    /// Length of the run (s); recovery is judged when it ends at least 3 s after the push.
+    #[arg(long, default_value_t = 4.5)]
     duration: f64,
     /// Ground friction coefficient (default: the config's per contact).
     #[arg(long)]
@@ -32,10 +32,14 @@ pub struct BalanceArgs {
     /// Seed of the noise.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Sensor noise on.
+    /// A plant that differs from the model: a TOML file of `[plant]` keys (overrides the robot
+    /// config's `[plant]` table).
+    #[arg(long, value_name = "FILE.toml")]
+    plant: Option<PathBuf>,
+    /// Typical sensor noise on (1 mrad encoders, 2 mrad IMU; adds to the plant's).
     #[arg(long)]
     noise: bool,
-    /// Actuator delay in control periods.
+    /// Actuator latency in control periods (adds to the plant's).
     #[arg(long, default_value_t = 0)]
     delay: usize,
     /// Solve every tick with clarabel (the exact active-set solve off), for comparison.
@@ -62,7 +66,7 @@ pub struct BalanceArgs {
 }
 
 impl BalanceArgs {
-    fn trial_options(&self) -> Result<TrialOptions, CliError> {
+    fn trial_options(&self, robot: &robots::Robot) -> Result<TrialOptions, CliError> {
         let [fx, fy, fz] = self.push_force[..] else {
             return Err(CliError::Usage {
                 flag: "--push-force",
@@ -77,8 +81,7 @@ impl BalanceArgs {
             duration: self.duration,
             friction: self.friction,
             seed: self.seed,
-            noise: self.noise,
-            delay: self.delay,
+            plant: super::plant_config(robot, self.plant.as_deref(), self.noise, self.delay)?,
             log_every: self.log_every,
             clarabel_only: self.clarabel_only,
             ..Default::default()
@@ -106,7 +109,7 @@ impl BalanceArgs {
 /// Runs `wbc balance`: exit status 0 when the trial ran, whatever its outcome.
 pub fn run(a: BalanceArgs) -> Result<ExitCode, CliError> {
     let robot = a.robot.load()?;
-    let opts = a.trial_options()?;
+    let opts = a.trial_options(&robot)?;
     let mut recorder = a.recorder(&robot)?;
     super::install_interrupt_handler();
     let observer = recorder.as_mut().map(|r| r as &mut dyn TickObserver);
@@ -129,11 +132,39 @@ pub fn run(a: BalanceArgs) -> Result<ExitCode, CliError> {
 
 /// The human summary of a trial.
 pub fn describe(s: &TrialSummary) -> String {
-    let outcome = match (&s.fell_at_s, &s.fall_reason) {
-        (Some(t), Some(r)) => format!("FELL at {t:.3} s ({r})"),
-        _ => "SURVIVED".to_string(),
+    let outcome = match (
+        &s.fell_at_s,
+        &s.fall_reason,
+        s.interrupted_at_s,
+        s.recovered,
+    ) {
+        (Some(t), Some(r), _, _) => format!("FELL at {t:.3} s ({r})"),
+        (_, _, Some(t), _) => {
+            format!("INTERRUPTED at {t:.2} s (no fall before; recovery not judged)")
+        }
+        (_, _, _, Some(true)) => "RECOVERED (at rest after the push)".to_string(),
+        (_, _, _, Some(false)) => format!(
+            "SURVIVED, NOT RECOVERED (failed: {})",
+            s.recovery.failed.join(", ")
+        ),
+        _ => "SURVIVED (run too short after the push to judge recovery)".to_string(),
     };
     let f = &s.push.force_n;
+    let r = &s.recovery;
+    let p = &s.prediction_error;
+    let feet: Vec<String> = p
+        .feet
+        .iter()
+        .map(|f| {
+            format!(
+                "{} {:.1} N / {:.2} N·m / CoP {:.1} mm",
+                f.contact,
+                f.force_rms_n,
+                f.moment_rms_nm,
+                1e3 * f.cop_rms_m
+            )
+        })
+        .collect();
     let recording = s.recording.as_ref().map(|r| {
         format!(
             "\n  recording: {r} (logging {:.0} µs per tick, outside the tick)",
@@ -141,16 +172,22 @@ pub fn describe(s: &TrialSummary) -> String {
         )
     });
     format!(
-        "{robot}: {outcome}\n  push {:.1} N for {:.3} s at {:.2} s = {:.2} N·s; capture-point bound {:.2} N·s (ratio {:.2})\n  \
+        "{robot}: {outcome}{mismatch}\n  push {:.1} N for {:.3} s at {:.2} s = {:.2} N·s; 0-step bounds: finite-push {:.2} N·s (ratio {:.2}), impulsive {:.2} N·s\n  \
+         at the end: CoM speed {:.3} m/s, capture-point margin {:.4} m; max stance slip {:.4} m; max joint-limit excess {:.2e} rad\n  \
          peak CoM excursion {:.4} m, peak capture-point excursion {:.4} m, min capture-point margin {:.4} m\n  \
-         tick {:.0} µs mean ({:.0} assembly + {:.0} solve), {:.0} µs median, {:.0} µs p99, {:.0} µs max; {:.2} % settled by the active set, {:.1} clarabel iterations per tick; {} QP failures over {} ticks\n  \
-         plant vs prediction: q̈ RMS {:.3e} ({:.3e} without the push), force RMS {:.3} N{}",
+         tick {:.0} µs mean ({:.0} assembly + {:.0} solve), {:.0} µs median, {:.0} µs p99, {:.0} µs max; {} ticks over the {:.0} ms period; {:.2} % settled by the active set, {:.1} clarabel iterations per tick; {} QP failures over {} ticks\n  \
+         plant vs prediction (after {:.1} s, no push, {} ticks): q̈ relative RMS median {:.3}, worst {:.3} ({}); per foot: {}{}",
         (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt(),
         s.push.duration_s,
         s.push.start_s,
         s.push.impulse_ns,
-        s.capture_point_bound_ns,
+        s.bounds_ns.finite_push,
         s.impulse_to_bound,
+        s.bounds_ns.impulsive,
+        r.com_speed_mps,
+        r.capture_point_margin_m,
+        r.max_slip_m,
+        r.joint_limit_excess_rad,
         s.peak_com_error_m,
         s.peak_capture_point_excursion_m,
         s.min_capture_point_margin_m,
@@ -160,14 +197,20 @@ pub fn describe(s: &TrialSummary) -> String {
         s.tick_us.median,
         s.tick_us.p99,
         s.tick_us.max,
+        s.deadline_misses,
+        1.0,
         100.0 * s.active_set_share,
         s.qp_iterations_mean,
         s.qp_failures,
         s.ticks,
-        s.prediction_error.qdd_rms,
-        s.prediction_error.qdd_rms_without_push,
-        s.prediction_error.force_rms_n,
+        p.settle_s,
+        p.ticks,
+        p.median_relative,
+        p.worst_relative,
+        p.worst_coordinate,
+        feet.join("; "),
         recording.unwrap_or_default(),
         robot = s.robot,
+        mismatch = if s.plant_mismatch { " [plant differs from the model]" } else { "" },
     )
 }

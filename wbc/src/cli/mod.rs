@@ -47,6 +47,31 @@ pub enum CliError {
     Json(#[from] serde_json::Error),
 }
 
+/// The plant of a run: `--plant FILE` if given, else the robot config's `[plant]` table (else the
+/// model's twin); `--noise` adds typical sensor noise, `--delay N` N control periods of latency.
+fn plant_config(
+    robot: &robots::Robot,
+    file: Option<&std::path::Path>,
+    noise: bool,
+    delay: usize,
+) -> Result<crate::lab::plant::PlantConfig, CliError> {
+    use crate::lab::plant::{PlantConfig, StateNoise};
+    let mut p = match file {
+        Some(path) => PlantConfig::from_file(path)?,
+        None => PlantConfig::of_robot(robot)?,
+    };
+    if noise {
+        let t = StateNoise::typical();
+        let n = &mut p.state_noise;
+        n.q_std = n.q_std.max(t.q_std);
+        n.v_std = n.v_std.max(t.v_std);
+        n.orientation_std = n.orientation_std.max(t.orientation_std);
+        n.gyro_std = n.gyro_std.max(t.gyro_std);
+    }
+    p.latency += delay as f64 * 1e-3;
+    Ok(p)
+}
+
 /// The `wbc` command line.
 #[derive(Parser)]
 #[command(
@@ -73,8 +98,8 @@ enum Command {
     /// Push-recovery balance run on the built-in biped (or a robot of your own): stand, push, keep
     /// balance, write a Rerun recording, print a summary.
     Balance(Box<balance::BalanceArgs>),
-    /// Largest survived impulse per push direction (bisection, parallel), with CSV, JSON and a
-    /// polar recovery map beside the capture-point bound.
+    /// Largest recovered impulse per push direction (bisection, parallel), with CSV, JSON and a
+    /// polar recovery map beside the 0-step bounds.
     PushSweep(Box<sweep::SweepArgs>),
     /// Median nanoseconds per dynamics algorithm over random states.
     BenchDynamics {
@@ -112,7 +137,8 @@ enum Command {
         #[arg(long, default_value_t = 0)]
         seed: u64,
     },
-    /// Survival rates under plant faults (noise, delay, saturation, low friction) at a fixed push.
+    /// Recovery rates under plant faults and model mismatch (noise, latency, saturation,
+    /// friction, masses, ground) at a fixed push.
     Faults {
         #[command(flatten)]
         robot: RobotArgs,

@@ -1,5 +1,5 @@
 //! `wbc push-sweep`: a sweep with a progress bar, its outputs, and optionally the recordings of
-//! the worst survived and the first failed trial of each direction.
+//! the largest recovered and the first not-recovered trial of each direction.
 
 use super::{CliError, RobotArgs};
 use crate::lab::sweep::{
@@ -31,13 +31,20 @@ pub struct SweepArgs {
     /// Run shard I of N (directions k with k mod N = I), e.g. `--shard 0/4`.
     #[arg(long, default_value = "0/1")]
     shard: String,
-    /// Trial length (s); the push starts at 0.5 s.
-    #[arg(long, default_value_t = 2.5)]
+    /// Trial length (s); the push starts at 0.5 s and recovery is judged 3 s after it ends.
+    #[arg(long, default_value_t = 3.6)]
     trial_duration: f64,
+    /// A plant that differs from the model (TOML of `[plant]` keys; overrides the robot
+    /// config's `[plant]`).
+    #[arg(long, value_name = "FILE.toml")]
+    plant: Option<PathBuf>,
+    /// Ground friction coefficient (default: the config's per contact).
+    #[arg(long)]
+    friction: Option<f64>,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
-    /// Also write the recordings of the worst survived and the first failed trial per direction
+    /// Also write the recordings of the largest recovered and the first not-recovered trial per direction
     /// (into OUT/recordings).
     #[arg(long)]
     record_worst: bool,
@@ -85,6 +92,8 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
         steps: a.steps,
         shard,
         trial_duration: a.trial_duration,
+        plant: super::plant_config(&robot, a.plant.as_deref(), false, 0)?,
+        friction: a.friction,
     };
     let t = std::time::Instant::now();
     let bar = ProgressBar::new(0);
@@ -108,7 +117,8 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Re-runs the worst survived and the first failed trial of each direction with a recording.
+/// Re-runs the largest recovered and the first not-recovered trial of each direction with a
+/// recording.
 fn record_worst(
     robot: &robots::Robot,
     opts: &SweepOptions,
@@ -117,7 +127,7 @@ fn record_worst(
 ) -> Result<(), CliError> {
     std::fs::create_dir_all(dir).map_err(|e| crate::lab::LabError::io(dir, e))?;
     for d in &result.directions {
-        for (tag, impulse) in [("survived", d.survived_ns), ("fell", d.fell_ns)] {
+        for (tag, impulse) in [("recovered", d.survived_ns), ("not_recovered", d.fell_ns)] {
             let path = dir.join(format!("dir_{:05.1}_{tag}.rrd", d.angle_deg));
             let mut rec =
                 Recorder::create(&path.to_string_lossy(), &robot.model, &robot.urdf_text)?;
@@ -134,13 +144,18 @@ fn record_worst(
 
 fn print_table(result: &SweepResult) {
     println!(
-        "{:>9} {:>12} {:>10} {:>7}",
-        "angle", "survived", "bound", "ratio"
+        "{:>9} {:>13} {:>17} {:>7} {:>15} {:>7}",
+        "angle", "recovered", "finite-push bound", "ratio", "impulsive bound", "ratio"
     );
     for d in &result.directions {
         println!(
-            "{:>8.1}° {:>9.2} N·s {:>6.2} N·s {:>7.2}",
-            d.angle_deg, d.survived_ns, d.bound_ns, d.ratio
+            "{:>8.1}° {:>9.2} N·s {:>13.2} N·s {:>7.2} {:>11.2} N·s {:>7.2}",
+            d.angle_deg,
+            d.survived_ns,
+            d.bound_ns,
+            d.ratio,
+            d.bound_impulsive_ns,
+            d.ratio_impulsive
         );
     }
     let worst = result
@@ -148,5 +163,5 @@ fn print_table(result: &SweepResult) {
         .iter()
         .map(|d| d.ratio)
         .fold(f64::INFINITY, f64::min);
-    println!("worst ratio {worst:.2}");
+    println!("worst ratio to the finite-push bound {worst:.2}");
 }

@@ -212,9 +212,10 @@ impl InverseDynamics {
         st.tau_max
             .as_mut_slice()
             .copy_from_slice(self.actuation.limits());
+        st.joint_bound_conflicts = 0;
         if let Some(bounds) = tick.joint_bounds {
             let (lo, hi) = (st.qdd_lo.as_mut_slice(), st.qdd_hi.as_mut_slice());
-            bounds.fill(model, tick.q, tick.v, lo, hi);
+            st.joint_bound_conflicts = bounds.fill(model, tick.q, tick.v, lo, hi).conflicts;
         }
         let np = st.n_points();
         st.force_weight = tick.force_weight;

@@ -14,10 +14,12 @@
 //! [`DecisionLayout`] alone knows the index ranges of `x = [q̈ | F | τ]` and of the row blocks;
 //! [`StackedProblem`] holds the values every solver reads.
 
+mod feasibility;
 mod inverse_dynamics;
 mod layout;
 mod stack;
 
+pub use feasibility::{Violation, FEASIBILITY_TOL};
 pub use inverse_dynamics::{InverseDynamics, TaskEntry, TickInput, MAX_CONTACTS, MAX_LEVELS};
 pub use layout::DecisionLayout;
 pub use stack::{LevelRows, StackedProblem};

@@ -68,6 +68,9 @@ pub struct StackedProblem {
     pub qdd_lo: DVector<f64>,
     /// Upper acceleration bound of each actuated joint.
     pub qdd_hi: DVector<f64>,
+    /// Joints whose velocity bound conflicted with the position bound this tick and was dropped
+    /// (see [`tasks::JointBounds`]).
+    pub joint_bound_conflicts: u32,
     /// Cost Hessian over q̈ of the level being solved, `H` (nv × nv, symmetric, full).
     pub hessian: DMatrix<f64>,
     /// Cost gradient over q̈, `g`.
@@ -106,6 +109,7 @@ impl StackedProblem {
             tau_max: DVector::zeros(na),
             qdd_lo: DVector::zeros(na),
             qdd_hi: DVector::zeros(na),
+            joint_bound_conflicts: 0,
             hessian: DMatrix::zeros(nv, nv),
             gradient: DVector::zeros(nv),
             force_weight: 0.0,

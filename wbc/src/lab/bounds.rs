@@ -1,10 +1,22 @@
-//! The capture-point bound of the linear inverted pendulum (Pratt et al. 2006; Koolen et al. 2012).
+//! The push-recovery bounds of the linear inverted pendulum, as one family (Pratt et al. 2006;
+//! Koolen et al., "Capturability-based analysis and control of legged locomotion, Part 1",
+//! IJRR 2012).
 //!
 //! LIP: `ẍ = ω² (x − p)` with `ω = √(g / z)`, CoM height z, CoP p inside the support polygon S.
-//! The instantaneous capture point `ξ = x + ẋ/ω` obeys `ξ̇ = ω (ξ − p)`: the robot can come to rest
-//! without stepping iff ξ ∈ S. An impulse J (N·s) on a robot of mass m changes ẋ by J/m and ξ by
-//! `J/(m ω)`. Starting from ξ₀, the largest impulse in direction u that keeps ξ in S is therefore
-//! `J_max = m ω d`, d the distance from ξ₀ to the boundary of S along u.
+//! The instantaneous capture point `ξ = x + ẋ/ω` obeys `ξ̇ = ω (ξ − p) + F/(m ω)` under a push
+//! force F: the robot can come to rest without stepping iff ξ stays in S. Let d be the distance
+//! from ξ₀ to the boundary of S along the push direction u.
+//!
+//! - **Impulsive 0-step bound.** An impulse J changes ẋ by J/m and ξ by `J/(m ω)` at once, so
+//!   `J_imp = m ω d`.
+//! - **Finite-push 0-step bound** (the yardstick for a push of duration T). With the CoP held at
+//!   the edge during the push, `e = ξ − p` starts at `−d` and obeys `ė = ω e + F/(m ω)`:
+//!   `e(T) = −d e^{ωT} + F (e^{ωT} − 1)/(m ω²)`. Capturable iff `e(T) ≤ 0`, i.e.
+//!   `J_T = F T ≤ m ω d · ωT e^{ωT}/(e^{ωT} − 1)`. The factor tends to 1 as T → 0 and is 1.19 for
+//!   the biped's ω = 3.59 s⁻¹ and T = 0.1 s: a finite push is easier to stop than an impulse,
+//!   because the CoP works against it while it lasts.
+//! - **Stepping bounds** (1-step, N-step) join the family with the reactive-stepping issue; they
+//!   are `None` for a robot without a `[stepping]` table.
 
 use nalgebra::Vector2;
 use robots::Robot;
@@ -120,15 +132,69 @@ pub fn impulse_bound(
     mass * omega * distance_to_boundary(polygon, xi, &(u / n))
 }
 
-/// The capture-point bound at the standing start for a push direction.
-pub fn standing_bound(robot: &Robot, direction: &Vector2<f64>) -> f64 {
+/// `ωT e^{ωT}/(e^{ωT} − 1)`: the finite-push factor of a push of duration T (1 at T = 0).
+pub fn finite_push_factor(omega: f64, duration: f64) -> f64 {
+    let x = omega * duration;
+    if x < 1e-8 {
+        1.0 + 0.5 * x
+    } else {
+        x * x.exp() / x.exp_m1()
+    }
+}
+
+/// The bounds of one push direction (`bounds_ns` in `wbc balance --json`), N·s.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize, PartialEq)]
+pub struct Bounds {
+    /// `J_imp = m ω d`.
+    pub impulsive: f64,
+    /// `J_T = J_imp · ωT e^{ωT}/(e^{ωT} − 1)`, the yardstick of a push of duration T.
+    pub finite_push: f64,
+    /// The 1-step capture bound (with stepping).
+    pub one_step: Option<f64>,
+    /// The N-step capture bound (with stepping).
+    pub n_step: Option<f64>,
+}
+
+/// The bounds at the standing start for a push direction and duration, for the robot's own
+/// model.
+pub fn standing_bounds(robot: &Robot, direction: &Vector2<f64>, duration: f64) -> Bounds {
+    standing_bounds_of(robot, &robot.model, direction, duration)
+}
+
+/// The bounds at the standing start for a push direction and duration, on `model` (the robot's,
+/// or the plant's perturbed copy: a heavier plant needs a larger impulse for the same capture
+/// point shift, and the yardstick is the plant's physics). `None` bounds where the model's
+/// standing state cannot be computed are zeros.
+pub fn standing_bounds_of(
+    robot: &Robot,
+    model: &dynamics::Model,
+    direction: &Vector2<f64>,
+    duration: f64,
+) -> Bounds {
+    let Some((hull, com)) = standing_support(robot, model) else {
+        return Bounds::default();
+    };
+    let g = -model.gravity.z;
+    let xi = Vector2::new(com.x, com.y);
+    let impulsive = impulse_bound(model.total_mass(), g, com.z, &hull, &xi, direction);
+    let omega = if com.z > 0.0 { (g / com.z).sqrt() } else { 0.0 };
+    Bounds {
+        impulsive,
+        finite_push: impulsive * finite_push_factor(omega, duration),
+        one_step: None,
+        n_step: None,
+    }
+}
+
+/// The support polygon and the CoM of `model` in the robot's standing configuration.
+fn standing_support(
+    robot: &Robot,
+    model: &dynamics::Model,
+) -> Option<(Vec<Vector2<f64>>, nalgebra::Vector3<f64>)> {
     let q0 = robot.standing_configuration();
-    let model = &robot.model;
     let mut data = dynamics::Data::new(model);
     let v0 = vec![0.0; model.nv];
-    if dynamics::compute_all_terms(model, &mut data, q0.as_slice(), &v0).is_err() {
-        return 0.0;
-    }
+    dynamics::compute_all_terms(model, &mut data, q0.as_slice(), &v0).ok()?;
     let mut pts = Vec::new();
     for cc in &robot.config.contacts {
         if let Ok(f) = model.frame_id(&cc.frame) {
@@ -139,16 +205,12 @@ pub fn standing_bound(robot: &Robot, direction: &Vector2<f64>) -> f64 {
             }
         }
     }
-    let hull = convex_hull(&pts);
-    let xi = Vector2::new(data.com.x, data.com.y);
-    impulse_bound(
-        model.total_mass(),
-        -model.gravity.z,
-        data.com.z,
-        &hull,
-        &xi,
-        direction,
-    )
+    Some((convex_hull(&pts), data.com))
+}
+
+/// The impulsive capture-point bound at the standing start for a push direction.
+pub fn standing_bound(robot: &Robot, direction: &Vector2<f64>) -> f64 {
+    standing_bounds(robot, direction, 0.0).impulsive
 }
 
 #[cfg(test)]
@@ -184,6 +246,43 @@ mod tests {
         assert!((margin(&hull, &xi) - 0.05).abs() < 1e-12);
         assert!(inside(&hull, &xi));
         assert!(!inside(&hull, &Vector2::new(0.2, 0.0)));
+    }
+
+    /// The finite-push bound against the LIP itself: integrate `ξ̇ = ω(ξ − p) + F/(mω)` with the
+    /// CoP at the edge during the push and find, by bisection on F, the largest push after which
+    /// ξ is still inside; its impulse F T is the closed form.
+    #[test]
+    fn finite_push_bound_matches_the_integrated_pendulum() {
+        let (m, omega, d) = (40.0, 3.59, 0.05);
+        for t_push in [0.02, 0.1, 0.3] {
+            let captured = |f: f64| {
+                let (mut e, n) = (-d, 20_000);
+                let h = t_push / n as f64;
+                for _ in 0..n {
+                    // Exact over each step for constant F: e' = ω e + F/(mω).
+                    let c = f / (m * omega * omega);
+                    e = (e + c) * (omega * h).exp() - c;
+                }
+                e <= 0.0
+            };
+            let (mut lo, mut hi) = (0.0, 1e5);
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if captured(mid) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let closed = m * omega * d * finite_push_factor(omega, t_push);
+            assert!(
+                (lo * t_push - closed).abs() < 1e-9 * closed,
+                "T = {t_push}: {} vs {closed}",
+                lo * t_push
+            );
+        }
+        assert!((finite_push_factor(3.59, 0.1) - 1.19).abs() < 0.005);
+        assert!((finite_push_factor(3.59, 0.0) - 1.0).abs() < 1e-12);
     }
 
     #[test]

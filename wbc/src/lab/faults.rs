@@ -1,8 +1,10 @@
-//! Fault campaigns: survival rates of push-recovery trials under plant faults, against the
-//! fault-free rate, at a fixed push (a fraction of the capture-point bound) in evenly spread
-//! directions; and single controller ticks under ill-posed settings and bad states.
+//! Fault campaigns: recovery rates of push-recovery trials under plant faults and model
+//! mismatch, against the fault-free rate, at a fixed push (a fraction of the finite-push bound)
+//! in evenly spread directions; and single controller ticks under ill-posed settings and bad
+//! states.
 
-use super::bounds::standing_bound;
+use super::bounds::standing_bounds_of;
+use super::plant::{FrictionPatch, JointFriction, PlantConfig, StateNoise};
 use super::trial::{run_trial, TrialOptions};
 use super::LabError;
 use nalgebra::{Vector2, Vector3};
@@ -17,14 +19,44 @@ pub struct FaultResult {
     pub fault: String,
     /// Trials run.
     pub trials: usize,
-    /// Trials survived.
+    /// Trials without a fall.
     pub survived: usize,
+    /// Trials recovered (at rest by the end of the settle window).
+    pub recovered: usize,
+    /// The directions (degrees) that did not recover.
+    pub not_recovered_deg: Vec<f64>,
     /// Ticks whose QP did not solve, over all trials.
     pub qp_failures: usize,
 }
 
-/// The plant faults of `wbc faults`: none, sensor noise, actuator delays, torque saturation, a
-/// low-friction patch under the first contact, a push during a contact ramp.
+/// A plant with one change from the ideal.
+fn plant(change: impl FnOnce(&mut PlantConfig)) -> TrialOptions {
+    let mut p = PlantConfig::ideal();
+    change(&mut p);
+    TrialOptions {
+        plant: p,
+        ..Default::default()
+    }
+}
+
+/// The mismatch the acceptance test holds the controller to: +10 % link masses, the base body's
+/// CoM 2 cm forward, joint friction (0.3 N·m Coulomb, 0.05 N·m·s/rad viscous).
+pub fn reference_mismatch() -> PlantConfig {
+    PlantConfig {
+        mass_scale: 1.1,
+        com_offset: [0.02, 0.0, 0.0],
+        joint_friction: JointFriction {
+            coulomb: 0.3,
+            viscous: 0.05,
+        },
+        ..PlantConfig::ideal()
+    }
+}
+
+/// The plant faults and mismatches of `wbc faults`: none; sensor noise; base-estimate bias;
+/// actuator latency; compute latency; actuator bandwidth; torque saturation; torque–speed;
+/// joint friction; armature; link masses and CoMs; a soft ground; a low-friction patch; a push
+/// during a contact ramp; and everything at once.
 pub fn standard_faults(robot: &Robot) -> Vec<(&'static str, TrialOptions)> {
     let first = robot
         .config
@@ -32,49 +64,68 @@ pub fn standard_faults(robot: &Robot) -> Vec<(&'static str, TrialOptions)> {
         .first()
         .map(|c| c.name.clone())
         .unwrap_or_default();
+    let patch = vec![FrictionPatch {
+        contact: first,
+        friction: 0.2,
+    }];
     vec![
         ("none", TrialOptions::default()),
         (
             "sensor noise (1 mrad enc., 2 mrad IMU)",
-            TrialOptions {
-                noise: true,
-                ..Default::default()
-            },
+            plant(|p| p.state_noise = StateNoise::typical()),
         ),
         (
-            "actuator delay 1 period",
-            TrialOptions {
-                delay: 1,
-                ..Default::default()
-            },
+            "base estimate biased (5 mrad roll, 2 cm/s forward)",
+            plant(|p| {
+                p.state_noise.orientation_bias = [5e-3, 0.0, 0.0];
+                p.state_noise.base_velocity_bias = [0.02, 0.0, 0.0];
+            }),
+        ),
+        ("actuator latency 1 ms", plant(|p| p.latency = 1e-3)),
+        ("actuator latency 3 ms", plant(|p| p.latency = 3e-3)),
+        (
+            "compute latency (a tick's overrun delays its command)",
+            plant(|p| p.compute_latency = true),
         ),
         (
-            "actuator delay 2 periods",
-            TrialOptions {
-                delay: 2,
-                ..Default::default()
-            },
-        ),
-        (
-            "actuator delay 3 periods",
-            TrialOptions {
-                delay: 3,
-                ..Default::default()
-            },
+            "actuator bandwidth 30 Hz",
+            plant(|p| p.actuator_bandwidth = Some(30.0)),
         ),
         (
             "torque saturation at 50 % of the limits",
-            TrialOptions {
-                effort_scale: 0.5,
-                ..Default::default()
-            },
+            plant(|p| p.effort_scale = 0.5),
+        ),
+        (
+            "torque-speed curve (no-load = 1.5 × velocity limit)",
+            plant(|p| p.torque_speed = Some(1.5)),
+        ),
+        (
+            "joint friction (0.3 N·m Coulomb, 0.05 viscous)",
+            plant(|p| p.joint_friction = reference_mismatch().joint_friction),
+        ),
+        ("armature 0.05 kg·m²", plant(|p| p.armature = 0.05)),
+        ("link masses +10 %", plant(|p| p.mass_scale = 1.1)),
+        (
+            "link masses ±10 % random, CoMs ±1 cm random",
+            plant(|p| {
+                p.mass_random = 0.1;
+                p.com_random = 0.01;
+            }),
+        ),
+        (
+            "base CoM 2 cm forward",
+            plant(|p| p.com_offset = [0.02, 0.0, 0.0]),
+        ),
+        (
+            "soft ground (k/20, c×2)",
+            plant(|p| {
+                p.ground.stiffness = Some(1e6);
+                p.ground.damping = Some(40.0);
+            }),
         ),
         (
             "one foot on a μ = 0.2 patch",
-            TrialOptions {
-                patch: Some((first, 0.2)),
-                ..Default::default()
-            },
+            plant(|p| p.patches = patch.clone()),
         ),
         (
             "push during a contact ramp (one foot re-made over 0.2 s)",
@@ -83,17 +134,55 @@ pub fn standard_faults(robot: &Robot) -> Vec<(&'static str, TrialOptions)> {
                 ..Default::default()
             },
         ),
+        (
+            "masses +10 %, CoM 2 cm, joint friction (the acceptance mismatch)",
+            plant(|p| *p = reference_mismatch()),
+        ),
+        (
+            "all of it: mismatch + noise + 1 ms latency + 60 Hz bandwidth + stops",
+            plant(|p| {
+                *p = reference_mismatch();
+                p.state_noise = StateNoise::typical();
+                p.latency = 1e-3;
+                p.actuator_bandwidth = Some(60.0);
+                p.joint_stops = true;
+            }),
+        ),
     ]
 }
 
 /// Runs `directions` trials per fault of [`standard_faults`] with a push of `fraction` × the
-/// bound per direction.
+/// finite-push bound per direction.
 pub fn campaign(
     robot: &Robot,
     directions: usize,
     fraction: f64,
 ) -> Result<Vec<FaultResult>, LabError> {
     run_faults(robot, directions, fraction, standard_faults(robot))
+}
+
+/// The trial of one direction of a campaign: a 0.1 s push of `fraction` × the finite-push bound
+/// (of the plant's model) at 0.5 s, 3.6 s long (the settle window of 3 s after the push).
+pub fn campaign_trial(
+    robot: &Robot,
+    base: &TrialOptions,
+    angle: f64,
+    fraction: f64,
+    seed: u64,
+) -> Result<TrialOptions, LabError> {
+    let duration = 0.1;
+    let model = base.plant.perturbed_model(&robot.model, seed)?;
+    let dir = Vector2::new(angle.cos(), angle.sin());
+    let bound = standing_bounds_of(robot, &model, &dir, duration);
+    let f = fraction * bound.finite_push / duration;
+    Ok(TrialOptions {
+        push_force: Vector3::new(f * angle.cos(), f * angle.sin(), 0.0),
+        push_start: 0.5,
+        push_duration: duration,
+        duration: 3.6,
+        seed,
+        ..base.clone()
+    })
 }
 
 /// Runs `directions` trials per fault (faults in parallel); a trial that cannot run (a bad
@@ -111,22 +200,23 @@ pub fn run_faults(
                 fault: name.to_string(),
                 trials: directions,
                 survived: 0,
+                recovered: 0,
+                not_recovered_deg: Vec::new(),
                 qp_failures: 0,
             };
             for k in 0..directions {
                 let a = std::f64::consts::TAU * k as f64 / directions as f64;
-                let bound = standing_bound(robot, &Vector2::new(a.cos(), a.sin()));
-                let f = fraction * bound / 0.1;
-                let opts = TrialOptions {
-                    push_force: Vector3::new(f * a.cos(), f * a.sin(), 0.0),
-                    push_start: 0.5,
-                    push_duration: 0.1,
-                    duration: 2.5,
-                    seed: k as u64,
-                    ..base.clone()
-                };
+                let opts = campaign_trial(robot, &base, a, fraction, k as u64)?;
                 let s = run_trial(robot, &opts, None)?;
+                if s.interrupted_at_s.is_some() {
+                    return Err(LabError::Interrupted);
+                }
                 r.survived += s.survived as usize;
+                if s.recovered == Some(true) {
+                    r.recovered += 1;
+                } else {
+                    r.not_recovered_deg.push(a.to_degrees());
+                }
                 r.qp_failures += s.qp_failures;
             }
             Ok(r)
@@ -209,7 +299,7 @@ impl ScenarioResult {
                 }
                 match cmd.status {
                     Status::Solved => self.solved += 1,
-                    Status::AlmostSolved => self.almost_solved += 1,
+                    Status::AlmostSolved | Status::LevelFailed { .. } => self.almost_solved += 1,
                     Status::FallbackLastCommand => self.fallback_last += 1,
                     Status::FallbackZero => self.fallback_zero += 1,
                 }

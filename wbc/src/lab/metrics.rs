@@ -1,9 +1,11 @@
-//! What a closed-loop trial measures, tick by tick: controller tick times and solve paths, the
-//! plant against the QP's prediction, and the balance quantities (CoM and capture-point excursion,
+//! What a closed-loop trial measures, tick by tick: controller tick times, deadline misses and
+//! solve paths; the plant against the QP's prediction (per coordinate, relative to the signal,
+//! and per foot as a wrench and a CoP); the balance quantities (CoM and capture-point excursion,
 //! capture-point margin inside the support polygon).
 
 use super::bounds;
-use crate::Command;
+use crate::contact_wrench::{foot_wrench, wrench_error};
+use crate::{Command, Controller};
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 use sim::Simulator;
@@ -36,15 +38,51 @@ impl TickTimes {
     }
 }
 
-/// Plant-versus-prediction error.
+/// One velocity coordinate's prediction error: the plant's mean acceleration over the period
+/// against the QP's q̈.
+#[derive(Clone, Debug, Serialize)]
+pub struct CoordinateError {
+    /// `base_vx` … `base_wz` (root frame), then the joint names.
+    pub name: String,
+    /// RMS of plant − prediction (m/s² or rad/s²).
+    pub error_rms: f64,
+    /// RMS of the plant's signal itself.
+    pub signal_rms: f64,
+    /// `error_rms / max(signal_rms, 0.1)` (a floor so that a joint at rest does not divide by 0).
+    pub relative: f64,
+}
+
+/// One foot's prediction error: the plant's net contact wrench and CoP against the QP's.
+#[derive(Clone, Debug, Serialize)]
+pub struct FootError {
+    /// The contact's name.
+    pub contact: String,
+    /// RMS of the net-force error (N).
+    pub force_rms_n: f64,
+    /// RMS of the moment error about the points' centroid (N·m).
+    pub moment_rms_nm: f64,
+    /// RMS of the CoP error over the ticks both CoPs are defined (m).
+    pub cop_rms_m: f64,
+}
+
+/// Plant-versus-prediction error, over the solved ticks after the settle time without an active
+/// push (the QP cannot know the push).
 #[derive(Clone, Debug, Serialize)]
 pub struct PredictionError {
-    /// RMS of the plant's mean acceleration over the period minus the QP's q̈.
-    pub qdd_rms: f64,
-    /// The same over the ticks without an active push (the QP cannot know the push).
-    pub qdd_rms_without_push: f64,
-    /// RMS of the plant's mean contact force minus the QP's force (N, per point component).
-    pub force_rms_n: f64,
+    /// Ticks before this time (s) are the standing start's transient and are not counted.
+    pub settle_s: f64,
+    /// Ticks compared.
+    pub ticks: usize,
+    /// Per velocity coordinate.
+    pub coordinates: Vec<CoordinateError>,
+    /// The coordinate with the largest relative error.
+    pub worst_coordinate: String,
+    /// Its relative error.
+    pub worst_relative: f64,
+    /// The median relative error over the coordinates.
+    pub median_relative: f64,
+    /// Per foot.
+    pub feet: Vec<FootError>,
 }
 
 /// A sum of squares and its count, for an RMS.
@@ -64,6 +102,19 @@ impl Rms {
     }
 }
 
+/// Relative errors are divided by at least this signal RMS (m/s² or rad/s²).
+const SIGNAL_FLOOR: f64 = 0.1;
+
+/// The per-foot accumulators and each foot's point range.
+#[derive(Clone, Debug, Default)]
+struct FootAccumulator {
+    name: String,
+    points: std::ops::Range<usize>,
+    force: Rms,
+    moment: Rms,
+    cop: Rms,
+}
+
 /// The accumulator of a trial's per-tick figures.
 #[derive(Clone, Debug, Default)]
 pub struct TrialMetrics {
@@ -71,19 +122,28 @@ pub struct TrialMetrics {
     pub tick_us: Vec<f64>,
     /// Ticks run.
     pub ticks: usize,
-    /// Ticks whose QP did not solve.
+    /// Ticks longer than the control period.
+    pub deadline_misses: usize,
+    /// Ticks whose QP did not solve (fallbacks).
     pub failures: usize,
+    /// Ticks a strict hierarchy's lower level failed (the higher levels' solution was used).
+    pub level_failures: usize,
     /// Ticks the active set settled.
     pub active_set_ticks: usize,
+    /// Ticks whose joint bounds had a velocity/position conflict.
+    pub joint_bound_conflict_ticks: usize,
     iterations: f64,
     solved: usize,
     solve_us: f64,
     assemble_us: f64,
     /// Time spent logging (µs, outside the tick).
     pub log_us: f64,
-    qdd: Rms,
-    qdd_quiet: Rms,
-    force: Rms,
+    settle_s: f64,
+    names: Vec<String>,
+    error: Vec<Rms>,
+    signal: Vec<Rms>,
+    feet: Vec<FootAccumulator>,
+    compared: usize,
     com0: Option<Vector3<f64>>,
     xi0: Option<Vector2<f64>>,
     /// Peak CoM distance from its initial position (m).
@@ -94,23 +154,64 @@ pub struct TrialMetrics {
     pub min_margin: f64,
 }
 
+/// The names of the velocity coordinates: the free-flyer's six (root frame), then the joints.
+fn coordinate_names(ctrl: &Controller) -> Vec<String> {
+    let model = ctrl.model();
+    let mut names = Vec::with_capacity(model.nv);
+    if model.has_free_flyer() {
+        for n in [
+            "base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz",
+        ] {
+            names.push(n.to_string());
+        }
+    }
+    for i in 0..model.n_actuated() {
+        names.push(model.actuated_joint(i).name.clone());
+    }
+    names
+}
+
 impl TrialMetrics {
-    /// An accumulator for up to `ticks` ticks.
-    pub fn with_capacity(ticks: usize) -> Self {
+    /// An accumulator for up to `ticks` ticks of `ctrl`'s robot; the prediction is compared
+    /// from `settle_s` on.
+    pub fn new(ctrl: &Controller, ticks: usize, settle_s: f64) -> Self {
+        let names = coordinate_names(ctrl);
+        let mut start = 0;
+        let feet = ctrl
+            .contacts()
+            .iter()
+            .map(|c| {
+                let n = c.local_points().len();
+                start += n;
+                FootAccumulator {
+                    name: c.name.clone(),
+                    points: start - n..start,
+                    ..Default::default()
+                }
+            })
+            .collect();
         TrialMetrics {
             tick_us: Vec::with_capacity(ticks),
             min_margin: f64::INFINITY,
+            settle_s,
+            error: vec![Rms::default(); names.len()],
+            signal: vec![Rms::default(); names.len()],
+            names,
+            feet,
             ..Default::default()
         }
     }
 
-    /// One controller tick of `us` microseconds that produced `cmd`.
-    pub fn record_command(&mut self, us: f64, cmd: &Command) {
+    /// One controller tick of `us` microseconds that produced `cmd`, with control period `dt`.
+    pub fn record_command(&mut self, us: f64, dt: f64, cmd: &Command) {
         self.tick_us.push(us);
         self.ticks += 1;
+        self.deadline_misses += (us > dt * 1e6) as usize;
         self.solve_us += cmd.stats.solve_us;
         self.assemble_us += cmd.stats.assemble_us;
         self.active_set_ticks += (cmd.stats.path == crate::SolvePath::ActiveSet) as usize;
+        self.joint_bound_conflict_ticks += (cmd.stats.joint_bound_conflicts > 0) as usize;
+        self.level_failures += matches!(cmd.status, crate::Status::LevelFailed { .. }) as usize;
         if cmd.status.is_solved() {
             self.iterations += cmd.stats.iterations as f64;
             self.solved += 1;
@@ -119,19 +220,42 @@ impl TrialMetrics {
         }
     }
 
-    /// The plant's period (after `plant.step`) against the command that drove it; `pushed`
-    /// whether a push acted during it.
-    pub fn record_prediction(&mut self, plant: &Simulator, cmd: &Command, pushed: bool) {
+    /// The plant's period (after `plant.step`) against the command that drove it, when the
+    /// tick is past the settle time, no push acted during it and the command solved.
+    pub fn record_prediction(&mut self, plant: &Simulator, cmd: &Command) {
+        let dt = plant.config.control_period;
+        let t0 = plant.time() - dt;
+        let pushed = plant.pushes().iter().any(|p| p.active(t0));
+        if t0 < self.settle_s || pushed || !cmd.status.is_solved() {
+            return;
+        }
+        self.compared += 1;
         let rep = plant.last_report();
-        for (a, b) in rep.qdd_mean.iter().zip(cmd.qdd.iter()) {
-            self.qdd.add(a - b);
-            if !pushed {
-                self.qdd_quiet.add(a - b);
+        for (k, (a, b)) in rep.qdd_mean.iter().zip(cmd.qdd.iter()).enumerate() {
+            if let (Some(e), Some(s)) = (self.error.get_mut(k), self.signal.get_mut(k)) {
+                e.add(a - b);
+                s.add(*a);
             }
         }
-        for (fp, fq) in plant.mean_contact_forces().iter().zip(&cmd.forces) {
-            for k in 0..3 {
-                self.force.add(fp[k] - fq[k]);
+        let d = plant.data();
+        let points: Vec<Vector3<f64>> = plant
+            .contact_points()
+            .iter()
+            .map(|p| d.o_m_i[p.body].act_point(&p.point))
+            .collect();
+        let plant_forces = plant.mean_contact_forces();
+        for foot in &mut self.feet {
+            let r = foot.points.clone();
+            if r.end > points.len() || r.end > cmd.forces.len() || r.end > plant_forces.len() {
+                continue;
+            }
+            let a = foot_wrench(&points[r.clone()], &plant_forces[r.clone()]);
+            let b = foot_wrench(&points[r.clone()], &cmd.forces[r]);
+            let (ef, em, ec) = wrench_error(&a, &b);
+            foot.force.add(ef);
+            foot.moment.add(em);
+            if let Some(c) = ec {
+                foot.cop.add(c);
             }
         }
     }
@@ -160,10 +284,39 @@ impl TrialMetrics {
 
     /// The prediction errors.
     pub fn prediction(&self) -> PredictionError {
+        let coordinates: Vec<CoordinateError> = self
+            .names
+            .iter()
+            .zip(self.error.iter().zip(&self.signal))
+            .map(|(name, (e, s))| CoordinateError {
+                name: name.clone(),
+                error_rms: e.value(),
+                signal_rms: s.value(),
+                relative: e.value() / s.value().max(SIGNAL_FLOOR),
+            })
+            .collect();
+        let worst = coordinates
+            .iter()
+            .max_by(|a, b| a.relative.total_cmp(&b.relative));
+        let mut rel: Vec<f64> = coordinates.iter().map(|c| c.relative).collect();
+        rel.sort_by(f64::total_cmp);
         PredictionError {
-            qdd_rms: self.qdd.value(),
-            qdd_rms_without_push: self.qdd_quiet.value(),
-            force_rms_n: self.force.value(),
+            settle_s: self.settle_s,
+            ticks: self.compared,
+            worst_coordinate: worst.map_or(String::new(), |c| c.name.clone()),
+            worst_relative: worst.map_or(0.0, |c| c.relative),
+            median_relative: rel.get(rel.len() / 2).copied().unwrap_or(0.0),
+            coordinates,
+            feet: self
+                .feet
+                .iter()
+                .map(|f| FootError {
+                    contact: f.name.clone(),
+                    force_rms_n: f.force.value(),
+                    moment_rms_nm: f.moment.value(),
+                    cop_rms_m: f.cop.value(),
+                })
+                .collect(),
         }
     }
 }

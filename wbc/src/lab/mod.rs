@@ -19,7 +19,9 @@ pub mod bench;
 pub mod bounds;
 pub mod faults;
 pub mod metrics;
+pub mod plant;
 pub mod plot;
+pub mod recovery;
 pub mod scenario;
 pub mod soak;
 pub mod states;
@@ -52,6 +54,10 @@ pub enum LabError {
         /// What is wrong.
         reason: String,
     },
+    /// A stop request (Ctrl-C) ended a trial of a sweep or campaign before its end: its result
+    /// would not mean what it says.
+    #[error("interrupted")]
+    Interrupted,
     /// A trial that had to stand fell (state sets for timing).
     #[error("the trial fell: {0}")]
     Fell(String),
@@ -61,6 +67,14 @@ pub enum LabError {
         /// The file.
         path: String,
         /// The reason.
+        reason: String,
+    },
+    /// A plant-mismatch key (`[plant]` or `--plant`) whose value is not allowed.
+    #[error("plant `{key}`: {reason}")]
+    Plant {
+        /// The key, e.g. `joint_friction.coulomb`.
+        key: String,
+        /// What is wrong.
         reason: String,
     },
     /// The recovery map could not be drawn.

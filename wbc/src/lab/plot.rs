@@ -1,5 +1,5 @@
-//! The polar recovery map of a sweep (PNG, plotters): survived impulse per direction beside the
-//! capture-point bound.
+//! The polar recovery map of a sweep (PNG, plotters): the largest recovered impulse per direction
+//! beside both 0-step bounds of the LIP (finite-push, the yardstick, and impulsive).
 
 use super::sweep::{DirectionResult, SweepResult};
 use super::LabError;
@@ -7,27 +7,28 @@ use std::path::Path;
 
 static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
-/// The polar recovery map: survived impulse per direction (blue) beside the capture-point bound
-/// (red), both as closed curves in the (x, y) impulse plane.
+/// The polar recovery map: recovered impulse per direction (blue) beside the finite-push bound
+/// (red) and the impulsive bound (thin orange), closed curves in the (x, y) impulse plane.
 pub fn recovery_map(result: &SweepResult, path: &Path) -> Result<(), LabError> {
     draw(result, path).map_err(|e| LabError::Plot(format!("{}: {e}", path.display())))
 }
 
 fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
     use plotters::prelude::*;
+    const ORANGE: RGBColor = RGBColor(230, 140, 0);
     let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     let root = BitMapBackend::new(path, (800, 800)).into_drawing_area();
     root.fill(&WHITE)?;
     let r = result
         .directions
         .iter()
-        .map(|d| d.survived_ns.max(d.bound_ns))
+        .map(|d| d.survived_ns.max(d.bound_ns).max(d.bound_impulsive_ns))
         .fold(1.0, f64::max)
         * 1.15;
     let mut chart = ChartBuilder::on(&root)
         .caption(
             format!(
-                "{}: survived impulse vs capture-point bound ({} s pushes)",
+                "{}: recovered impulse vs 0-step bounds ({} s pushes)",
                 result.robot, result.push_duration_s
             ),
             ("sans-serif", 20),
@@ -57,14 +58,19 @@ fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Err
     };
     chart
         .draw_series(LineSeries::new(curve(&|d| d.bound_ns), RED.stroke_width(2)))?
-        .label("capture-point bound (LIP, no stepping)")
+        .label("finite-push 0-step bound (LIP, CoP at the edge during the push)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    let impulsive = curve(&|d| d.bound_impulsive_ns);
+    chart
+        .draw_series(LineSeries::new(impulsive, ORANGE.stroke_width(1)))?
+        .label("impulsive 0-step bound (m ω d)")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], ORANGE));
     chart
         .draw_series(LineSeries::new(
             curve(&|d| d.survived_ns),
             BLUE.stroke_width(3),
         ))?
-        .label("survived (wbc, bisection)")
+        .label("recovered (wbc, bisection)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
     chart.draw_series(
         curve(&|d| d.survived_ns)

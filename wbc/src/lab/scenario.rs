@@ -37,7 +37,7 @@ pub fn balance_controller(
                 frame,
                 shape,
                 cc.friction,
-                cc.min_normal_force,
+                cc.min_normal_force_for(model.total_mass() * -model.gravity.z),
                 cc.max_normal_force,
             ),
             0.0,
@@ -91,9 +91,21 @@ pub fn contact_points(robot: &Robot) -> Result<Vec<ContactPoint>, sim::SimError>
     Ok(pts)
 }
 
-/// A simulator of the robot standing at `q0` (zero velocity).
+/// A simulator of the robot standing at `q0` (zero velocity), the plant the model's twin.
 pub fn simulator(
     robot: &Robot,
+    q0: &[f64],
+    config: SimConfig,
+    friction: Option<f64>,
+) -> Result<Simulator, sim::SimError> {
+    plant_simulator(robot, robot.model.clone(), q0, config, friction)
+}
+
+/// A simulator of `model` (the robot's, or a perturbed copy: see [`super::plant`]) standing at
+/// `q0` with the robot's contact points.
+pub fn plant_simulator(
+    robot: &Robot,
+    model: Model,
     q0: &[f64],
     mut config: SimConfig,
     friction: Option<f64>,
@@ -108,7 +120,6 @@ pub fn simulator(
     config.min_base_height = 0.5 * q0[2];
     // Start at the contact law's static penetration, δ = (m g / (n k))^{2/3}, so that the first
     // ticks are not a drop onto the ground.
-    let model: Model = robot.model.clone();
     let weight = model.total_mass() * (-model.gravity.z);
     let delta = (weight / (points.len().max(1) as f64 * config.contact.stiffness)).powf(2.0 / 3.0);
     let mut q = q0.to_vec();

@@ -1,9 +1,11 @@
-//! Push sweeps: per push direction, the largest impulse the robot survives, found by bisection
-//! over the push magnitude at a fixed duration; directions run in parallel (rayon); a sweep can be
-//! split into shards for a cluster's job array; the result is written as JSON, CSV and a polar
-//! recovery map beside the capture-point bound.
+//! Push sweeps: per push direction, the largest impulse the robot **recovers** from (at rest by
+//! the end of the settle window, see [`super::recovery`]), found by bisection over the push
+//! magnitude at a fixed duration; directions run in parallel (rayon); a sweep can be split into
+//! shards for a cluster's job array; the result is written as JSON, CSV and a polar recovery map
+//! beside both 0-step bounds (the ratio is against the finite-push bound).
 
-use super::bounds::standing_bound;
+use super::bounds::standing_bounds_of;
+use super::plant::PlantConfig;
 use super::trial::{run_trial, TrialOptions};
 use super::LabError;
 use nalgebra::{Vector2, Vector3};
@@ -23,8 +25,13 @@ pub struct SweepOptions {
     pub steps: usize,
     /// Shard `(i, n)`: this process runs directions k with k mod n = i.
     pub shard: (usize, usize),
-    /// Trial length (s); the push starts at 0.5 s.
+    /// Trial length (s); the push starts at 0.5 s, and the length must leave the recovery's
+    /// settle window (3 s) after it.
     pub trial_duration: f64,
+    /// The plant (default: the model's twin).
+    pub plant: PlantConfig,
+    /// Ground friction override.
+    pub friction: Option<f64>,
 }
 
 impl Default for SweepOptions {
@@ -34,7 +41,9 @@ impl Default for SweepOptions {
             push_duration: 0.1,
             steps: 8,
             shard: (0, 1),
-            trial_duration: 2.5,
+            trial_duration: 3.6,
+            plant: PlantConfig::ideal(),
+            friction: None,
         }
     }
 }
@@ -50,19 +59,29 @@ pub trait Progress: Sync {
 /// No progress reporting.
 impl Progress for () {}
 
-/// One direction's result.
+/// One direction's result (a row of `sweep.json` / `sweep.csv`).
 #[derive(Clone, Debug, Serialize)]
 pub struct DirectionResult {
     /// Push direction (degrees from +x, counter-clockwise).
     pub angle_deg: f64,
-    /// Largest survived impulse found (N·s).
+    /// Largest recovered impulse found (N·s).
     pub survived_ns: f64,
-    /// Smallest impulse found to fail (N·s): the bisection's upper end.
+    /// Smallest impulse found not to recover (N·s): the bisection's upper end.
     pub fell_ns: f64,
-    /// Capture-point bound for the direction (N·s).
+    /// Finite-push 0-step bound for the direction (N·s), the yardstick.
     pub bound_ns: f64,
-    /// survived / bound.
+    /// survived / finite-push bound.
     pub ratio: f64,
+    /// Impulsive 0-step bound (N·s).
+    pub bound_impulsive_ns: f64,
+    /// survived / impulsive bound.
+    pub ratio_impulsive: f64,
+    /// 1-step capture bound (with stepping; `None` for the ankle strategy).
+    pub bound_one_step_ns: Option<f64>,
+    /// survived / 1-step bound.
+    pub ratio_one_step: Option<f64>,
+    /// Steps taken at the largest recovered push (0 with the ankle strategy).
+    pub steps: usize,
 }
 
 /// A sweep's result (`sweep.json`).
@@ -70,8 +89,12 @@ pub struct DirectionResult {
 pub struct SweepResult {
     /// Robot name.
     pub robot: String,
+    /// "ankle" (no stepping).
+    pub strategy: &'static str,
     /// Push duration (s).
     pub push_duration_s: f64,
+    /// Whether the plant differed from the model.
+    pub plant_mismatch: bool,
     /// Per direction.
     pub directions: Vec<DirectionResult>,
 }
@@ -84,21 +107,28 @@ pub fn direction_trial(angle_deg: f64, impulse: f64, opts: &SweepOptions) -> Tri
         push_start: 0.5,
         push_duration: opts.push_duration,
         duration: opts.trial_duration,
+        plant: opts.plant.clone(),
+        friction: opts.friction,
         ..TrialOptions::default()
     }
 }
 
-fn survives(
+fn recovers(
     robot: &Robot,
     angle_deg: f64,
     impulse: f64,
     opts: &SweepOptions,
 ) -> Result<bool, LabError> {
-    Ok(run_trial(robot, &direction_trial(angle_deg, impulse, opts), None)?.survived)
+    let s = run_trial(robot, &direction_trial(angle_deg, impulse, opts), None)?;
+    if s.interrupted_at_s.is_some() {
+        return Err(LabError::Interrupted);
+    }
+    Ok(s.recovered == Some(true))
 }
 
-/// The bisection of one direction: bracket `[survived, fell]`, starting above the LIP bound and
-/// doubling while it survives, then halving, `opts.steps` trials in all.
+/// The bisection of one direction: bracket `[recovered, not recovered]`, starting at 1.5 × the
+/// finite-push bound (beyond what a robot recovers from without stepping) and growing by 1.5
+/// while it recovers, then halving, `opts.steps` trials in all.
 fn bisect(
     robot: &Robot,
     angle_deg: f64,
@@ -106,18 +136,24 @@ fn bisect(
     progress: &dyn Progress,
 ) -> Result<DirectionResult, LabError> {
     let a = angle_deg.to_radians();
-    let bound = standing_bound(robot, &Vector2::new(a.cos(), a.sin()));
-    let (mut lo, mut hi) = (0.0, 2.0 * bound.max(1.0));
+    // The yardstick is the plant's physics: its (perturbed) mass and CoM, with the trials' seed.
+    let model = opts
+        .plant
+        .perturbed_model(&robot.model, TrialOptions::default().seed)?;
+    let dir = Vector2::new(a.cos(), a.sin());
+    let bounds = standing_bounds_of(robot, &model, &dir, opts.push_duration);
+    let bound = bounds.finite_push;
+    let (mut lo, mut hi) = (0.0, 1.5 * bound.max(1.0));
     let mut steps = 0;
-    while steps < opts.steps && survives(robot, angle_deg, hi, opts)? {
+    while steps < opts.steps && recovers(robot, angle_deg, hi, opts)? {
         lo = hi;
-        hi *= 2.0;
+        hi *= 1.5;
         steps += 1;
         progress.advance();
     }
     while steps < opts.steps {
         let mid = 0.5 * (lo + hi);
-        if survives(robot, angle_deg, mid, opts)? {
+        if recovers(robot, angle_deg, mid, opts)? {
             lo = mid;
         } else {
             hi = mid;
@@ -125,16 +161,18 @@ fn bisect(
         steps += 1;
         progress.advance();
     }
+    let ratio = |b: f64| if b > 0.0 { lo / b } else { f64::INFINITY };
     Ok(DirectionResult {
         angle_deg,
         survived_ns: lo,
         fell_ns: hi,
         bound_ns: bound,
-        ratio: if bound > 0.0 {
-            lo / bound
-        } else {
-            f64::INFINITY
-        },
+        ratio: ratio(bound),
+        bound_impulsive_ns: bounds.impulsive,
+        ratio_impulsive: ratio(bounds.impulsive),
+        bound_one_step_ns: bounds.one_step,
+        ratio_one_step: bounds.one_step.map(ratio),
+        steps: 0,
     })
 }
 
@@ -161,7 +199,9 @@ pub fn run_sweep(
     results.sort_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg));
     Ok(SweepResult {
         robot: robot.name.clone(),
+        strategy: "ankle",
         push_duration_s: opts.push_duration,
+        plant_mismatch: !opts.plant.is_ideal(),
         directions: results,
     })
 }
@@ -172,11 +212,24 @@ pub fn write_outputs(result: &SweepResult, dir: &Path) -> Result<(), LabError> {
     let json = serde_json::to_string_pretty(result).map_err(|e| LabError::io(dir, e))?;
     let path = dir.join("sweep.json");
     std::fs::write(&path, json).map_err(|e| LabError::io(&path, e))?;
-    let mut csv = String::from("angle_deg,survived_ns,fell_ns,bound_ns,ratio\n");
+    let mut csv = String::from(
+        "angle_deg,survived_ns,fell_ns,bound_ns,ratio,bound_impulsive_ns,ratio_impulsive,\
+         bound_one_step_ns,ratio_one_step,steps\n",
+    );
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
     for d in &result.directions {
         csv.push_str(&format!(
-            "{:.3},{:.6},{:.6},{:.6},{:.6}\n",
-            d.angle_deg, d.survived_ns, d.fell_ns, d.bound_ns, d.ratio
+            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{}\n",
+            d.angle_deg,
+            d.survived_ns,
+            d.fell_ns,
+            d.bound_ns,
+            d.ratio,
+            d.bound_impulsive_ns,
+            d.ratio_impulsive,
+            opt(d.bound_one_step_ns),
+            opt(d.ratio_one_step),
+            d.steps
         ));
     }
     let path = dir.join("sweep.csv");

@@ -2,8 +2,11 @@
 //! it up; the closed loop is wired here once (sense → `Controller::step` → plant), for the CLI,
 //! the sweeps, the fault campaigns and the tests.
 
+use super::bounds::{self, Bounds};
 use super::metrics::{PredictionError, TickTimes, TrialMetrics};
-use super::{bounds, scenario, LabError};
+use super::plant::PlantConfig;
+use super::recovery::{Recovery, RecoveryCriteria, RecoveryWatch};
+use super::{scenario, LabError};
 use crate::Controller;
 use nalgebra::{Vector2, Vector3};
 use robots::Robot;
@@ -22,22 +25,18 @@ pub struct TrialOptions {
     pub push_duration: f64,
     /// Pushed frame (default: the config's torso frame).
     pub push_link: Option<String>,
-    /// Trial length (s).
+    /// Trial length (s); recovery is judged only when it leaves the settle window after the push.
     pub duration: f64,
-    /// Ground friction override.
+    /// Ground friction override (plant and contacts' μ alike).
     pub friction: Option<f64>,
-    /// Seed of noise.
+    /// Seed of every random draw (noise, random mass perturbations).
     pub seed: u64,
-    /// Sensor noise on (encoders 1 mrad, velocities 0.01 rad/s, IMU 2 mrad, gyro 0.01 rad/s).
-    pub noise: bool,
-    /// Actuator delay in control periods.
-    pub delay: usize,
+    /// How the plant differs from the controller's model (default: its twin).
+    pub plant: PlantConfig,
+    /// What counts as recovered.
+    pub recovery: RecoveryCriteria,
     /// Log every N ticks to the recording.
     pub log_every: usize,
-    /// Scale of the actuators' effort limits in the plant (torque saturation fault).
-    pub effort_scale: f64,
-    /// A low-friction patch: the named contact's points get this friction coefficient.
-    pub patch: Option<(String, f64)>,
     /// At the push start, re-make the first contact with a force ramp of this duration (s): the
     /// push lands while that foot's force bound ramps up from zero.
     pub ramp_at_push: Option<f64>,
@@ -52,14 +51,12 @@ impl Default for TrialOptions {
             push_start: 1.0,
             push_duration: 0.1,
             push_link: None,
-            duration: 4.0,
+            duration: 4.5,
             friction: None,
             seed: 0,
-            noise: false,
-            delay: 0,
+            plant: PlantConfig::ideal(),
+            recovery: RecoveryCriteria::default(),
             log_every: 1,
-            effort_scale: 1.0,
-            patch: None,
             ramp_at_push: None,
             clarabel_only: false,
         }
@@ -79,25 +76,41 @@ pub struct PushSummary {
     pub impulse_ns: f64,
 }
 
-/// The result of a trial (`wbc balance --json`).
+/// The result of a trial (`wbc balance --json`; keys of DESIGN.md).
 #[derive(Clone, Debug, Serialize)]
 pub struct TrialSummary {
     /// Robot name.
     pub robot: String,
-    /// Survived the whole run.
+    /// No fall over the ticks run.
     pub survived: bool,
+    /// At rest at the end (see [`super::recovery`]); `None` when the run was interrupted or
+    /// ended before the settle window after the push.
+    pub recovered: Option<bool>,
+    /// The recovery figures and the failed conditions.
+    pub recovery: Recovery,
     /// Time of the fall.
     pub fell_at_s: Option<f64>,
     /// Why it fell.
     pub fall_reason: Option<String>,
+    /// When a stop request (Ctrl-C) ended the run early.
+    pub interrupted_at_s: Option<f64>,
     /// Length of the run (s).
     pub duration_s: f64,
     /// The push.
     pub push: PushSummary,
-    /// LIP capture-point bound for the push direction (N·s).
+    /// The LIP bounds for this push's direction and duration, on the plant's model (its true
+    /// mass and CoM when it differs from the controller's).
+    pub bounds_ns: Bounds,
+    /// `bounds_ns.finite_push`, the yardstick.
     pub capture_point_bound_ns: f64,
-    /// Impulse / bound.
+    /// Impulse / the finite-push bound.
     pub impulse_to_bound: f64,
+    /// "ankle" (no stepping).
+    pub strategy: &'static str,
+    /// Steps taken (none with the ankle strategy).
+    pub steps: Vec<()>,
+    /// Whether the plant differed from the model (a `[plant]` table or `--plant`).
+    pub plant_mismatch: bool,
     /// Peak CoM distance from its initial position (m).
     pub peak_com_error_m: f64,
     /// Peak capture-point excursion from its initial position (m).
@@ -106,6 +119,8 @@ pub struct TrialSummary {
     pub min_capture_point_margin_m: f64,
     /// Controller tick time.
     pub tick_us: TickTimes,
+    /// Ticks longer than the control period.
+    pub deadline_misses: usize,
     /// Mean clarabel iterations per solved tick (0 on ticks the active set settled).
     pub qp_iterations_mean: f64,
     /// Share of ticks the exact active-set solve settled (the rest went to clarabel).
@@ -119,6 +134,10 @@ pub struct TrialSummary {
     pub log_us_mean: f64,
     /// Ticks whose QP did not solve (fallbacks).
     pub qp_failures: usize,
+    /// Ticks a lower hierarchy level failed (the higher levels' solution was applied).
+    pub level_failures: usize,
+    /// Ticks whose joint velocity bounds gave way to the position bounds.
+    pub joint_bound_conflict_ticks: usize,
     /// Plant versus prediction.
     pub prediction_error: PredictionError,
     /// Recording path.
@@ -153,50 +172,33 @@ pub trait TickObserver {
     }
 }
 
-/// The plant's configuration for a trial's options: control period, seed, sensor noise,
-/// actuator delay and effort scale.
-fn plant_config(robot: &Robot, opts: &TrialOptions, dt: f64) -> SimConfig {
+/// The plant of a trial: the model perturbed and the simulator configured by the options'
+/// [`PlantConfig`], standing, with its friction patches and its push.
+fn plant(robot: &Robot, q0: &[f64], opts: &TrialOptions, dt: f64) -> Result<Simulator, LabError> {
+    let p = &opts.plant;
+    p.validate()?;
+    let model = p.perturbed_model(&robot.model, opts.seed)?;
     let mut config = SimConfig {
         control_period: dt,
         seed: opts.seed,
         ..SimConfig::default()
     };
-    if opts.noise {
-        config.sensors = sim::Sensors {
-            q_std: 1e-3,
-            v_std: 1e-2,
-            orientation_std: 2e-3,
-            gyro_std: 1e-2,
-        };
-    }
-    config.actuators.delay_periods = opts.delay;
-    if opts.effort_scale != 1.0 {
-        let m = &robot.model;
-        config.actuators.effort_limits = Some(
-            (0..m.n_actuated())
-                .map(|i| m.actuated_joint(i).effort_limit * opts.effort_scale)
-                .collect(),
-        );
-    }
-    config
-}
-
-/// The plant of a trial: standing, with its low-friction patch and its push.
-fn plant(robot: &Robot, q0: &[f64], opts: &TrialOptions, dt: f64) -> Result<Simulator, LabError> {
-    let mut plant = scenario::simulator(robot, q0, plant_config(robot, opts, dt), opts.friction)?;
-    if let Some((name, mu)) = &opts.patch {
-        let prefix = format!("{name}_");
+    p.apply(&model, &mut config);
+    let friction = opts.friction.or(p.ground.friction);
+    let mut plant = scenario::plant_simulator(robot, model, q0, config, friction)?;
+    for patch in &p.patches {
+        let prefix = format!("{}_", patch.contact);
         let idx: Vec<usize> = (0..plant.contact_points().len())
             .filter(|&i| plant.contact_points()[i].name.starts_with(&prefix))
             .collect();
         if idx.is_empty() {
-            return Err(LabError::Option {
-                option: "low-friction patch",
-                reason: format!("no contact named '{name}'"),
+            return Err(LabError::Plant {
+                key: "patches.contact".into(),
+                reason: format!("no contact named '{}'", patch.contact),
             });
         }
         for i in idx {
-            plant.set_point_friction(i, Some(*mu));
+            plant.set_point_friction(i, Some(patch.friction));
         }
     }
     let frame = opts
@@ -226,16 +228,24 @@ pub fn run_trial(
     ctrl.settings.active_set = !opts.clarabel_only;
     let mut plant = plant(robot, q0.as_slice(), opts, dt)?;
     let ticks = (opts.duration / dt).round() as usize;
-    let mut metrics = TrialMetrics::with_capacity(ticks);
-    let mut fell: Option<(f64, String)> = None;
-    let ramp_tick = opts
-        .ramp_at_push
-        .map(|_| (opts.push_start / dt).round() as usize);
+    let mut metrics = TrialMetrics::new(&ctrl, ticks, PREDICTION_SETTLE_S.min(opts.push_start));
+    let mut watch = RecoveryWatch::new(&plant, opts.recovery);
+    let mut end = TrialEnd::Completed;
+    let push_tick = (opts.push_start / dt).round() as usize;
     for tick in 0..ticks {
-        if let (true, Some(ramp)) = (Some(tick) == ramp_tick, opts.ramp_at_push) {
-            remake_first_contact(&mut ctrl, ramp)?;
+        if tick == push_tick {
+            watch.mark_push_start(&plant);
+            if let Some(ramp) = opts.ramp_at_push {
+                remake_first_contact(&mut ctrl, ramp)?;
+            }
         }
-        closed_loop_tick(&mut ctrl, &mut plant, &mut metrics, opts.delay == 0)?;
+        closed_loop_tick(
+            &mut ctrl,
+            &mut plant,
+            &mut metrics,
+            opts.plant.compute_latency,
+        )?;
+        watch.observe(&plant);
         let (hull, xi) = balance_state(&ctrl, &plant);
         metrics.record_balance(&ctrl.data().com, &xi, &hull);
         if let Some(obs) = observer.as_deref_mut() {
@@ -253,15 +263,38 @@ pub fn run_trial(
             }
         }
         if let Some(reason) = plant.fallen() {
-            fell = Some((plant.time(), reason.to_string()));
+            end = TrialEnd::Fell(plant.time(), reason.to_string());
             break;
         }
-        if super::stop_requested() {
+        if super::stop_requested() && tick + 1 < ticks {
+            end = TrialEnd::Interrupted(plant.time());
             break;
         }
     }
     let recording = observer.and_then(|o| o.destination());
-    Ok(summarise(robot, opts, &metrics, ticks, fell, recording))
+    let recovery = watch.judge(&plant, matches!(end, TrialEnd::Fell(..)));
+    let dir = Vector2::new(opts.push_force.x, opts.push_force.y);
+    let bounds = bounds::standing_bounds_of(robot, plant.model(), &dir, opts.push_duration);
+    Ok(summarise(
+        robot,
+        opts,
+        &metrics,
+        end,
+        (recovery, bounds),
+        recording,
+    ))
+}
+
+/// The prediction is compared from this time on (s): the standing start's first ticks settle the
+/// contact law's penetration and are not the controller's doing.
+pub const PREDICTION_SETTLE_S: f64 = 0.5;
+
+/// How a trial ended.
+#[derive(Clone, Debug)]
+enum TrialEnd {
+    Completed,
+    Fell(f64, String),
+    Interrupted(f64),
 }
 
 /// Re-makes the first contact with a force ramp of `ramp` seconds (a push that lands while one
@@ -285,35 +318,37 @@ pub struct SensedTick {
 }
 
 /// The closed loop, wired once: sense → [`Controller::step`] (timed) → actuate one control period.
-/// The command is then `ctrl.command()`, the plant's period `plant.last_report()`.
+/// With `compute_latency`, a tick that overran the control period delays its command by the
+/// overrun. The command is then `ctrl.command()`, the plant's period `plant.last_report()`.
 pub fn closed_loop_step(
     ctrl: &mut Controller,
     plant: &mut Simulator,
+    compute_latency: bool,
 ) -> Result<SensedTick, LabError> {
     let (q, v) = plant.sense();
     let t0 = Instant::now();
     let cmd = ctrl.step(q.as_slice(), v.as_slice())?;
     let tick_us = t0.elapsed().as_secs_f64() * 1e6;
-    plant.step(cmd.tau.as_slice())?;
+    let overrun = if compute_latency {
+        (tick_us * 1e-6 - plant.config.control_period).max(0.0)
+    } else {
+        0.0
+    };
+    plant.step_with_latency(cmd.tau.as_slice(), overrun)?;
     Ok(SensedTick { q, v, tick_us })
 }
 
-/// One tick of a trial: [`closed_loop_step`], its metrics, and the prediction compared when the
-/// plant applied exactly what was commanded (`undelayed`) and the tick solved.
+/// One tick of a trial: [`closed_loop_step`] and its metrics.
 fn closed_loop_tick(
     ctrl: &mut Controller,
     plant: &mut Simulator,
     metrics: &mut TrialMetrics,
-    undelayed: bool,
+    compute_latency: bool,
 ) -> Result<(), LabError> {
-    let sensed = closed_loop_step(ctrl, plant)?;
+    let sensed = closed_loop_step(ctrl, plant, compute_latency)?;
     let cmd = ctrl.command();
-    metrics.record_command(sensed.tick_us, cmd);
-    if cmd.status.is_solved() && undelayed {
-        let dt = plant.config.control_period;
-        let pushed = plant.pushes().iter().any(|p| p.active(plant.time() - dt));
-        metrics.record_prediction(plant, cmd, pushed);
-    }
+    metrics.record_command(sensed.tick_us, plant.config.control_period, cmd);
+    metrics.record_prediction(plant, cmd);
     Ok(())
 }
 
@@ -333,19 +368,31 @@ fn summarise(
     robot: &Robot,
     opts: &TrialOptions,
     m: &TrialMetrics,
-    ticks: usize,
-    fell: Option<(f64, String)>,
+    end: TrialEnd,
+    (recovery, bounds): (Recovery, Bounds),
     recording: Option<String>,
 ) -> TrialSummary {
     let impulse = opts.push_force.norm() * opts.push_duration;
-    let dir = Vector2::new(opts.push_force.x, opts.push_force.y);
-    let bound = bounds::standing_bound(robot, &dir);
     let (solve, assemble, log) = m.means_us();
+    let (fell, interrupted) = match &end {
+        TrialEnd::Completed => (None, None),
+        TrialEnd::Fell(t, r) => (Some((*t, r.clone())), None),
+        TrialEnd::Interrupted(t) => (None, Some(*t)),
+    };
+    let judged = opts.duration >= opts.push_start + opts.push_duration + opts.recovery.settle;
+    let recovered = match (&end, judged) {
+        (TrialEnd::Fell(..), _) => Some(false),
+        (TrialEnd::Completed, true) => Some(recovery.failed.is_empty()),
+        _ => None,
+    };
     TrialSummary {
         robot: robot.name.clone(),
-        survived: fell.is_none() && m.ticks == ticks,
+        survived: fell.is_none(),
+        recovered,
+        recovery,
         fell_at_s: fell.as_ref().map(|f| f.0),
         fall_reason: fell.map(|f| f.1),
+        interrupted_at_s: interrupted,
         duration_s: m.ticks as f64 * 1e-3,
         push: PushSummary {
             force_n: [opts.push_force.x, opts.push_force.y, opts.push_force.z],
@@ -353,22 +400,29 @@ fn summarise(
             duration_s: opts.push_duration,
             impulse_ns: impulse,
         },
-        capture_point_bound_ns: bound,
-        impulse_to_bound: if bound > 0.0 {
-            impulse / bound
+        bounds_ns: bounds,
+        capture_point_bound_ns: bounds.finite_push,
+        impulse_to_bound: if bounds.finite_push > 0.0 {
+            impulse / bounds.finite_push
         } else {
             f64::INFINITY
         },
+        strategy: "ankle",
+        steps: Vec::new(),
+        plant_mismatch: !opts.plant.is_ideal(),
         peak_com_error_m: m.peak_com,
         peak_capture_point_excursion_m: m.peak_xi,
         min_capture_point_margin_m: m.min_margin,
         tick_us: TickTimes::of(&m.tick_us),
+        deadline_misses: m.deadline_misses,
         qp_iterations_mean: m.iterations_mean(),
         active_set_share: m.active_set_ticks as f64 / m.ticks.max(1) as f64,
         qp_solve_us_mean: solve,
         assemble_us_mean: assemble,
         log_us_mean: log,
         qp_failures: m.failures,
+        level_failures: m.level_failures,
+        joint_bound_conflict_ticks: m.joint_bound_conflict_ticks,
         prediction_error: m.prediction(),
         recording,
         ticks: m.ticks,

@@ -65,8 +65,16 @@ pub fn series_names(model: &Model) -> Vec<(&'static str, Vec<String>)> {
             vec!["kinetic (J)".into(), "potential (J)".into()],
         ),
         (
-            "plots/prediction",
-            vec!["‖q̈_plant − q̈_QP‖".into(), "‖F_plant − F_QP‖ (N)".into()],
+            "plots/prediction/qdd",
+            if model.has_free_flyer() {
+                vec![
+                    "base linear q̈ error RMS (m/s²)".into(),
+                    "base angular q̈ error RMS (rad/s²)".into(),
+                    "joint q̈ error RMS (rad/s²)".into(),
+                ]
+            } else {
+                vec!["joint q̈ error RMS (rad/s²)".into()]
+            },
         ),
     ]
 }

@@ -4,6 +4,7 @@
 use super::layout::{FORCE_SCALE, PUSH_SCALE};
 use super::scene::{quat, v3};
 use super::Recorder;
+use crate::contact_wrench::{foot_wrench, wrench_error};
 use crate::controller::Controller;
 use crate::SolvePath;
 use dynamics::Data;
@@ -231,29 +232,46 @@ impl Recorder {
         let _ = self.rec.log("plots/tracking", &rerun::Scalars::new(errs));
     }
 
-    /// Plant versus prediction (with a plant) and the energy.
+    /// Plant versus prediction (with a plant) and the energy: the q̈ error RMS of the base's
+    /// linear (m/s²) and angular (rad/s²) coordinates and of the joints, apart (one RMS over
+    /// all would mix units), and each foot's net-force (N), moment (N·m) and CoP (m) error.
     fn log_prediction_and_energy(&self, frame: &TickFrame) {
         let ctrl = frame.controller;
         let model = ctrl.model();
         let cmd = ctrl.command();
         if let Some(p) = frame.plant {
-            let e_qdd: f64 = p
-                .qdd
-                .iter()
-                .zip(cmd.qdd.iter())
-                .map(|(a, b)| (a - b).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            let e_f: f64 = p
-                .contact_forces
-                .iter()
-                .zip(&cmd.forces)
-                .map(|(a, b)| (a - b).norm_squared())
-                .sum::<f64>()
-                .sqrt();
+            let rms = |r: std::ops::Range<usize>| {
+                let n = r.len().max(1) as f64;
+                (r.map(|k| (p.qdd.get(k).copied().unwrap_or(0.0) - cmd.qdd[k]).powi(2))
+                    .sum::<f64>()
+                    / n)
+                    .sqrt()
+            };
+            let nv = model.nv;
+            let off = model.actuated_offset();
+            let groups = if model.has_free_flyer() {
+                vec![rms(0..3), rms(3..6), rms(off..nv)]
+            } else {
+                vec![rms(off..nv)]
+            };
             let _ = self
                 .rec
-                .log("plots/prediction", &rerun::Scalars::new([e_qdd, e_f]));
+                .log("plots/prediction/qdd", &rerun::Scalars::new(groups));
+            let mut start = 0;
+            for c in ctrl.contacts() {
+                let r = start..start + c.local_points().len();
+                start = r.end;
+                if r.end > p.contact_points.len() || r.end > cmd.forces.len() {
+                    continue;
+                }
+                let a = foot_wrench(&p.contact_points[r.clone()], &p.contact_forces[r.clone()]);
+                let b = foot_wrench(&p.contact_points[r.clone()], &cmd.forces[r]);
+                let (ef, em, ec) = wrench_error(&a, &b);
+                let _ = self.rec.log(
+                    format!("plots/prediction/foot/{}", c.name),
+                    &rerun::Scalars::new([ef, em, ec.unwrap_or(f64::NAN)]),
+                );
+            }
         }
         let d = frame.plant.map_or(ctrl.data(), |p| p.data);
         let (ke, pe) = (

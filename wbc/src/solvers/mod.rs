@@ -83,6 +83,15 @@ pub enum SolveError {
         /// What clarabel reported.
         info: conic::ConicInfo,
     },
+    /// The solver's answer failed the constraint check ([`StackedProblem::violation`]), e.g. a
+    /// clarabel `AlmostSolved` too far outside a cone.
+    #[error("solution violates the {} rows by {:.2e}", violation.constraint, violation.amount)]
+    Violated {
+        /// The worst violation.
+        violation: crate::formulation::Violation,
+        /// Active-set rounds used (0 for clarabel).
+        rounds: u32,
+    },
     /// Clarabel rejected the problem data (setup or a value update).
     #[error("clarabel {stage}: {reason}")]
     Clarabel {
@@ -99,7 +108,8 @@ impl SolveError {
         match self {
             SolveError::NotSettled { rounds }
             | SolveError::Singular { rounds }
-            | SolveError::Inaccurate { rounds } => *rounds,
+            | SolveError::Inaccurate { rounds }
+            | SolveError::Violated { rounds, .. } => *rounds,
             _ => 0,
         }
     }

@@ -178,6 +178,13 @@ impl ActiveSet {
                 }
             }
             if self.cone[p] == ConeState::Apex {
+                // The apex (f = 0) is admissible only without a positive minimum normal force
+                // (a ramp can raise f_min while a warm-started guess still sits at the apex).
+                if fmin > 0.0 {
+                    self.cone[p] = ConeState::Interior;
+                    self.normal[p] = Bound::Lower;
+                    ok = false;
+                }
                 continue;
             }
             if fn_ > fmax + tol(fmax) {

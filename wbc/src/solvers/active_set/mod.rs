@@ -304,6 +304,13 @@ impl HqpSolver for ActiveSet {
         let l = problem.layout;
         self.solution[..l.ny()].copy_from_slice(&self.y[..l.ny()]);
         self.solution[l.tau()].copy_from_slice(&self.tau[..l.na]);
+        let violation = problem.violation(&self.solution);
+        if !violation.acceptable() {
+            return Err(SolveError::Violated {
+                violation,
+                rounds: self.rounds,
+            });
+        }
         Ok(SolveReport {
             path: SolvePath::ActiveSet,
             exact: true,

@@ -175,6 +175,14 @@ impl HqpSolver for ConicSolver {
         let i = self.program(model, problem);
         self.last = None;
         let info = self.cache[i].1.solve(model, problem)?;
+        // Solved or AlmostSolved: accepted only when every row holds at the solution.
+        let violation = problem.violation(self.cache[i].1.solution());
+        if !violation.acceptable() {
+            return Err(SolveError::Violated {
+                violation,
+                rounds: 0,
+            });
+        }
         self.last = Some(i);
         Ok(SolveReport {
             path: SolvePath::Clarabel,

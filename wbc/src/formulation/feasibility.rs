@@ -1,0 +1,122 @@
+//! The constraint checker of the stacked problem: how far a decision vector `x = [q̈ | F | τ]`
+//! is from satisfying every row (dynamics, contact motion, force bounds, friction cones, torque
+//! and acceleration bounds, earlier levels). Every solver's answer passes through it before the
+//! controller accepts it: the active set's exact solution and clarabel's `Solved` and
+//! `AlmostSolved` alike. Allocation-free (row by row).
+
+use super::StackedProblem;
+
+/// Largest scaled violation a solution may have to be accepted: each row's violation divided by
+/// `max(1, the row's scale)` (‖h‖∞ for the dynamics, ‖f‖ for a point's bounds and cone, the bound
+/// for a bound). Clarabel's `Solved` is at ~1e-8, its `AlmostSolved` at ~1e-5 (then checked here).
+pub const FEASIBILITY_TOL: f64 = 1e-6;
+
+/// The worst violated constraint of a decision vector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Violation {
+    /// The scaled violation (0 when every row holds).
+    pub amount: f64,
+    /// Which block it is in: "dynamics", "contact motion", "normal force", "friction cone",
+    /// "torque limit", "acceleration bound", "earlier level" (or "none").
+    pub constraint: &'static str,
+}
+
+impl Violation {
+    /// Whether the vector is within [`FEASIBILITY_TOL`].
+    pub fn acceptable(&self) -> bool {
+        self.amount <= FEASIBILITY_TOL
+    }
+
+    fn note(&mut self, amount: f64, constraint: &'static str) {
+        // NaN counts as the worst violation.
+        if amount > self.amount || amount.is_nan() {
+            self.amount = if amount.is_nan() {
+                f64::INFINITY
+            } else {
+                amount
+            };
+            self.constraint = constraint;
+        }
+    }
+}
+
+impl StackedProblem {
+    /// The worst constraint violation of `x` (length `layout.n()`).
+    pub fn violation(&self, x: &[f64]) -> Violation {
+        let l = self.layout;
+        let mut worst = Violation {
+            amount: 0.0,
+            constraint: "none",
+        };
+        if x.len() < l.n() {
+            worst.note(f64::INFINITY, "dynamics");
+            return worst;
+        }
+        let (qdd, tau) = (&x[l.qdd()], &x[l.tau()]);
+        let force = |p: usize| &x[l.force(p)];
+        // Dynamics: M q̈ + h − Sᵀτ − Σ J_pᵀ f_p = 0.
+        let scale = self.nle.amax().max(1.0);
+        for r in 0..l.nv {
+            let mut res = self.nle[r];
+            for (c, a) in qdd.iter().enumerate() {
+                res += self.mass_matrix[(r, c)] * a;
+            }
+            if r >= l.actuated_offset {
+                res -= tau[r - l.actuated_offset];
+            }
+            for (p, jac) in self.point_jacobians.iter().enumerate().take(l.np) {
+                let f = force(p);
+                res -= jac[(0, r)] * f[0] + jac[(1, r)] * f[1] + jac[(2, r)] * f[2];
+            }
+            worst.note(res.abs() / scale, "dynamics");
+        }
+        // Contact motion: J_c q̈ = r_c.
+        for r in 0..l.n_motion {
+            let mut res = -self.motion_rhs[r];
+            for (c, a) in qdd.iter().enumerate() {
+                res += self.motion_jacobian[(r, c)] * a;
+            }
+            worst.note(
+                res.abs() / self.motion_rhs[r].abs().max(1.0),
+                "contact motion",
+            );
+        }
+        for p in 0..l.np {
+            let f = force(p);
+            let [n, t1, t2] = &self.point_frames[p];
+            let dot = |u: &nalgebra::Vector3<f64>| u.x * f[0] + u.y * f[1] + u.z * f[2];
+            let (fn_, ft) = (dot(n), dot(t1).hypot(dot(t2)));
+            let s = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt().max(1.0);
+            worst.note(
+                (self.fmin[p] - fn_).max(fn_ - self.fmax[p]) / s,
+                "normal force",
+            );
+            worst.note((ft - self.mu[p] * fn_) / s, "friction cone");
+        }
+        for (i, t) in tau.iter().enumerate() {
+            let m = self.tau_max[i];
+            worst.note((t.abs() - m) / m.max(1.0), "torque limit");
+        }
+        if l.joint_limits {
+            for i in 0..l.na {
+                let a = qdd[l.actuated_dof(i)];
+                let (lo, hi) = (self.qdd_lo[i], self.qdd_hi[i]);
+                worst.note((lo - a) / lo.abs().max(1.0), "acceleration bound");
+                worst.note((a - hi) / hi.abs().max(1.0), "acceleration bound");
+            }
+        }
+        for level in self.earlier_levels() {
+            let mut sq = 0.0;
+            for r in 0..level.a.nrows() {
+                let mut e = -level.b[r];
+                for (c, a) in qdd.iter().enumerate() {
+                    e += level.a[(r, c)] * a;
+                }
+                sq += e * e;
+            }
+            let bound = level.bound();
+            worst.note((sq.sqrt() - bound) / bound.max(1.0), "earlier level");
+        }
+        worst
+    }
+}
