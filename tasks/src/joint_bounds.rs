@@ -9,7 +9,8 @@
 //!   `ā` it is assumed to have, `v' ≤ √(2 ā (q_max − q'))`. With `x = v'` this is the quadratic
 //!   `x² + ā dt x − ā (2 (q_max − q) − dt v) ≤ 0`, so
 //!   `a ≤ (x⁺ − v)/dt`, `x⁺ = ½ (−ā dt + √(ā² dt² + 4 ā (2 (q_max − q) − dt v)))`;
-//!   a state already past viability (negative discriminant) gets the full deceleration `−ā`;
+//!   a state already past viability (negative discriminant), or past the limit, gets the full
+//!   deceleration `−ā`;
 //! - **velocity**: `|v'| ≤ v_max`, `a ∈ [(−v_max − v)/dt, (v_max − v)/dt]`.
 //!
 //! `ā` is an assumption for braking only: it bounds the braking distance, not the joint's
@@ -71,6 +72,12 @@ impl JointBounds {
             return f64::INFINITY;
         }
         let (dt, a) = (self.dt, self.max_acceleration);
+        if gap < 0.0 {
+            // Past the limit (a state the bounds never lead to, but a sensed one can be): come
+            // back at the assumed deceleration rather than within one period (which would ask
+            // for thousands of rad/s² and make the problem infeasible).
+            return -a;
+        }
         let position = 2.0 * (gap - dt * v) / (dt * dt);
         let disc = a * a * dt * dt + 4.0 * a * (2.0 * gap - dt * v);
         let viability = if disc >= 0.0 {

@@ -6,7 +6,8 @@ use wbc::Controller;
 
 /// Checks every constraint of the controller's last tick at (q, v) on its command, from the
 /// dynamics recomputed here: the dynamics rows to 1e-6 relative, contact accelerations to 1e-6,
-/// every friction cone, normal-force bound and torque limit to 1e-7.
+/// every friction cone, normal-force bound and torque limit to 1e-7, and (with joint limits on)
+/// every actuated joint's acceleration within its viable bounds to 1e-7.
 pub fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), String> {
     let model = ctrl.model();
     let cmd = ctrl.command();
@@ -92,6 +93,25 @@ pub fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), 
     for (i, t) in cmd.tau.iter().enumerate() {
         if t.abs() > ctrl.torque_limits()[i] * (1.0 + 1e-7) {
             return Err(format!("torque {i} = {t} above its limit"));
+        }
+    }
+    if ctrl.settings.joint_limits {
+        let na = model.n_actuated();
+        let (mut lo, mut hi) = (vec![0.0; na], vec![0.0; na]);
+        tasks::JointBounds {
+            dt: ctrl.settings.dt,
+            max_acceleration: ctrl.settings.joint_max_acceleration,
+        }
+        .fill(model, q, v, &mut lo, &mut hi);
+        for i in 0..na {
+            let a = cmd.qdd[off + i];
+            let tol = |b: f64| 1e-7 * b.abs().max(1.0);
+            if a > hi[i] + tol(hi[i]) || a < lo[i] - tol(lo[i]) {
+                return Err(format!(
+                    "joint {i} acceleration {a} outside [{}, {}]",
+                    lo[i], hi[i]
+                ));
+            }
         }
     }
     Ok(())

@@ -73,15 +73,20 @@ fn difference(fast: &Controller, b: &Command, eps: f64) -> Difference {
 /// Agreement bounds. The optimum is unique (the Hessian is positive definite on y = [q̈ | F]) and
 /// the active set returns it to a KKT residual below 1e-9, so the differences are clarabel's. It
 /// stops when its gap and residuals are below ε (relative), so its objective is within about
-/// ε max(1, |J|) of the optimum: the active set's objective may not exceed it by more
-/// (`OBJECTIVE_BOUND`, in those units). By strong convexity a feasible point's distance from the
+/// ε max(1, |J|) of the optimum — plus what its residual infeasibility buys: its point is feasible
+/// to ~1e-13 absolute in the dynamics rows, whose multipliers (the rows' prices, ~10) make that
+/// worth ~1e-12 of objective, as much as ε|J| itself. The active set's objective may not exceed
+/// clarabel's by more than 10 units (`OBJECTIVE_BOUND`, the same 10× allowance for clarabel's
+/// infeasibility as the metric's; measured: 0.03 with no minimum normal force, 3.1 on the biped
+/// with every corner's 1 % minimum load active, where clarabel's point is feasible to 3e-16
+/// relative and the two objectives differ by 4e-12 absolute). By strong convexity a feasible point's distance from the
 /// optimum in the cost's metric, `½‖y − y*‖²_H`, is at most its objective excess, so clarabel's point
 /// lies within a few ε|J| of the active set's (`METRIC_BOUND`, 10× for its residual
 /// infeasibility). In that metric the force split between the corners of one sole weighs only
 /// w_F = 1e-5, so forces and torques may differ by √(2·10ε|J|/w_F) (≈ 1e-6 relative at ε = 1e-12,
 /// 10× more at 1e-10, as measured: recorded, not asserted separately); q̈, weighted by the tasks,
 /// agrees to 1e-6 relative (scaled by √(ε/1e-12)).
-const OBJECTIVE_BOUND: f64 = 1.0;
+const OBJECTIVE_BOUND: f64 = 10.0;
 const METRIC_BOUND: f64 = 10.0;
 const QDD_TOL: f64 = 1e-6;
 

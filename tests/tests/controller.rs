@@ -41,27 +41,27 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
 
     #[test]
-    fn solved_ticks_satisfy_every_constraint_biped(seed: u64, scale in 0.001f64..0.08) {
+    fn perturbed_states_solve_and_satisfy_every_constraint_biped(seed: u64, scale in 0.001f64..0.08) {
         let robot = biped();
         let (mut ctrl, q0) = controller(&robot);
         let (q, v) = perturbed_state(&robot, &q0, seed, scale);
         let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
         prop_assert!(cmd.tau.iter().all(|t| t.is_finite()));
-        if cmd.status.is_solved() {
-            check_constraints(&ctrl, q.as_slice(), v.as_slice()).map_err(TestCaseError::fail)?;
-        }
+        // Every such state is feasible (a standing robot, mildly perturbed): it must solve.
+        prop_assert!(cmd.status == Status::Solved, "{:?} {:?}", cmd.status, cmd.stats);
+        check_constraints(&ctrl, q.as_slice(), v.as_slice()).map_err(TestCaseError::fail)?;
     }
 
     #[test]
-    fn solved_ticks_satisfy_every_constraint_solo12(seed: u64, scale in 0.001f64..0.08) {
+    fn perturbed_states_solve_and_satisfy_every_constraint_solo12(seed: u64, scale in 0.001f64..0.08) {
         let robot = Robot::builtin("solo12").unwrap();
         let (mut ctrl, q0) = controller(&robot);
         let (q, v) = perturbed_state(&robot, &q0, seed, scale);
         let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
         prop_assert!(cmd.tau.iter().all(|t| t.is_finite()));
-        if cmd.status.is_solved() {
-            check_constraints(&ctrl, q.as_slice(), v.as_slice()).map_err(TestCaseError::fail)?;
-        }
+        // Every such state is feasible (a standing robot, mildly perturbed): it must solve.
+        prop_assert!(cmd.status == Status::Solved, "{:?} {:?}", cmd.status, cmd.stats);
+        check_constraints(&ctrl, q.as_slice(), v.as_slice()).map_err(TestCaseError::fail)?;
     }
 }
 

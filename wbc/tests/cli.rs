@@ -124,10 +124,20 @@ fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
     ]);
     for key in [
         "survived",
+        "recovered",
+        "recovery",
         "fell_at_s",
+        "fall_reason",
+        "interrupted_at_s",
         "duration_s",
         "push",
+        "bounds_ns",
         "capture_point_bound_ns",
+        "impulse_to_bound",
+        "strategy",
+        "steps",
+        "deadline_misses",
+        "active_set_share",
         "peak_com_error_m",
         "tick_us",
         "qp_iterations_mean",
@@ -138,9 +148,28 @@ fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
         assert!(j.get(key).is_some(), "missing key {key}");
     }
     assert_eq!(j["survived"], true);
-    assert!(j["fell_at_s"].is_null());
+    // 2 s with the push at 1 s: too short a settle window to judge recovery.
+    assert!(j["recovered"].is_null(), "{}", j["recovered"]);
+    assert!(j["fell_at_s"].is_null() && j["interrupted_at_s"].is_null());
     assert!((j["push"]["impulse_ns"].as_f64().unwrap() - 12.0).abs() < 1e-9);
-    assert!(j["capture_point_bound_ns"].as_f64().unwrap() > 12.0);
+    let b = &j["bounds_ns"];
+    assert_eq!(j["capture_point_bound_ns"], b["finite_push"]);
+    assert!(b["finite_push"].as_f64().unwrap() > b["impulsive"].as_f64().unwrap());
+    assert!(b["one_step"].is_null() && b["n_step"].is_null());
+    assert_eq!(j["strategy"], "ankle");
+    for key in [
+        "com_speed_mps",
+        "capture_point_margin_m",
+        "max_slip_m",
+        "joint_limit_excess_rad",
+    ] {
+        assert!(j["recovery"][key].is_number(), "recovery.{key}");
+    }
+    let p = &j["prediction_error"];
+    assert!(
+        p["coordinates"].as_array().unwrap().len() == 25
+            && p["feet"].as_array().unwrap().len() == 2
+    );
     for k in ["mean", "p99", "max"] {
         assert!(j["tick_us"][k].as_f64().unwrap() > 0.0);
     }
@@ -157,6 +186,8 @@ fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
         "/world/contacts_sim/right_foot_3",
         "/plots/qp/time_us",
         "/plots/qp/iterations",
+        "/plots/prediction/qdd",
+        "/plots/prediction/foot/left_foot",
     ] {
         assert!(
             rows.contains_key(path),
@@ -334,7 +365,7 @@ fn push_sweep_record_worst_writes_readable_recordings() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    for tag in ["survived", "fell"] {
+    for tag in ["recovered", "not_recovered"] {
         let f = dir.join(format!("recordings/dir_000.0_{tag}.rrd"));
         let rows = wbc::record::readback::entity_rows(&f.to_string_lossy()).unwrap();
         assert!(rows["/plots/qp/time_us"] > 100, "{tag}");
@@ -410,4 +441,40 @@ fn clarabel_only_turns_the_active_set_off_and_survives_the_same_push() {
         full["peak_com_error_m"].as_f64().unwrap(),
     );
     assert!((a - b).abs() < 1e-3 * b, "{a} vs {b}");
+}
+
+#[test]
+fn the_default_run_recovers_and_says_so() {
+    let j = balance_json(["--no-save"]);
+    assert_eq!(j["recovered"], true, "{}", j["recovery"]);
+    assert!(j["recovery"]["failed"].as_array().unwrap().is_empty());
+    assert!(j["duration_s"].as_f64().unwrap() >= 4.1);
+}
+
+#[test]
+fn an_interrupted_run_says_so_and_does_not_judge_recovery() {
+    let child = wbc()
+        .args(["balance", "--no-save", "--json", "--duration", "60"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let t = j["interrupted_at_s"].as_f64().expect("interrupted_at_s");
+    assert!(t > 0.0 && t < 60.0, "{t}");
+    assert!(j["recovered"].is_null());
+    assert!((j["duration_s"].as_f64().unwrap() - t).abs() < 2e-3);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("INTERRUPTED at"));
 }

@@ -1,0 +1,287 @@
+//! Results that mean what they say: recovery against the finite-push bound (on a plant that is
+//! not the model's twin), recovered versus survived, joint limits in closed loop, a failed
+//! hierarchy level, the constraint checker on AlmostSolved answers.
+
+use dynamics::{Data, Model};
+use nalgebra::{DVector, Vector3};
+use robots::Robot;
+use tasks::{PostureTask, Task, TaskContext, TaskRows};
+use wbc::lab::faults::{reference_mismatch, run_faults};
+use wbc::lab::sweep::{direction_trial, run_sweep, SweepOptions};
+use wbc::lab::trial::run_trial;
+use wbc::{Controller, Settings, Status};
+
+fn biped() -> Robot {
+    Robot::builtin("biped").unwrap()
+}
+
+/// The claim of the README: on a plant with +10 % link masses, the base CoM 2 cm forward and
+/// joint friction, the biped recovers (at rest 3 s after a 0.1 s push) from 0.80–1.05 × the
+/// finite-push 0-step bound of the plant in every one of 8 directions. Eight bisection steps
+/// from 1.5 × the bound resolve the ratio to 1.5/2⁷ = 0.012 (the weakest direction, 135°, is at
+/// 0.82 with nine steps).
+#[test]
+fn biped_recovers_within_the_band_of_the_finite_push_bound_on_a_mismatched_plant() {
+    let opts = SweepOptions {
+        directions: 8,
+        steps: 8,
+        plant: reference_mismatch(),
+        ..Default::default()
+    };
+    let result = run_sweep(&biped(), &opts, &()).unwrap();
+    assert!(result.plant_mismatch);
+    for d in &result.directions {
+        assert!(
+            (0.80..=1.05).contains(&d.ratio),
+            "{:.0}°: recovered {:.2} N·s = {:.3} of the finite-push bound {:.2} N·s",
+            d.angle_deg,
+            d.survived_ns,
+            d.ratio,
+            d.bound_ns
+        );
+    }
+}
+
+/// On the model's twin (no joint friction at all) the backward diagonals are limited by the
+/// trailing foot sliding more than 1 cm, not by balance: the README states 0.66 there. This test
+/// holds the twin to what it does, so that a regression shows.
+#[test]
+fn biped_on_the_ideal_twin_recovers_at_least_0_6_of_the_finite_push_bound() {
+    let opts = SweepOptions {
+        directions: 8,
+        steps: 6,
+        ..Default::default()
+    };
+    let result = run_sweep(&biped(), &opts, &()).unwrap();
+    for d in &result.directions {
+        assert!(
+            (0.60..=1.05).contains(&d.ratio),
+            "{:.0}°: {:.3} of the finite-push bound",
+            d.angle_deg,
+            d.ratio
+        );
+    }
+}
+
+/// Just above the recovery limit sideways the capture point ends outside the polygon: the
+/// robot has not fallen by 2.5 s ("survived"), and is not recovered when the run is long enough
+/// to tell.
+#[test]
+fn a_capture_point_just_outside_the_polygon_survives_2_5_s_but_does_not_recover() {
+    let robot = biped();
+    let opts = SweepOptions {
+        directions: 4,
+        steps: 9,
+        shard: (1, 4), // 90°
+        plant: reference_mismatch(),
+        ..Default::default()
+    };
+    let result = run_sweep(&robot, &opts, &()).unwrap();
+    let d = &result.directions[0];
+    assert_eq!(d.angle_deg, 90.0);
+    // The smallest impulse found not to recover, within 0.3 % of the largest that does.
+    assert!(d.fell_ns - d.survived_ns < 0.01 * d.bound_ns, "{d:?}");
+    let mut trial = direction_trial(d.angle_deg, d.fell_ns, &opts);
+    trial.duration = 2.5;
+    let short = run_trial(&robot, &trial, None).unwrap();
+    assert!(short.survived, "{short:?}");
+    assert_eq!(short.recovered, None, "2.5 s is too short to judge");
+    // The capture point left the polygon (and has been diverging since, slowly enough not to
+    // fall by 2.5 s).
+    assert!(
+        short.min_capture_point_margin_m < 0.0,
+        "capture point margin {}",
+        short.min_capture_point_margin_m
+    );
+    trial.duration = 6.0;
+    let long = run_trial(&robot, &trial, None).unwrap();
+    assert_eq!(long.recovered, Some(false), "{:?}", long.recovery);
+    assert!(!long.recovery.failed.is_empty());
+}
+
+/// The acceptance mismatch at 0.6 × the finite-push bound, 8 directions: every trial recovers.
+#[test]
+fn a_mismatched_plant_recovers_from_0_6_of_the_bound_in_8_directions() {
+    let faults = vec![(
+        "acceptance mismatch",
+        wbc::lab::trial::TrialOptions {
+            plant: reference_mismatch(),
+            ..Default::default()
+        },
+    )];
+    let r = &run_faults(&biped(), 8, 0.6, faults).unwrap()[0];
+    assert_eq!(
+        r.recovered, 8,
+        "not recovered in directions {:?}",
+        r.not_recovered_deg
+    );
+}
+
+/// A fixed-base Panda driven by a stiff posture task towards a target 0.3 rad beyond joint 4's
+/// upper limit, from rest and arriving at speed (2 rad/s towards the limit), on a plant without
+/// joint stops: the viable acceleration bounds keep it within 1 mrad of the limit.
+#[test]
+fn a_posture_target_beyond_a_joint_limit_never_drives_the_joint_past_it() {
+    let model = Model::from_urdf_file(robots::robot_file("panda", "urdf"), false).unwrap();
+    let k = 3; // panda_joint4: [-3.0718, -0.0698]
+    let j = model.actuated_joint(k).clone();
+    assert!(j.upper.is_finite());
+    for v0 in [0.0, 2.0] {
+        let mut q0 = DVector::from_fn(model.nq, |i, _| {
+            let jm = model.actuated_joint(i);
+            0.5 * (jm.lower + jm.upper)
+        });
+        q0[j.idx_q] = j.upper - 0.4;
+        let mut target = q0.clone();
+        target[j.idx_q] = j.upper + 0.3;
+        let mut ctrl = Controller::new(
+            model.clone(),
+            Settings {
+                joint_limits: true,
+                ..Settings::default()
+            },
+        );
+        ctrl.add_task(
+            Box::new(PostureTask::new(&model, target.as_slice(), 400.0)),
+            1.0,
+        )
+        .unwrap();
+        let mut plant =
+            sim::Simulator::new(model.clone(), sim::SimConfig::default(), vec![]).unwrap();
+        let mut v = DVector::zeros(model.nv);
+        v[j.idx_v] = v0;
+        plant.set_state(q0.as_slice(), v.as_slice()).unwrap();
+        let mut peak = f64::NEG_INFINITY;
+        for tick in 0..2000 {
+            let (q, v) = plant.sense();
+            let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+            assert!(cmd.status.is_solved(), "tick {tick}: {:?}", cmd.status);
+            let tau = cmd.tau.clone();
+            plant.step(tau.as_slice()).unwrap();
+            peak = peak.max(plant.q()[j.idx_q]);
+        }
+        assert!(
+            peak <= j.upper + 1e-3,
+            "from {v0} rad/s: joint reached {peak} > {} + 1 mrad",
+            j.upper
+        );
+        // And it did go to the limit (the bound is not simply stopping it early).
+        assert!(peak > j.upper - 0.01, "from {v0} rad/s: stopped at {peak}");
+    }
+}
+
+/// A level-1 task whose rows are not finite (a broken user task): level 1 cannot be solved.
+struct BrokenTask {
+    rows: TaskRows,
+}
+
+impl Task for BrokenTask {
+    fn name(&self) -> &str {
+        "broken"
+    }
+    fn dim(&self) -> usize {
+        self.rows.b.len()
+    }
+    fn update(&mut self, _ctx: &TaskContext) {
+        self.rows.b.fill(f64::NAN);
+        self.rows.a.fill(1.0);
+    }
+    fn rows(&self) -> &TaskRows {
+        &self.rows
+    }
+}
+
+#[test]
+fn a_failed_lower_level_returns_the_higher_levels_solution_and_names_the_level() {
+    let model = Model::from_urdf_file(robots::robot_file("panda", "urdf"), false).unwrap();
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(3);
+    let q = dynamics::random_configuration(&model, &mut rng);
+    let v = DVector::zeros(model.nv);
+    let ee = model.frame_id("panda_hand").unwrap();
+    let mut data = Data::new(&model);
+    dynamics::compute_all_terms(&model, &mut data, q.as_slice(), v.as_slice()).unwrap();
+    let m = dynamics::kinematics::frame_placement_of(&model, &data, ee);
+    let level0 = |c: &mut Controller| {
+        let hand = tasks::FrameTask::new(
+            "hand",
+            &model,
+            ee,
+            [true, true, true, false, false, false],
+            m.translation + Vector3::new(0.1, -0.05, 0.05),
+            m.rotation,
+            100.0,
+        );
+        c.add_task_at_level(Box::new(hand), 1.0, 0).unwrap();
+    };
+    // The same level 0 solved by the same solver (clarabel, which solves every level of a
+    // hierarchy).
+    let mut alone = Controller::new(
+        model.clone(),
+        Settings {
+            active_set: false,
+            ..Settings::default()
+        },
+    );
+    level0(&mut alone);
+    let expected = alone.step(q.as_slice(), v.as_slice()).unwrap().clone();
+    assert_eq!(expected.status, Status::Solved);
+    let mut ctrl = Controller::new(model.clone(), Settings::default());
+    level0(&mut ctrl);
+    let broken = BrokenTask {
+        rows: TaskRows::zeros(3, model.nv),
+    };
+    ctrl.add_task_at_level(Box::new(broken), 1.0, 1).unwrap();
+    let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+    assert_eq!(cmd.status, Status::LevelFailed { level: 1 });
+    assert!(cmd.status.is_solved() && !cmd.status.is_fallback());
+    assert!(cmd.status.name().contains("level 1"));
+    let scale = expected.qdd.amax().max(1.0);
+    assert!(
+        (&cmd.qdd - &expected.qdd).amax() < 1e-9 * scale,
+        "{} vs {}",
+        cmd.qdd,
+        expected.qdd
+    );
+    assert!((&cmd.tau - &expected.tau).amax() < 1e-9 * expected.tau.amax().max(1.0));
+}
+
+/// The constraint checker rejects what the solvers must not return: a vector off the dynamics,
+/// outside a cone, past a torque limit; and accepts the controller's own solution.
+#[test]
+fn the_constraint_checker_accepts_solutions_and_names_the_violated_rows() {
+    let robot = biped();
+    let q0 = robot.standing_configuration();
+    let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    let v = vec![0.0; robot.model.nv];
+    ctrl.settings.active_set = false;
+    let cmd = ctrl.step(q0.as_slice(), &v).unwrap().clone();
+    let st = ctrl.stacked_problem();
+    let l = st.layout;
+    let mut x = vec![0.0; l.n()];
+    x[l.qdd()].copy_from_slice(cmd.qdd.as_slice());
+    for (p, f) in cmd.forces.iter().enumerate() {
+        x[l.force(p)].copy_from_slice(f.as_slice());
+    }
+    x[l.tau()].copy_from_slice(cmd.tau.as_slice());
+    let ok = st.violation(&x);
+    assert!(ok.acceptable(), "{ok:?}");
+    let mut bad = x.clone();
+    bad[l.tau().start] += 1.0;
+    assert_eq!(st.violation(&bad).constraint, "dynamics");
+    let mut bad = x.clone();
+    bad[l.qdd().start] += 1.0;
+    assert!(!st.violation(&bad).acceptable());
+    let mut bad = x.clone();
+    // A tangential force far outside point 0's cone, the dynamics kept by the free-flyer rows
+    // failing as well: the worst is named.
+    let f0 = l.force(0).start;
+    bad[f0] += 1e4;
+    assert!(!st.violation(&bad).acceptable());
+    let mut bad = x.clone();
+    let t0 = l.tau().start;
+    bad[t0] = 10.0 * st.tau_max[0];
+    assert!(!st.violation(&bad).acceptable());
+    let mut nan = x;
+    nan[0] = f64::NAN;
+    assert!(!st.violation(&nan).acceptable());
+}
