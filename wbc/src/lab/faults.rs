@@ -25,6 +25,9 @@ pub struct FaultResult {
     pub recovered: usize,
     /// The directions (degrees) that did not recover.
     pub not_recovered_deg: Vec<f64>,
+    /// How often each recovery condition failed ("fell", "com_speed", "capture_point", "slip",
+    /// "joint_limit").
+    pub failed_conditions: std::collections::BTreeMap<&'static str, usize>,
     /// Ticks whose QP did not solve, over all trials.
     pub qp_failures: usize,
 }
@@ -202,6 +205,7 @@ pub fn run_faults(
                 survived: 0,
                 recovered: 0,
                 not_recovered_deg: Vec::new(),
+                failed_conditions: Default::default(),
                 qp_failures: 0,
             };
             for k in 0..directions {
@@ -216,6 +220,9 @@ pub fn run_faults(
                     r.recovered += 1;
                 } else {
                     r.not_recovered_deg.push(a.to_degrees());
+                }
+                for c in &s.recovery.failed {
+                    *r.failed_conditions.entry(c).or_default() += 1;
                 }
                 r.qp_failures += s.qp_failures;
             }

@@ -28,8 +28,14 @@ fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Err
     let mut chart = ChartBuilder::on(&root)
         .caption(
             format!(
-                "{}: recovered impulse vs 0-step bounds ({} s pushes)",
-                result.robot, result.push_duration_s
+                "{}: recovered impulse vs 0-step bounds ({} s pushes{})",
+                result.robot,
+                result.push_duration_s,
+                if result.plant_mismatch {
+                    ", plant ≠ model"
+                } else {
+                    ""
+                }
             ),
             ("sans-serif", 20),
         )
