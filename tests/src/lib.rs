@@ -95,23 +95,32 @@ pub fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), 
             return Err(format!("torque {i} = {t} above its limit"));
         }
     }
-    if ctrl.settings.joint_limits {
-        let na = model.n_actuated();
-        let (mut lo, mut hi) = (vec![0.0; na], vec![0.0; na]);
-        tasks::JointBounds {
-            dt: ctrl.settings.dt,
-            max_acceleration: ctrl.settings.joint_max_acceleration,
-        }
-        .fill(model, q, v, &mut lo, &mut hi);
-        for i in 0..na {
-            let a = cmd.qdd[off + i];
-            let tol = |b: f64| 1e-7 * b.abs().max(1.0);
-            if a > hi[i] + tol(hi[i]) || a < lo[i] - tol(lo[i]) {
-                return Err(format!(
-                    "joint {i} acceleration {a} outside [{}, {}]",
-                    lo[i], hi[i]
-                ));
-            }
+    check_joint_bounds(ctrl, q, v)
+}
+
+/// With joint limits on, every actuated joint's acceleration within its viable bounds to 1e-7.
+fn check_joint_bounds(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), String> {
+    if !ctrl.settings.joint_limits {
+        return Ok(());
+    }
+    let model = ctrl.model();
+    let cmd = ctrl.command();
+    let off = model.actuated_offset();
+    let na = model.n_actuated();
+    let (mut lo, mut hi) = (vec![0.0; na], vec![0.0; na]);
+    tasks::JointBounds {
+        dt: ctrl.settings.dt,
+        max_acceleration: ctrl.settings.joint_max_acceleration,
+    }
+    .fill(model, q, v, &mut lo, &mut hi);
+    for i in 0..na {
+        let a = cmd.qdd[off + i];
+        let tol = |b: f64| 1e-7 * b.abs().max(1.0);
+        if a > hi[i] + tol(hi[i]) || a < lo[i] - tol(lo[i]) {
+            return Err(format!(
+                "joint {i} acceleration {a} outside [{}, {}]",
+                lo[i], hi[i]
+            ));
         }
     }
     Ok(())

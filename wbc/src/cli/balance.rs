@@ -130,9 +130,9 @@ pub fn run(a: BalanceArgs) -> Result<ExitCode, CliError> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The human summary of a trial.
-pub fn describe(s: &TrialSummary) -> String {
-    let outcome = match (
+/// The outcome line: fell, interrupted, recovered, survived but not recovered, or not judged.
+fn outcome(s: &TrialSummary) -> String {
+    match (
         &s.fell_at_s,
         &s.fall_reason,
         s.interrupted_at_s,
@@ -148,7 +148,12 @@ pub fn describe(s: &TrialSummary) -> String {
             s.recovery.failed.join(", ")
         ),
         _ => "SURVIVED (run too short after the push to judge recovery)".to_string(),
-    };
+    }
+}
+
+/// The human summary of a trial.
+pub fn describe(s: &TrialSummary) -> String {
+    let outcome = outcome(s);
     let f = &s.push.force_n;
     let r = &s.recovery;
     let p = &s.prediction_error;

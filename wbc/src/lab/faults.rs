@@ -103,23 +103,6 @@ pub fn standard_faults(robot: &Robot) -> Vec<(&'static str, TrialOptions)> {
             plant(|p| p.torque_speed = Some(1.5)),
         ),
         (
-            "joint friction (0.3 N·m Coulomb, 0.05 viscous)",
-            plant(|p| p.joint_friction = reference_mismatch().joint_friction),
-        ),
-        ("armature 0.05 kg·m²", plant(|p| p.armature = 0.05)),
-        ("link masses +10 %", plant(|p| p.mass_scale = 1.1)),
-        (
-            "link masses ±10 % random, CoMs ±1 cm random",
-            plant(|p| {
-                p.mass_random = 0.1;
-                p.com_random = 0.01;
-            }),
-        ),
-        (
-            "base CoM 2 cm forward",
-            plant(|p| p.com_offset = [0.02, 0.0, 0.0]),
-        ),
-        (
             "soft ground (k/20, c×2)",
             plant(|p| {
                 p.ground.stiffness = Some(1e6);
@@ -137,6 +120,10 @@ pub fn standard_faults(robot: &Robot) -> Vec<(&'static str, TrialOptions)> {
                 ..Default::default()
             },
         ),
+    ]
+    .into_iter()
+    .chain(model_mismatch())
+    .chain([
         (
             "masses +10 %, CoM 2 cm, joint friction (the acceptance mismatch)",
             plant(|p| *p = reference_mismatch()),
@@ -150,6 +137,31 @@ pub fn standard_faults(robot: &Robot) -> Vec<(&'static str, TrialOptions)> {
                 p.actuator_bandwidth = Some(60.0);
                 p.joint_stops = true;
             }),
+        ),
+    ])
+    .collect()
+}
+
+/// The model-mismatch entries of [`standard_faults`]: joint friction, armature, link masses and
+/// CoMs the model does not have.
+fn model_mismatch() -> Vec<(&'static str, TrialOptions)> {
+    vec![
+        (
+            "joint friction (0.3 N·m Coulomb, 0.05 viscous)",
+            plant(|p| p.joint_friction = reference_mismatch().joint_friction),
+        ),
+        ("armature 0.05 kg·m²", plant(|p| p.armature = 0.05)),
+        ("link masses +10 %", plant(|p| p.mass_scale = 1.1)),
+        (
+            "link masses ±10 % random, CoMs ±1 cm random",
+            plant(|p| {
+                p.mass_random = 0.1;
+                p.com_random = 0.01;
+            }),
+        ),
+        (
+            "base CoM 2 cm forward",
+            plant(|p| p.com_offset = [0.02, 0.0, 0.0]),
         ),
     ]
 }
