@@ -10,6 +10,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
+pub mod contact_geometry;
+pub mod starter;
+
 /// Errors of config loading and validation; each names the offending key or frame.
 #[derive(Debug, Error)]
 pub enum ConfigError {
@@ -70,8 +73,25 @@ pub struct ContactConfig {
     pub frame: String,
     /// Surface or point.
     pub kind: ContactKind,
-    /// Surface size `[length along x, width along y]` (m), centred on the frame origin.
+    /// Surface size `[length along x, width along y]` (m) of the rectangle whose corners are the
+    /// contact points, centred on the frame origin unless `offset` moves it.
     pub size: Option<[f64; 2]>,
+    /// Where the rectangle (or a point contact's point) sits in the frame (m): a vendor URDF's
+    /// sole is usually a few centimetres below its ankle frame.
+    #[serde(default)]
+    pub offset: [f64; 3],
+    /// The rectangle's orientation in the frame (roll, pitch, yaw, rad; URDF's convention).
+    #[serde(default)]
+    pub rpy: [f64; 3],
+    /// Explicit contact points in the frame (m), instead of a rectangle.
+    pub points: Option<Vec<[f64; 3]>>,
+    /// Take the contact points from the frame's link's collision geometry: each sphere's lowest
+    /// point and each box's bottom corners in the standing posture (see [`contact_geometry`]).
+    #[serde(default)]
+    pub from_collision: bool,
+    /// The contact normal in the frame; default the rectangle's z axis (after `rpy`), or, for
+    /// explicit or collision points, the frame direction that points up in the standing posture.
+    pub normal: Option<[f64; 3]>,
     /// Friction coefficient μ.
     #[serde(default = "default_friction")]
     pub friction: f64,
@@ -105,20 +125,40 @@ impl ContactConfig {
             .unwrap_or(DEFAULT_MIN_LOAD_SHARE * weight)
     }
 
-    /// The contact points in the contact frame: the four corners of a surface (front-left,
-    /// front-right, back-left, back-right) or the origin.
+    /// The contact points in the contact frame: explicit `points` (also those resolved from the
+    /// collision geometry), else the four corners of the rectangle (front-left, front-right,
+    /// back-left, back-right) placed by `offset` and `rpy`, or a point contact's `offset`.
     pub fn points(&self) -> Vec<Vector3<f64>> {
+        if let Some(pts) = &self.points {
+            return pts.iter().map(|p| Vector3::from(*p)).collect();
+        }
+        let offset = Vector3::from(self.offset);
         match (self.kind, self.size) {
             (ContactKind::Surface, Some([l, w])) => {
                 let (a, b) = (l / 2.0, w / 2.0);
-                vec![
-                    Vector3::new(a, b, 0.0),
-                    Vector3::new(a, -b, 0.0),
-                    Vector3::new(-a, b, 0.0),
-                    Vector3::new(-a, -b, 0.0),
-                ]
+                let r = self.rotation();
+                [(a, b), (a, -b), (-a, b), (-a, -b)]
+                    .iter()
+                    .map(|&(x, y)| offset + r * Vector3::new(x, y, 0.0))
+                    .collect()
             }
-            _ => vec![Vector3::zeros()],
+            _ => vec![offset],
+        }
+    }
+
+    /// The rectangle's rotation in the frame, `R = Rz(yaw) Ry(pitch) Rx(roll)` of `rpy`.
+    pub fn rotation(&self) -> nalgebra::Matrix3<f64> {
+        let [r, p, y] = self.rpy;
+        *nalgebra::Rotation3::from_euler_angles(r, p, y).matrix()
+    }
+
+    /// The unit contact normal in the frame: `normal` if given, else the rectangle's z axis.
+    pub fn local_normal(&self) -> Vector3<f64> {
+        match self.normal {
+            Some(n) => Vector3::from(n)
+                .try_normalize(1e-12)
+                .unwrap_or(Vector3::z()),
+            None => self.rotation().column(2).into(),
         }
     }
 }
@@ -294,7 +334,7 @@ impl Robot {
     fn from_parts(
         name: &str,
         urdf: &str,
-        config: RobotConfig,
+        mut config: RobotConfig,
         dir: Option<PathBuf>,
     ) -> Result<Robot, ConfigError> {
         let mut model = Model::from_urdf_str(
@@ -308,6 +348,7 @@ impl Robot {
             source,
         })?;
         validate(&config, &mut model)?;
+        contact_geometry::resolve(&mut config, &model, urdf)?;
         Ok(Robot {
             name: name.to_string(),
             model,
@@ -421,11 +462,47 @@ fn validate_contact(k: usize, c: &ContactConfig, model: &Model) -> Result<(), Co
             "must exceed min_normal_force ≥ 0".into(),
         );
     }
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    for (key, ok) in [
+        ("offset", finite(&c.offset)),
+        ("rpy", finite(&c.rpy)),
+        (
+            "normal",
+            c.normal
+                .is_none_or(|n| finite(&n) && Vector3::from(n).norm() > 1e-9),
+        ),
+        (
+            "points",
+            c.points
+                .as_ref()
+                .is_none_or(|p| !p.is_empty() && p.iter().all(|x| finite(x))),
+        ),
+    ] {
+        if !ok {
+            return invalid(
+                format!("contacts[{k}].{key}"),
+                "must be finite (a normal non-zero, points not empty)".into(),
+            );
+        }
+    }
+    let explicit = c.points.is_some() || c.from_collision;
+    if explicit && c.size.is_some() {
+        return invalid(
+            format!("contacts[{k}].size"),
+            "give `size` or `points`/`from_collision`, not both".into(),
+        );
+    }
+    if c.points.is_some() && c.from_collision {
+        return invalid(
+            format!("contacts[{k}].points"),
+            "give `points` or `from_collision`, not both".into(),
+        );
+    }
     match (c.kind, c.size) {
-        (ContactKind::Surface, None) => {
+        (ContactKind::Surface, None) if !explicit => {
             return invalid(
                 format!("contacts[{k}].size"),
-                "is required for kind = \"surface\"".into(),
+                "is required for kind = \"surface\" (or give `points` or `from_collision`)".into(),
             )
         }
         (ContactKind::Surface, Some([l, w]))

@@ -46,6 +46,9 @@ pub struct Contact {
     /// While breaking: per point, the normal force the ramp scales its upper bound down from (the
     /// force at the start of the ramp); empty: `fmax`.
     pub ramp_from: Vec<f64>,
+    /// A surface's contact normal and tangents in its frame, `[n, t₁, t₂]` (orthonormal;
+    /// default the frame's z, x, y axes; see [`Contact::with_normal`]).
+    pub local_axes: [Vector3<f64>; 3],
     jac: Matrix6xX<f64>,
 }
 
@@ -73,8 +76,24 @@ impl Contact {
                 rate: 0.0,
             },
             ramp_from: Vec::new(),
+            local_axes: [Vector3::z(), Vector3::x(), Vector3::y()],
             jac: Matrix6xX::zeros(model.nv),
         }
+    }
+
+    /// The same contact with a surface normal `n` given in its frame (normalised): the tangents
+    /// are the frame's x axis made orthogonal to n (its y axis when x is nearly along n) and
+    /// `n × t₁`. A vendor foot frame need not have z along the sole's normal.
+    pub fn with_normal(mut self, n: Vector3<f64>) -> Self {
+        let n = n.try_normalize(1e-12).unwrap_or(Vector3::z());
+        let seed = if n.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        let t1 = (seed - n * n.dot(&seed)).normalize();
+        self.local_axes = [n, t1, n.cross(&t1)];
+        self
     }
 
     /// Number of force points.
@@ -134,8 +153,9 @@ impl Contact {
         self.ramp_from.get(k).copied().unwrap_or(self.fmax) * self.ramp.scale
     }
 
-    /// The contact normal and two tangents (world): a surface's frame z, x and y axes; for a point
-    /// contact the ground normal (world z, flat ground), since a point foot's frame can point anywhere.
+    /// The contact normal and two tangents (world): a surface's [`Contact::local_axes`] (by default
+    /// its frame's z, x and y axes); for a point contact the ground normal (world z, flat ground),
+    /// since a point foot's frame can point anywhere.
     pub fn normal_and_tangents(
         &self,
         model: &Model,
@@ -144,7 +164,8 @@ impl Contact {
         match self.shape {
             ContactShape::Surface(_) => {
                 let r = dynamics::kinematics::frame_placement_of(model, data, self.frame).rotation;
-                (r.column(2).into(), r.column(0).into(), r.column(1).into())
+                let [n, t1, t2] = &self.local_axes;
+                (r * n, r * t1, r * t2)
             }
             ContactShape::Point => (Vector3::z(), Vector3::x(), Vector3::y()),
         }

@@ -285,3 +285,24 @@ fn the_constraint_checker_accepts_solutions_and_names_the_violated_rows() {
     nan[0] = f64::NAN;
     assert!(!st.violation(&nan).acceptable());
 }
+
+/// The biped with its feet stated as a vendor URDF would allow — on the ankle-roll links, the
+/// contact points from their collision boxes — stands and recovers like the built-in one.
+#[test]
+fn feet_from_collision_geometry_recover_like_the_sole_frames() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+    let robot = Robot::from_files(&dir.join("biped_from_collision.toml"), None).unwrap();
+    let opts = wbc::lab::trial::TrialOptions::default();
+    let vendor = run_trial(&robot, &opts, None).unwrap();
+    let builtin = run_trial(&biped(), &opts, None).unwrap();
+    assert_eq!(vendor.recovered, Some(true), "{:?}", vendor.recovery);
+    assert_eq!(vendor.qp_failures, 0);
+    assert!(
+        (vendor.peak_com_error_m - builtin.peak_com_error_m).abs()
+            < 1e-3 * builtin.peak_com_error_m,
+        "{} vs {}",
+        vendor.peak_com_error_m,
+        builtin.peak_com_error_m
+    );
+    assert!((vendor.bounds_ns.finite_push - builtin.bounds_ns.finite_push).abs() < 1e-9);
+}

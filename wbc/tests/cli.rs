@@ -478,3 +478,37 @@ fn an_interrupted_run_says_so_and_does_not_judge_recovery() {
     assert!((j["duration_s"].as_f64().unwrap() - t).abs() < 2e-3);
     assert!(String::from_utf8_lossy(&out.stderr).contains("INTERRUPTED at"));
 }
+
+#[test]
+fn init_writes_a_config_that_balance_runs() {
+    let out = tmp("init_biped.toml");
+    let _ = std::fs::remove_file(&out);
+    run_ok([
+        "init".as_ref(),
+        data("biped.urdf").as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    // A second run refuses to overwrite.
+    let again = wbc()
+        .args([
+            "init".as_ref(),
+            data("biped.urdf").as_os_str(),
+            "--out".as_ref(),
+            out.as_os_str(),
+        ])
+        .output()
+        .unwrap();
+    assert!(!again.status.success());
+    let j = balance_json([
+        "--urdf".as_ref(),
+        data("biped.urdf").as_os_str(),
+        "--robot-config".as_ref(),
+        out.as_os_str(),
+        "--no-save".as_ref(),
+        "--push-force".as_ref(),
+        "0,40,0".as_ref(),
+    ]);
+    assert_eq!(j["recovered"], true, "{}", j["recovery"]);
+    assert_eq!(j["qp_failures"], 0);
+}

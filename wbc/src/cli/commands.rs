@@ -112,3 +112,81 @@ pub fn info(file: &Path, free_flyer: bool) -> Result<ExitCode, CliError> {
     print!("{}", super::info::report(&parsed));
     Ok(ExitCode::SUCCESS)
 }
+
+/// Flags of `wbc init`.
+#[derive(clap::Args)]
+pub struct InitArgs {
+    /// The URDF.
+    urdf: std::path::PathBuf,
+    /// Where to write the config (default: the URDF's name with `.toml`, in the current folder).
+    #[arg(long)]
+    out: Option<std::path::PathBuf>,
+    /// Take the posture from this SRDF's `group_state` (with `--state`).
+    #[arg(long, requires = "state")]
+    srdf: Option<std::path::PathBuf>,
+    /// The SRDF state's name (e.g. `half_sitting`, `standing`).
+    #[arg(long, requires = "srdf")]
+    state: Option<String>,
+    /// A fixed base (default: floating unless the URDF has a `world` link).
+    #[arg(long, conflicts_with = "floating_base")]
+    fixed_base: bool,
+    /// A floating base.
+    #[arg(long)]
+    floating_base: bool,
+    /// Overwrite an existing file.
+    #[arg(long)]
+    force: bool,
+}
+
+/// `wbc init`: writes the starter config and says where; refuses to overwrite without `--force`.
+pub fn init(a: &InitArgs) -> Result<ExitCode, CliError> {
+    let read = |p: &Path| std::fs::read_to_string(p).map_err(|e| crate::lab::LabError::io(p, e));
+    let urdf = read(&a.urdf)?;
+    let out = a.out.clone().unwrap_or_else(|| {
+        let stem = a.urdf.file_stem().unwrap_or_default().to_string_lossy();
+        std::path::PathBuf::from(format!("{stem}.toml"))
+    });
+    if out.exists() && !a.force {
+        return Err(CliError::Usage {
+            flag: "--out",
+            reason: format!("{} exists (use --force to overwrite)", out.display()),
+        });
+    }
+    let srdf_state = match (&a.srdf, &a.state) {
+        (Some(p), Some(name)) => Some((read(p)?, name.clone())),
+        _ => None,
+    };
+    let opts = robots::starter::StarterOptions {
+        srdf_state,
+        floating_base: match (a.fixed_base, a.floating_base) {
+            (true, _) => Some(false),
+            (_, true) => Some(true),
+            _ => None,
+        },
+    };
+    let key = urdf_key(&a.urdf, &out);
+    let text = robots::starter::starter_config(&urdf, &key, &opts)?;
+    std::fs::write(&out, &text).map_err(|e| crate::lab::LabError::io(&out, e))?;
+    println!(
+        "wrote {}; try: wbc balance --urdf {} --robot-config {}",
+        out.display(),
+        a.urdf.display(),
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The config's `urdf` key: the URDF's path relative to the config's folder when it lies below
+/// it, else its absolute path.
+fn urdf_key(urdf: &Path, config: &Path) -> String {
+    let abs = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    let u = abs(urdf);
+    let dir = config
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .map(abs)
+        .unwrap_or_else(|| abs(Path::new(".")));
+    u.strip_prefix(&dir)
+        .map(|r| r.to_string_lossy().to_string())
+        .unwrap_or_else(|_| u.to_string_lossy().to_string())
+}

@@ -95,6 +95,9 @@ enum Command {
         #[arg(long, default_value_t = 1e-8)]
         tol: f64,
     },
+    /// Write a starter robot config for a URDF: floating base or not, the feet (the lowest links,
+    /// their collision geometry as contact points), the torso frame, the posture.
+    Init(Box<commands::InitArgs>),
     /// Push-recovery balance run on the built-in biped (or a robot of your own): stand, push, keep
     /// balance, write a Rerun recording, print a summary.
     Balance(Box<balance::BalanceArgs>),
@@ -196,6 +199,7 @@ fn install_interrupt_handler() {
 pub fn run(args: Args) -> Result<ExitCode, CliError> {
     match args.command {
         Command::Balance(a) => balance::run(*a),
+        Command::Init(a) => commands::init(&a),
         Command::PushSweep(a) => sweep::run(*a),
         Command::CheckDynamics { files, tol } => Ok(commands::check_dynamics(&files, tol)),
         Command::BenchDynamics {

@@ -39,7 +39,8 @@ pub fn balance_controller(
                 cc.friction,
                 cc.min_normal_force_for(model.total_mass() * -model.gravity.z),
                 cc.max_normal_force,
-            ),
+            )
+            .with_normal(cc.local_normal()),
             0.0,
         )?;
     }

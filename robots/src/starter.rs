@@ -1,0 +1,288 @@
+//! A starter robot config from a URDF (`wbc init`): floating base or not, the feet (the lowest
+//! links in the posture, with their collision geometry as contact points), the torso frame (the
+//! root link) and the posture (zero, clamped into the limits, or an SRDF's named state), written
+//! as commented TOML that [`crate::parse_config`] reads back.
+
+use crate::contact_geometry::BOTTOM_TOLERANCE;
+use crate::ConfigError;
+use dynamics::{BuildOptions, Model};
+use nalgebra::{Rotation3, Vector3};
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// Links whose lowest point is within this height of the lowest link's are feet (m).
+pub const FOOT_TOLERANCE: f64 = 0.01;
+
+/// The sole written for a biped's foot without primitive collision geometry (m).
+pub const PLACEHOLDER_SOLE: [f64; 2] = [0.20, 0.10];
+
+/// What `wbc init` is told besides the URDF.
+#[derive(Clone, Debug, Default)]
+pub struct StarterOptions {
+    /// SRDF text and the name of the `group_state` to take the posture from.
+    pub srdf_state: Option<(String, String)>,
+    /// Force a floating (true) or fixed (false) base; default: floating unless the URDF has a
+    /// link named `world`.
+    pub floating_base: Option<bool>,
+}
+
+/// One foot found in the URDF.
+#[derive(Clone, Debug)]
+struct Foot {
+    link: String,
+    /// Primitive collision points near the foot's bottom (link frame).
+    points: usize,
+    /// The lowest point in the link frame.
+    lowest: Vector3<f64>,
+}
+
+/// The joint values of the SRDF's `group_state` named `state` (`<joint name=… value=…/>`).
+pub fn srdf_state(srdf: &str, state: &str) -> Result<BTreeMap<String, f64>, ConfigError> {
+    let bad = |reason: String| ConfigError::Invalid {
+        key: "srdf".into(),
+        reason,
+    };
+    let open = srdf
+        .match_indices("<group_state")
+        .map(|(i, _)| i)
+        .find(|&i| attribute(&srdf[i..], "name").as_deref() == Some(state))
+        .ok_or_else(|| bad(format!("no group_state named '{state}'")))?;
+    let end = srdf[open..]
+        .find("</group_state>")
+        .map(|e| open + e)
+        .ok_or_else(|| bad(format!("group_state '{state}' is not closed")))?;
+    let mut values = BTreeMap::new();
+    for (i, _) in srdf[open..end].match_indices("<joint") {
+        let tag = &srdf[open + i..end];
+        let (Some(name), Some(value)) = (attribute(tag, "name"), attribute(tag, "value")) else {
+            continue;
+        };
+        let v: f64 = value
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("joint '{name}' has value '{value}'")))?;
+        values.insert(name, v);
+    }
+    Ok(values)
+}
+
+/// The value of `key="…"` in the first tag of `text`.
+fn attribute(text: &str, key: &str) -> Option<String> {
+    let tag = &text[..text.find('>')?];
+    let pat = format!("{key}=");
+    let i = tag.find(&pat)? + pat.len();
+    let quote = tag[i..].chars().next()?;
+    let rest = &tag[i + 1..];
+    Some(rest[..rest.find(quote)?].to_string())
+}
+
+/// The posture: the SRDF state's values, else 0 clamped into each joint's limits.
+fn posture(model: &Model, state: Option<&BTreeMap<String, f64>>) -> BTreeMap<String, f64> {
+    let mut out = BTreeMap::new();
+    for i in 0..model.n_actuated() {
+        let j = model.actuated_joint(i);
+        let v = state
+            .and_then(|s| s.get(&j.name).copied())
+            .unwrap_or(0.0)
+            .clamp(j.lower.min(j.upper), j.upper.max(j.lower));
+        out.insert(j.name.clone(), v);
+    }
+    out
+}
+
+/// Primitive collision points of a link in its frame (see [`crate::contact_geometry`]).
+fn primitive_points(link: &urdf_rs::Link, up: &Vector3<f64>) -> Vec<Vector3<f64>> {
+    let mut pts = Vec::new();
+    for c in &link.collision {
+        let o = &c.origin;
+        let r = Rotation3::from_euler_angles(o.rpy[0], o.rpy[1], o.rpy[2]);
+        let centre = Vector3::from(*o.xyz);
+        match &c.geometry {
+            urdf_rs::Geometry::Sphere { radius } => pts.push(centre - up * *radius),
+            urdf_rs::Geometry::Box { size } => {
+                let h = Vector3::from(**size) / 2.0;
+                for k in 0..8 {
+                    let s = |b: usize| if k & b == 0 { -1.0 } else { 1.0 };
+                    pts.push(centre + r * Vector3::new(s(1) * h.x, s(2) * h.y, s(4) * h.z));
+                }
+            }
+            _ => {}
+        }
+    }
+    pts
+}
+
+/// The feet: per moving body, the link that reaches lowest, among those within
+/// [`FOOT_TOLERANCE`] of the lowest link.
+fn find_feet(model: &Model, robot: &urdf_rs::Robot, q: &[f64]) -> Result<Vec<Foot>, ConfigError> {
+    let mut data = dynamics::Data::new(model);
+    dynamics::update_placements(model, &mut data, q).map_err(|source| ConfigError::Model {
+        path: "URDF".into(),
+        source,
+    })?;
+    let mut found: Vec<(usize, f64, Foot)> = Vec::new();
+    for link in &robot.links {
+        let Ok(f) = model.frame_id(&link.name) else {
+            continue;
+        };
+        let Some(body) = model.frames[f].parent else {
+            continue;
+        };
+        let m = dynamics::kinematics::frame_placement_of(model, &data, f);
+        let up = m.rotation.transpose() * Vector3::z();
+        let prim = primitive_points(link, &up);
+        let local = if prim.is_empty() {
+            vec![Vector3::zeros()]
+        } else {
+            prim.clone()
+        };
+        let (z, lowest) = local.iter().map(|p| (m.act_point(p).z, *p)).fold(
+            (f64::INFINITY, Vector3::zeros()),
+            |a, b| {
+                if b.0 < a.0 {
+                    b
+                } else {
+                    a
+                }
+            },
+        );
+        let near = prim
+            .iter()
+            .filter(|p| m.act_point(p).z <= z + BOTTOM_TOLERANCE)
+            .count();
+        found.push((
+            body,
+            z,
+            Foot {
+                link: link.name.clone(),
+                points: near,
+                lowest,
+            },
+        ));
+    }
+    let ground = found.iter().map(|f| f.1).fold(f64::INFINITY, f64::min);
+    let mut feet: BTreeMap<usize, (f64, Foot)> = BTreeMap::new();
+    for (body, z, foot) in found {
+        if z > ground + FOOT_TOLERANCE {
+            continue;
+        }
+        let better = feet
+            .get(&body)
+            .is_none_or(|(bz, b)| (foot.points > b.points) || (foot.points == b.points && z < *bz));
+        if better {
+            feet.insert(body, (z, foot));
+        }
+    }
+    Ok(feet.into_values().map(|(_, f)| f).collect())
+}
+
+/// The starter config of a URDF (`urdf_key`: the value of its `urdf` key).
+pub fn starter_config(
+    urdf: &str,
+    urdf_key: &str,
+    opts: &StarterOptions,
+) -> Result<String, ConfigError> {
+    let robot = urdf_rs::read_from_string(urdf).map_err(|e| ConfigError::Model {
+        path: urdf_key.into(),
+        source: dynamics::Error::Parse(e.to_string()),
+    })?;
+    let floating = opts
+        .floating_base
+        .unwrap_or(!robot.links.iter().any(|l| l.name == "world"));
+    let model = Model::from_urdf_str(
+        urdf,
+        BuildOptions {
+            floating_base: floating,
+        },
+    )
+    .map_err(|source| ConfigError::Model {
+        path: urdf_key.into(),
+        source,
+    })?;
+    let state = match &opts.srdf_state {
+        Some((srdf, name)) => Some(srdf_state(srdf, name)?),
+        None => None,
+    };
+    let posture = posture(&model, state.as_ref());
+    let mut q = dynamics::neutral(&model);
+    for (name, v) in &posture {
+        if let Ok(j) = model.joint_id(name) {
+            q[model.joints[j].idx_q] = *v;
+        }
+    }
+    let feet = find_feet(&model, &robot, q.as_slice())?;
+    let torso = model
+        .joints
+        .first()
+        .map(|j| j.link.clone())
+        .unwrap_or_default();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# Starter config written by `wbc init` for {urdf_key}: check the feet, the torso frame and\n\
+         # the posture, then `wbc balance --urdf {urdf_key} --robot-config THIS.toml`.\n\
+         urdf = \"{urdf_key}\"\n\
+         floating_base = {floating}      # {}\n\
+         torso_frame = \"{torso}\"   # the root link: pushes act here, the orientation task holds it",
+        if opts.floating_base.is_some() {
+            "as asked"
+        } else if floating {
+            "the URDF has no `world` link"
+        } else {
+            "the URDF is fixed to a `world` link"
+        }
+    );
+    if feet.is_empty() {
+        let _ = writeln!(s, "# No foot found: add [[contacts]] entries.");
+    }
+    for foot in &feet {
+        let _ = writeln!(
+            s,
+            "\n[[contacts]]\nname = \"{}\"\nframe = \"{}\"",
+            foot.link, foot.link
+        );
+        if foot.points == 0 && feet.len() <= 2 {
+            // One or two feet without primitive geometry (a humanoid's mesh feet): a point
+            // foot cannot balance; a placeholder sole to measure.
+            let _ = writeln!(
+                s,
+                "kind = \"surface\"\nsize = [{:.2}, {:.2}]   # no sphere or box collision geometry: a placeholder sole centred on the link origin; measure yours (and use `offset`, `rpy`)",
+                PLACEHOLDER_SOLE[0], PLACEHOLDER_SOLE[1]
+            );
+        } else if foot.points >= 3 {
+            let _ = writeln!(
+                s,
+                "kind = \"surface\"\nfrom_collision = true   # {} collision points at the bottom of the link",
+                foot.points
+            );
+        } else {
+            let l = foot.lowest;
+            let _ = writeln!(
+                s,
+                "kind = \"point\"\noffset = [{:.6}, {:.6}, {:.6}]   # the link's lowest {} (link frame)",
+                l.x,
+                l.y,
+                l.z,
+                if foot.points > 0 {
+                    "collision point"
+                } else {
+                    "point: its origin (no sphere or box collision geometry)"
+                }
+            );
+        }
+        let _ = writeln!(s, "friction = 0.8");
+    }
+    let _ = writeln!(
+        s,
+        "\n[posture]   # {}",
+        match &opts.srdf_state {
+            Some((_, name)) =>
+                format!("the SRDF's group_state '{name}' (others 0, clamped into the limits)"),
+            None => "zero, clamped into the joint limits".to_string(),
+        }
+    );
+    for (name, v) in &posture {
+        let _ = writeln!(s, "{name} = {v}");
+    }
+    Ok(s)
+}
