@@ -206,3 +206,26 @@ fn a_starter_config_finds_the_feet_and_reads_back() {
         .to_string();
     assert!(err.contains("nope"), "{err}");
 }
+
+/// The README's example: Talos's feet stated on its ankle links with the sole's offset stand
+/// exactly where the built-in config (on the sole frames) stands.
+#[test]
+fn talos_feet_on_the_ankle_links_with_an_offset() {
+    let text = std::fs::read_to_string(robots::robot_file("talos", "toml")).unwrap();
+    let text = text
+        .replace(
+            "frame = \"left_sole_link\"",
+            "frame = \"leg_left_6_link\"\noffset = [0.0, 0.0, -0.107]",
+        )
+        .replace(
+            "frame = \"right_sole_link\"",
+            "frame = \"leg_right_6_link\"\noffset = [0.0, 0.0, -0.107]",
+        );
+    let dir = std::env::temp_dir().join(format!("wbc-talos-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("talos_ankle.toml");
+    std::fs::write(&path, text).unwrap();
+    let ankle = Robot::from_files(&path, Some(&robots::robot_file("talos", "urdf"))).unwrap();
+    let builtin = Robot::builtin("talos").unwrap();
+    assert!((ankle.standing_configuration() - builtin.standing_configuration()).amax() < 1e-12);
+}

@@ -2,7 +2,7 @@
 
 use super::{CliError, RobotArgs};
 use crate::lab::trial::{run_trial, TickObserver, TrialOptions, TrialSummary};
-use crate::record::Recorder;
+use crate::record::{MeshSearch, Recorder};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -60,6 +60,10 @@ pub struct BalanceArgs {
     /// Log every N ticks.
     #[arg(long, default_value_t = 1)]
     log_every: usize,
+    /// A folder holding the packages that `package://` mesh paths name (repeatable; also
+    /// `ROS_PACKAGE_PATH`, and the URDF's folder and its ancestors).
+    #[arg(long, value_name = "DIR")]
+    package_path: Vec<PathBuf>,
     /// Print the summary as JSON on stdout (human summary on stderr).
     #[arg(long)]
     json: bool,
@@ -89,20 +93,20 @@ impl BalanceArgs {
     }
 
     fn recorder(&self, robot: &robots::Robot) -> Result<Option<Recorder>, CliError> {
-        Ok(if self.no_save {
-            None
+        let meshes = MeshSearch::new(robot.urdf_dir.clone(), self.package_path.clone());
+        let rec = if self.no_save {
+            return Ok(None);
         } else if self.spawn || self.connect.is_some() {
             let addr = self.connect.as_deref();
-            Some(Recorder::live(
-                self.spawn,
-                addr,
-                &robot.model,
-                &robot.urdf_text,
-            )?)
+            Recorder::live(self.spawn, addr, &robot.model, &robot.urdf_text, &meshes)?
         } else {
             let path = self.save.to_string_lossy();
-            Some(Recorder::create(&path, &robot.model, &robot.urdf_text)?)
-        })
+            Recorder::create_with_meshes(&path, &robot.model, &robot.urdf_text, &meshes)?
+        };
+        for w in rec.warnings() {
+            eprintln!("warning: {w}");
+        }
+        Ok(Some(rec))
     }
 }
 

@@ -28,12 +28,14 @@
 
 pub mod ellipsoids;
 mod layout;
+pub mod meshes;
 pub mod readback;
 mod scene;
 mod tick;
 #[cfg(feature = "lab")]
 mod trial;
 
+pub use meshes::MeshSearch;
 pub use tick::{PlantFrame, TickFrame};
 
 use dynamics::Model;
@@ -80,12 +82,23 @@ pub struct Recorder {
     path: String,
     link_frames: Vec<(usize, String)>,
     tracking_named: bool,
+    warnings: Vec<String>,
 }
 
 impl Recorder {
     /// Opens `path` for writing (fails at once on an unwritable path) and logs the static scene:
     /// the robot's visual geometry from its URDF text, the plot names and the default layout.
     pub fn create(path: &str, model: &Model, urdf_text: &str) -> Result<Recorder, RecordError> {
+        Self::create_with_meshes(path, model, urdf_text, &MeshSearch::default())
+    }
+
+    /// [`Self::create`], drawing the URDF's mesh visuals found by `meshes`.
+    pub fn create_with_meshes(
+        path: &str,
+        model: &Model,
+        urdf_text: &str,
+        meshes: &MeshSearch,
+    ) -> Result<Recorder, RecordError> {
         std::fs::File::create(path).map_err(|e| RecordError::Unwritable {
             path: path.to_string(),
             reason: e.to_string(),
@@ -93,7 +106,7 @@ impl Recorder {
         let rec = rerun::RecordingStreamBuilder::new("wbc")
             .save(path)
             .map_err(|e| rerun_error(path, e))?;
-        Self::with_stream(rec, path.to_string(), model, urdf_text)
+        Self::with_stream(rec, path.to_string(), model, urdf_text, meshes)
     }
 
     /// Streams to a viewer: spawned (`spawn`, needs `rerun` on the PATH) or a running one at
@@ -103,6 +116,7 @@ impl Recorder {
         addr: Option<&str>,
         model: &Model,
         urdf_text: &str,
+        meshes: &MeshSearch,
     ) -> Result<Recorder, RecordError> {
         let b = rerun::RecordingStreamBuilder::new("wbc");
         let (rec, path) = if spawn {
@@ -122,7 +136,7 @@ impl Recorder {
                 .map_err(|e| rerun_error(&url, e))?;
             (rec, url)
         };
-        Self::with_stream(rec, path, model, urdf_text)
+        Self::with_stream(rec, path, model, urdf_text, meshes)
     }
 
     fn with_stream(
@@ -130,14 +144,21 @@ impl Recorder {
         path: String,
         model: &Model,
         urdf_text: &str,
+        meshes: &MeshSearch,
     ) -> Result<Recorder, RecordError> {
-        let link_frames = scene::log_static_scene(&rec, &path, model, urdf_text)?;
+        let scene = scene::log_static_scene(&rec, &path, model, urdf_text, meshes)?;
         Ok(Recorder {
             rec,
             path,
-            link_frames,
+            link_frames: scene.link_frames,
             tracking_named: false,
+            warnings: scene.warnings,
         })
+    }
+
+    /// What the static scene could not draw as the URDF asks (meshes not found).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// Where the recording goes.

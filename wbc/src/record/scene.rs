@@ -1,8 +1,10 @@
 //! The static scene: view coordinates, the default layout, the plots' series names and the
-//! robot's visual geometry from its URDF (boxes, cylinders, capsules, spheres; meshes are not
-//! drawn).
+//! robot's visual geometry from its URDF: boxes, cylinders, capsules, spheres, and mesh files
+//! (found by [`MeshSearch`]); a mesh that cannot be found is a warning, and its link is drawn by
+//! its collision primitives instead.
 
 use super::layout::{default_layout, series_names};
+use super::meshes::MeshSearch;
 use super::{rerun_error, RecordError};
 use dynamics::Model;
 use nalgebra::Vector3;
@@ -20,48 +22,89 @@ pub fn v3(v: &Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
 }
 
-/// Logs the static scene; returns each drawn link's frame and entity path.
+/// The static scene's result: each drawn link's frame and entity path, and the warnings (meshes
+/// not found).
+pub struct StaticScene {
+    /// `(frame id, entity path)` per drawn link.
+    pub link_frames: Vec<(usize, String)>,
+    /// What could not be drawn as the URDF asks.
+    pub warnings: Vec<String>,
+}
+
+/// Logs the static scene.
 pub fn log_static_scene(
     rec: &rerun::RecordingStream,
     path: &str,
     model: &Model,
     urdf_text: &str,
-) -> Result<Vec<(usize, String)>, RecordError> {
+    meshes: &MeshSearch,
+) -> Result<StaticScene, RecordError> {
     let robot =
         urdf_rs::read_from_string(urdf_text).map_err(|e| RecordError::Urdf(e.to_string()))?;
     let log = |r: Result<(), rerun::RecordingStreamError>| r.map_err(|e| rerun_error(path, e));
     log(rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP()))?;
     log(default_layout().send(rec, rerun::blueprint::BlueprintActivation::default()))?;
-    let mut link_frames = Vec::new();
+    let mut scene = StaticScene {
+        link_frames: Vec::new(),
+        warnings: Vec::new(),
+    };
     for link in &robot.links {
         let Ok(fid) = model.frame_id(&link.name) else {
             continue;
         };
         let base = format!("world/robot/{}", link.name);
+        let mut missing = false;
         for (k, vis) in link.visual.iter().enumerate() {
-            log(log_visual(rec, &format!("{base}/visual_{k}"), vis))?;
+            let ent = format!("{base}/visual_{k}");
+            match log_visual(rec, &ent, vis, meshes) {
+                Ok(true) => {}
+                Ok(false) => {
+                    missing = true;
+                    if let urdf_rs::Geometry::Mesh { filename, .. } = &vis.geometry {
+                        scene.warnings.push(format!(
+                            "link '{}': mesh {filename} not found (drawn by its collision primitives; --package-path DIR or ROS_PACKAGE_PATH)",
+                            link.name
+                        ));
+                    }
+                }
+                Err(e) => return Err(rerun_error(path, e)),
+            }
         }
-        link_frames.push((fid, base));
+        if missing {
+            for (k, c) in link.collision.iter().enumerate() {
+                let vis = urdf_rs::Visual {
+                    name: None,
+                    origin: c.origin.clone(),
+                    geometry: c.geometry.clone(),
+                    material: None,
+                };
+                log(log_visual(rec, &format!("{base}/collision_{k}"), &vis, meshes).map(|_| ()))?;
+            }
+        }
+        scene.link_frames.push((fid, base));
     }
     for (entity, names) in series_names(model) {
         log(rec.log_static(entity, &rerun::SeriesLines::new().with_names(names)))?;
     }
-    Ok(link_frames)
+    Ok(scene)
 }
 
-/// One visual: its placement in the link and its primitive.
+/// One visual: its placement in the link and its primitive or mesh; `Ok(false)` when its mesh
+/// file cannot be found or read.
 fn log_visual(
     rec: &rerun::RecordingStream,
     ent: &str,
     vis: &urdf_rs::Visual,
-) -> Result<(), rerun::RecordingStreamError> {
+    meshes: &MeshSearch,
+) -> Result<bool, rerun::RecordingStreamError> {
     let o = &vis.origin;
     let r = dynamics::spatial::rpy_to_matrix(&Vector3::new(o.rpy[0], o.rpy[1], o.rpy[2]));
     let t = [o.xyz[0] as f32, o.xyz[1] as f32, o.xyz[2] as f32];
-    rec.log_static(
-        ent,
-        &rerun::Transform3D::from_translation_rotation(t, quat(&r)),
-    )?;
+    let mut placement = rerun::Transform3D::from_translation_rotation(t, quat(&r));
+    if let urdf_rs::Geometry::Mesh { scale: Some(s), .. } = &vis.geometry {
+        placement = placement.with_scale([s[0] as f32, s[1] as f32, s[2] as f32]);
+    }
+    rec.log_static(ent, &placement)?;
     let color = vis
         .material
         .as_ref()
@@ -75,7 +118,7 @@ fn log_visual(
             )
         })
         .unwrap_or(rerun::Color::from_rgb(160, 160, 170));
-    match &vis.geometry {
+    let drawn = match &vis.geometry {
         urdf_rs::Geometry::Box { size } => rec.log_static(
             ent,
             &rerun::Boxes3D::from_half_sizes([[
@@ -98,6 +141,15 @@ fn log_visual(
                 .with_colors([color])
                 .with_fill_mode(rerun::FillMode::Solid),
         ),
-        urdf_rs::Geometry::Mesh { .. } => Ok(()),
-    }
+        urdf_rs::Geometry::Mesh { filename, .. } => {
+            let Some(asset) = meshes
+                .resolve(filename)
+                .and_then(|p| rerun::Asset3D::from_file_path(p).ok())
+            else {
+                return Ok(false);
+            };
+            rec.log_static(ent, &asset)
+        }
+    };
+    drawn.map(|()| true)
 }
