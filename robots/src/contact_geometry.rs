@@ -164,3 +164,62 @@ pub fn resolve(config: &mut RobotConfig, model: &Model, urdf: &str) -> Result<()
     }
     Ok(())
 }
+
+/// Points of every body's collision geometry in the body frame, per body (joint index), for the
+/// plant's fall detector: each box's corners, each sphere's 14 extreme points (axes and
+/// diagonals), each cylinder's rim points, each capsule's end spheres; meshes add none (such a
+/// body is judged by its origin). An unreadable URDF gives no probes.
+pub fn body_probes(urdf: &str, model: &Model) -> Vec<Vec<Vector3<f64>>> {
+    let mut probes = vec![Vec::new(); model.njoints()];
+    let Ok(robot) = urdf_rs::read_from_string(urdf) else {
+        return probes;
+    };
+    let mut dirs: Vec<Vector3<f64>> = Vec::with_capacity(14);
+    for k in 0..3 {
+        for s in [-1.0, 1.0] {
+            let mut d = Vector3::zeros();
+            d[k] = s;
+            dirs.push(d);
+        }
+    }
+    for k in 0..8 {
+        let s = |b: usize| if k & b == 0 { -1.0 } else { 1.0 };
+        dirs.push(Vector3::new(s(1), s(2), s(4)).normalize());
+    }
+    for link in &robot.links {
+        let Ok(f) = model.frame_id(&link.name) else {
+            continue;
+        };
+        let Some(body) = model.frames[f].parent else {
+            continue;
+        };
+        let in_body = model.frames[f].placement;
+        for c in &link.collision {
+            let o = &c.origin;
+            let r = Rotation3::from_euler_angles(o.rpy[0], o.rpy[1], o.rpy[2]);
+            let at = |p: Vector3<f64>| Vector3::from(*o.xyz) + r * p;
+            let sphere = |centre: Vector3<f64>, radius: f64| -> Vec<Vector3<f64>> {
+                dirs.iter().map(|d| centre + d * radius).collect()
+            };
+            let pts: Vec<Vector3<f64>> = match &c.geometry {
+                urdf_rs::Geometry::Sphere { radius } => sphere(at(Vector3::zeros()), *radius),
+                urdf_rs::Geometry::Capsule { radius, length } => [-0.5, 0.5]
+                    .iter()
+                    .flat_map(|h| sphere(at(Vector3::new(0.0, 0.0, h * length)), *radius))
+                    .collect(),
+                // Box corners and cylinder rims: the extreme points of `candidates` (with no
+                // "down" needed).
+                other => {
+                    let probe = urdf_rs::Collision {
+                        name: None,
+                        origin: o.clone(),
+                        geometry: other.clone(),
+                    };
+                    candidates(&probe, &Vector3::zeros()).unwrap_or_default()
+                }
+            };
+            probes[body].extend(pts.iter().map(|p| in_body.act_point(p)));
+        }
+    }
+    probes
+}

@@ -1,6 +1,7 @@
 //! Fall detection: a trial ends cleanly (never with a crash) when the state stops being finite,
-//! the base drops below a height, or a body that is not a foot comes within a clearance of the
-//! ground.
+//! the base drops below a height, or a body that is not a foot touches the ground: its geometry
+//! probes within `geometry_clearance` of it, or, for a body without probes, its origin within
+//! `body_clearance`.
 
 use crate::simulator::Simulator;
 
@@ -26,7 +27,8 @@ impl std::fmt::Display for FallReason {
 }
 
 impl Simulator {
-    /// A fall, if any: non-finite state, base too low, or a non-foot body at the ground.
+    /// A fall, if any: non-finite state, base too low, or a non-foot body at the ground (by its
+    /// geometry probes, or its origin).
     pub fn fallen(&mut self) -> Option<FallReason> {
         if !self.q.iter().chain(self.v.iter()).all(|x| x.is_finite()) {
             return Some(FallReason::NonFinite);
@@ -41,8 +43,21 @@ impl Simulator {
             if self.foot_bodies[i] {
                 continue;
             }
-            let d = self.config.ground.distance(&self.data.o_m_i[i].translation);
-            if d < self.config.body_clearance {
+            let o = &self.data.o_m_i[i];
+            let probes = &self.body_probes[i];
+            let (d, clearance) = if probes.is_empty() {
+                (
+                    self.config.ground.distance(&o.translation),
+                    self.config.body_clearance,
+                )
+            } else {
+                let d = probes
+                    .iter()
+                    .map(|p| self.config.ground.distance(&o.act_point(p)))
+                    .fold(f64::INFINITY, f64::min);
+                (d, self.config.geometry_clearance)
+            };
+            if d < clearance {
                 return Some(FallReason::BodyOnGround(j.link.clone()));
             }
         }

@@ -71,8 +71,12 @@ pub struct SimConfig {
     pub seed: u64,
     /// The base below this height (m) counts as a fall.
     pub min_base_height: f64,
-    /// A non-foot body origin closer than this to the ground (m) counts as a fall.
+    /// A non-foot body without geometry probes whose origin comes closer than this to the ground
+    /// (m) counts as a fall.
     pub body_clearance: f64,
+    /// A non-foot body whose geometry probes (see [`Simulator::set_body_probes`]) come closer
+    /// than this to the ground (m) counts as a fall: its geometry touches.
+    pub geometry_clearance: f64,
     /// Hard joint stops at the URDF position limits: beyond a limit the joint meets a stiff
     /// spring–damper that only pushes back, `τ = −max(0, k δ + b δ̇)` with `k = M_ii ω_s²`,
     /// `b = 2 M_ii ω_s` (critically damped), `ω_s = 300 rad/s` (resolved by the 1 ms step).
@@ -93,6 +97,7 @@ impl Default for SimConfig {
             seed: 0,
             min_base_height: f64::NEG_INFINITY,
             body_clearance: 0.02,
+            geometry_clearance: 0.002,
             joint_stops: false,
         }
     }
@@ -161,6 +166,8 @@ pub struct Simulator {
     pub(crate) dv: DVector<f64>,
     pub(crate) v_start: DVector<f64>,
     pub(crate) foot_bodies: Vec<bool>,
+    /// Per body, points of its geometry (body frame) the fall detector checks; empty: the origin.
+    pub(crate) body_probes: Vec<Vec<Vector3<f64>>>,
     pub(crate) report: StepReport,
     pub(crate) stage_states: Vec<ContactState>,
     pub(crate) limits: Vec<StabilityLimits>,
@@ -225,6 +232,7 @@ impl Simulator {
             q_next: DVector::zeros(model.nq),
             dv: DVector::zeros(nv),
             v_start: DVector::zeros(nv),
+            body_probes: vec![Vec::new(); nj],
             foot_bodies,
             report: StepReport {
                 tau_applied: DVector::zeros(na),
@@ -301,6 +309,15 @@ impl Simulator {
     pub fn set_point_friction(&mut self, index: usize, mu: Option<f64>) {
         if let Some(p) = self.points.get_mut(index) {
             p.friction = mu;
+        }
+    }
+
+    /// Sets the geometry the fall detector judges each body by: per body (joint index), points
+    /// of its collision geometry in the body frame (a body with none is judged by its origin).
+    /// Extra or missing entries are ignored.
+    pub fn set_body_probes(&mut self, probes: Vec<Vec<Vector3<f64>>>) {
+        for (slot, p) in self.body_probes.iter_mut().zip(probes) {
+            *slot = p;
         }
     }
 

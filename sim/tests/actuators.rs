@@ -170,3 +170,46 @@ fn hard_joint_stops_hold_a_joint_arriving_at_speed() {
     }
     assert!(free.q()[0] > 2.0);
 }
+
+/// The fall detector judges a body by its geometry probes when it has them: a 0.2 m cube
+/// dropped from rest touches with its corners (centre 0.1 m up) long before its origin comes
+/// within the 2 cm origin clearance.
+#[test]
+fn a_body_is_fallen_when_its_geometry_touches_not_its_origin() {
+    let urdf = "<robot name=\"cube\"><link name=\"cube\"><inertial><mass value=\"1\"/>\
+        <inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial></link></robot>";
+    let model = Model::from_urdf_str(
+        urdf,
+        BuildOptions {
+            floating_base: true,
+        },
+    )
+    .unwrap();
+    let drop = |probes: bool| {
+        let mut sim = Simulator::new(model.clone(), SimConfig::default(), vec![]).unwrap();
+        if probes {
+            let corners = (0..8)
+                .map(|k| {
+                    let s = |b: usize| if k & b == 0 { -0.1 } else { 0.1 };
+                    nalgebra::Vector3::new(s(1), s(2), s(4))
+                })
+                .collect();
+            sim.set_body_probes(vec![corners]);
+        }
+        sim.set_state(&[0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 1.0], &[0.0; 6])
+            .unwrap();
+        for _ in 0..2000 {
+            sim.step(&[]).unwrap();
+            if sim.fallen().is_some() {
+                return sim.q()[2];
+            }
+        }
+        f64::NAN
+    };
+    let (with, without) = (drop(true), drop(false));
+    assert!(
+        (with - 0.102).abs() < 0.01,
+        "fallen at centre height {with}"
+    );
+    assert!(without < 0.02, "fallen at centre height {without}");
+}

@@ -306,3 +306,54 @@ fn feet_from_collision_geometry_recover_like_the_sole_frames() {
     );
     assert!((vendor.bounds_ns.finite_push - builtin.bounds_ns.finite_push).abs() < 1e-9);
 }
+
+/// A run of failed ticks fades the last good torques out (× 0.95 per tick) instead of driving
+/// the joints with a stale torque; a solved tick resets it.
+#[test]
+fn consecutive_fallbacks_damp_the_last_command() {
+    let robot = biped();
+    let q0 = robot.standing_configuration();
+    let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    ctrl.settings.active_set = false;
+    let v = vec![0.0; robot.model.nv];
+    let good = ctrl.step(q0.as_slice(), &v).unwrap().tau.clone();
+    ctrl.settings.solver.max_iter = 1;
+    for k in 1..=20 {
+        let cmd = ctrl.step(q0.as_slice(), &v).unwrap();
+        assert_eq!(cmd.status, Status::FallbackLastCommand);
+        let expected = &good * wbc::controller::FALLBACK_DECAY.powi(k);
+        assert!((&cmd.tau - &expected).amax() < 1e-12, "tick {k}");
+    }
+    ctrl.settings.solver.max_iter = 60;
+    assert!(ctrl.step(q0.as_slice(), &v).unwrap().status.is_solved());
+}
+
+/// Hard pushes, up to 3 × the finite-push bound, end in a clean fall (the base low or a body on
+/// the ground), never a blown-up state, on the three built-in robots.
+#[test]
+fn hard_pushes_end_in_clean_falls() {
+    for (name, directions) in [("biped", 8), ("solo12", 4), ("talos", 4)] {
+        let robot = Robot::builtin(name).unwrap();
+        for k in 0..directions {
+            let a = std::f64::consts::TAU * k as f64 / directions as f64;
+            for fraction in [1.5, 3.0] {
+                let base = wbc::lab::trial::TrialOptions::default();
+                let mut opts =
+                    wbc::lab::faults::campaign_trial(&robot, &base, a, fraction, k as u64).unwrap();
+                opts.duration = 2.5;
+                let s = run_trial(&robot, &opts, None).unwrap();
+                assert!(
+                    !s.survived,
+                    "{name} {:.0}° × {fraction} survived",
+                    a.to_degrees()
+                );
+                let reason = s.fall_reason.unwrap_or_default();
+                assert!(
+                    !reason.contains("non-finite"),
+                    "{name} {:.0}° × {fraction}: {reason}",
+                    a.to_degrees()
+                );
+            }
+        }
+    }
+}

@@ -13,6 +13,11 @@ use nalgebra::{DVector, Vector3};
 use std::time::Instant;
 use tasks::{Contact, JointBounds, Task};
 
+/// The factor a fallback applies to the last command's torques on each consecutive failed
+/// tick: halved every 14 ticks (14 ms at 1 kHz), so a transient failure barely changes them and a
+/// lasting one fades them out.
+pub const FALLBACK_DECAY: f64 = 0.95;
+
 /// How the command was obtained.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
@@ -30,7 +35,8 @@ pub enum Status {
         level: usize,
     },
     /// The solve failed (infeasible, iteration limit, numerical error): the last good command is
-    /// repeated, torques clamped to their limits.
+    /// repeated, damped (its torques × [`FALLBACK_DECAY`] per consecutive failed tick) and
+    /// clamped to their limits.
     FallbackLastCommand,
     /// The solve failed and no good command exists yet: zero torques.
     FallbackZero,
@@ -181,6 +187,8 @@ pub struct Controller {
     time: f64,
     command: Command,
     has_good: bool,
+    /// Consecutive fallback ticks (0 after a solved one).
+    fallbacks: u32,
 }
 
 impl Controller {
@@ -202,6 +210,7 @@ impl Controller {
                 stats: Stats::default(),
             },
             has_good: false,
+            fallbacks: 0,
             model,
         }
     }
@@ -450,6 +459,7 @@ impl Controller {
         let limits = self.formulation.actuation_bounds();
         limits.clamp(self.command.tau.as_mut_slice());
         self.has_good = true;
+        self.fallbacks = 0;
         status
     }
 
@@ -457,7 +467,12 @@ impl Controller {
     /// torques when there is none yet. (The buffers hold the last good command: a level's
     /// solution is copied in only when it solved.)
     fn fallback(&mut self) -> Status {
+        self.fallbacks = self.fallbacks.saturating_add(1);
         if self.has_good {
+            // Damped: each consecutive failed tick scales the torques by FALLBACK_DECAY, so a
+            // run of failures (a robot already falling, its contacts gone) does not keep driving
+            // light links with a stale torque until they spin up without bound.
+            self.command.tau *= FALLBACK_DECAY;
             let limits = self.formulation.actuation_bounds();
             limits.clamp(self.command.tau.as_mut_slice());
             Status::FallbackLastCommand

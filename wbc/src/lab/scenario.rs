@@ -127,7 +127,10 @@ pub fn plant_simulator(
     if model.has_free_flyer() {
         q[2] -= delta;
     }
+    let probes = robots::contact_geometry::body_probes(&robot.urdf_text, &model);
     let mut s = Simulator::new(model, config, points)?;
+    // Bodies are judged fallen by their collision geometry, not their origins.
+    s.set_body_probes(probes);
     s.set_state(&q, &vec![0.0; robot.model.nv])?;
     Ok(s)
 }

@@ -226,6 +226,17 @@ impl Recorder {
                 "plots/tracking",
                 &rerun::SeriesLines::new().with_names(names),
             );
+            // The per-foot prediction plots (the scene knew only the model, not the contacts).
+            for c in frame.controller.contacts() {
+                let _ = self.rec.log_static(
+                    format!("plots/prediction/foot/{}", c.name),
+                    &rerun::SeriesLines::new().with_names([
+                        "net force error (N)",
+                        "moment error (N·m)",
+                        "CoP error (m)",
+                    ]),
+                );
+            }
             self.tracking_named = true;
         }
         let errs: Vec<f64> = tasks.iter().map(|e| e.task.error().norm()).collect();
