@@ -462,6 +462,13 @@ fn validate_contact(k: usize, c: &ContactConfig, model: &Model) -> Result<(), Co
             "must exceed min_normal_force ≥ 0".into(),
         );
     }
+    validate_contact_geometry(k, c)
+}
+
+/// One contact's geometry: finite offset, rpy, normal and points; a rectangle's size, or points,
+/// or collision geometry, exactly one of them for a surface.
+fn validate_contact_geometry(k: usize, c: &ContactConfig) -> Result<(), ConfigError> {
+    let invalid = |key: String, reason: String| Err(ConfigError::Invalid { key, reason });
     let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
     for (key, ok) in [
         ("offset", finite(&c.offset)),

@@ -176,6 +176,45 @@ fn find_feet(model: &Model, robot: &urdf_rs::Robot, q: &[f64]) -> Result<Vec<Foo
     Ok(feet.into_values().map(|(_, f)| f).collect())
 }
 
+/// One `[[contacts]]` entry of the starter config (`n_feet`: how many feet the robot has).
+fn write_foot(s: &mut String, foot: &Foot, n_feet: usize) {
+    let _ = writeln!(
+        s,
+        "\n[[contacts]]\nname = \"{}\"\nframe = \"{}\"",
+        foot.link, foot.link
+    );
+    if foot.points == 0 && n_feet <= 2 {
+        // One or two feet without primitive geometry (a humanoid's mesh feet): a point
+        // foot cannot balance; a placeholder sole to measure.
+        let _ = writeln!(
+            s,
+            "kind = \"surface\"\nsize = [{:.2}, {:.2}]   # no sphere or box collision geometry: a placeholder sole centred on the link origin; measure yours (and use `offset`, `rpy`)",
+            PLACEHOLDER_SOLE[0], PLACEHOLDER_SOLE[1]
+        );
+    } else if foot.points >= 3 {
+        let _ = writeln!(
+            s,
+            "kind = \"surface\"\nfrom_collision = true   # {} collision points at the bottom of the link",
+            foot.points
+        );
+    } else {
+        let l = foot.lowest;
+        let _ = writeln!(
+            s,
+            "kind = \"point\"\noffset = [{:.6}, {:.6}, {:.6}]   # the link's lowest {} (link frame)",
+            l.x,
+            l.y,
+            l.z,
+            if foot.points > 0 {
+                "collision point"
+            } else {
+                "point: its origin (no sphere or box collision geometry)"
+            }
+        );
+    }
+    let _ = writeln!(s, "friction = 0.8");
+}
+
 /// The starter config of a URDF (`urdf_key`: the value of its `urdf` key).
 pub fn starter_config(
     urdf: &str,
@@ -236,41 +275,7 @@ pub fn starter_config(
         let _ = writeln!(s, "# No foot found: add [[contacts]] entries.");
     }
     for foot in &feet {
-        let _ = writeln!(
-            s,
-            "\n[[contacts]]\nname = \"{}\"\nframe = \"{}\"",
-            foot.link, foot.link
-        );
-        if foot.points == 0 && feet.len() <= 2 {
-            // One or two feet without primitive geometry (a humanoid's mesh feet): a point
-            // foot cannot balance; a placeholder sole to measure.
-            let _ = writeln!(
-                s,
-                "kind = \"surface\"\nsize = [{:.2}, {:.2}]   # no sphere or box collision geometry: a placeholder sole centred on the link origin; measure yours (and use `offset`, `rpy`)",
-                PLACEHOLDER_SOLE[0], PLACEHOLDER_SOLE[1]
-            );
-        } else if foot.points >= 3 {
-            let _ = writeln!(
-                s,
-                "kind = \"surface\"\nfrom_collision = true   # {} collision points at the bottom of the link",
-                foot.points
-            );
-        } else {
-            let l = foot.lowest;
-            let _ = writeln!(
-                s,
-                "kind = \"point\"\noffset = [{:.6}, {:.6}, {:.6}]   # the link's lowest {} (link frame)",
-                l.x,
-                l.y,
-                l.z,
-                if foot.points > 0 {
-                    "collision point"
-                } else {
-                    "point: its origin (no sphere or box collision geometry)"
-                }
-            );
-        }
-        let _ = writeln!(s, "friction = 0.8");
+        write_foot(&mut s, foot, feet.len());
     }
     let _ = writeln!(
         s,

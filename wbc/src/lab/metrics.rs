@@ -143,6 +143,8 @@ pub struct TrialMetrics {
     error: Vec<Rms>,
     signal: Vec<Rms>,
     feet: Vec<FootAccumulator>,
+    /// The plant's contact points (world) of the tick being compared, reused tick to tick.
+    points: Vec<Vector3<f64>>,
     compared: usize,
     com0: Option<Vector3<f64>>,
     xi0: Option<Vector2<f64>>,
@@ -238,11 +240,14 @@ impl TrialMetrics {
             }
         }
         let d = plant.data();
-        let points: Vec<Vector3<f64>> = plant
-            .contact_points()
-            .iter()
-            .map(|p| d.o_m_i[p.body].act_point(&p.point))
-            .collect();
+        let mut points = std::mem::take(&mut self.points);
+        points.clear();
+        points.extend(
+            plant
+                .contact_points()
+                .iter()
+                .map(|p| d.o_m_i[p.body].act_point(&p.point)),
+        );
         let plant_forces = plant.mean_contact_forces();
         for foot in &mut self.feet {
             let r = foot.points.clone();
@@ -258,6 +263,7 @@ impl TrialMetrics {
                 foot.cop.add(c);
             }
         }
+        self.points = points;
     }
 
     /// The balance quantities of this tick: CoM, capture point and support polygon.
