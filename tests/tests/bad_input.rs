@@ -68,7 +68,7 @@ fn the_ill_posed_controller_campaign_never_emits_non_finite_torques() {
     for r in &res {
         assert_eq!(r.non_finite_torques, 0, "{r:?}");
         assert_eq!(
-            r.rejected + r.solved + r.almost_solved + r.fallback_last + r.fallback_zero,
+            r.rejected + r.solved + r.almost_solved + r.relaxed + r.fallback_last + r.fallback_zero,
             r.ticks
         );
     }

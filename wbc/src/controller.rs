@@ -4,13 +4,15 @@
 //! clarabel for whatever it does not settle and for every strict hierarchy.
 
 use crate::error::ControlError;
-use crate::formulation::{InverseDynamics, StackedProblem, TaskEntry, TickInput};
+use crate::formulation::{
+    InverseDynamics, Relaxation, Relaxed, StackedProblem, TaskEntry, TickInput,
+};
 use crate::solvers::active_set::ActiveSet;
 use crate::solvers::conic::{ConicSolver, SolverOptions};
 use crate::solvers::{HqpSolver, SolveError, SolvePath, SolveReport};
 use dynamics::{compute_all_terms, Data, Model};
 use nalgebra::{DVector, Vector3};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 use tasks::{Contact, JointBounds, Task};
 
 /// The factor a fallback applies to the last command's torques on each consecutive failed
@@ -34,6 +36,20 @@ pub enum Status {
         /// The first level that failed.
         level: usize,
     },
+    /// The hard problem had no solution (its constraints contradict each other): the command is
+    /// the relaxed problem's ([`crate::formulation::Relaxation`]), solved this tick, with the
+    /// dynamics, torque limits, force bounds and friction cones held and the named soft rows
+    /// relaxed (the amounts are in [`Stats::relaxed`]). Lower priority levels are not served.
+    Relaxed {
+        /// A contact's motion constraint was relaxed (a foot may accelerate).
+        contact_motion: bool,
+        /// A joint's acceleration bound (joint limits) was relaxed.
+        joint_limits: bool,
+    },
+    /// The tick's real-time budget ([`Settings::tick_budget`]) ran out before a solve finished:
+    /// the last good command, damped as [`Status::FallbackLastCommand`] (zero torques when there
+    /// is none).
+    OverBudget,
     /// The solve failed (infeasible, iteration limit, numerical error): the last good command is
     /// repeated, damped (its torques × [`FALLBACK_DECAY`] per consecutive failed tick) and
     /// clamped to their limits.
@@ -43,12 +59,16 @@ pub enum Status {
 }
 
 impl Status {
-    /// Whether the command comes from a QP solved this tick (all levels, or the levels before
-    /// a failed one): its constraints hold and its prediction is this tick's.
+    /// Whether the command comes from a QP solved this tick (all levels, the levels before a
+    /// failed one, or the relaxed problem): its hard constraints hold and its prediction is this
+    /// tick's.
     pub fn is_solved(&self) -> bool {
         matches!(
             self,
-            Status::Solved | Status::AlmostSolved | Status::LevelFailed { .. }
+            Status::Solved
+                | Status::AlmostSolved
+                | Status::LevelFailed { .. }
+                | Status::Relaxed { .. }
         )
     }
 
@@ -63,6 +83,16 @@ impl Status {
             Status::Solved => "solved".into(),
             Status::AlmostSolved => "almost solved".into(),
             Status::LevelFailed { level } => format!("level {level} failed"),
+            Status::Relaxed {
+                contact_motion,
+                joint_limits,
+            } => match (contact_motion, joint_limits) {
+                (true, true) => "relaxed: contact motion, joint limits".into(),
+                (true, false) => "relaxed: contact motion".into(),
+                (false, true) => "relaxed: joint limits".into(),
+                (false, false) => "relaxed".into(),
+            },
+            Status::OverBudget => "fallback: over budget".into(),
             Status::FallbackLastCommand => "fallback: last command".into(),
             Status::FallbackZero => "fallback: zero torque".into(),
         }
@@ -98,6 +128,8 @@ pub struct Stats {
     /// Joints whose velocity bound was dropped this tick because it conflicted with the
     /// position bound (the position bound wins; see [`tasks::JointBounds`]).
     pub joint_bound_conflicts: u32,
+    /// The slacks of a relaxed solve (zero unless [`Status::Relaxed`]).
+    pub relaxed: Relaxed,
 }
 
 impl Stats {
@@ -120,7 +152,15 @@ impl Stats {
         self.r_prim = info.map_or(f64::NAN, |i| i.r_prim);
         self.r_dual = info.map_or(f64::NAN, |i| i.r_dual);
         self.objective = info.map_or(f64::NAN, |i| i.objective);
-        self.solver_status = info.map_or("setup error", |i| i.status);
+        self.solver_status = match e {
+            SolveError::Unsolved { info } => info.status,
+            SolveError::OverBudget { .. } => "over budget",
+            SolveError::Violated { .. } => "constraint check failed",
+            _ => "setup error",
+        };
+        if let SolveError::OverBudget { iterations } = e {
+            self.iterations = *iterations;
+        }
     }
 }
 
@@ -159,6 +199,15 @@ pub struct Settings {
     /// Try the exact active-set solve first on single-level problems (clarabel remains the
     /// fallback and decides every tick the active set does not settle).
     pub active_set: bool,
+    /// The penalties of the relaxed problem, solved when the hard one has no solution.
+    pub relaxation: Relaxation,
+    /// Whether an infeasible tick solves the relaxed problem (else it falls back at once).
+    pub relax_infeasible: bool,
+    /// The real-time budget of a tick (s, wall clock, from the start of [`Controller::step`]):
+    /// clarabel stops when it runs out and the tick returns [`Status::OverBudget`]. `None` (the
+    /// default): no budget, so that a tick's result never depends on the machine or its load;
+    /// a real control loop sets it to its period ([`Settings::real_time`]).
+    pub tick_budget: Option<f64>,
 }
 
 impl Default for Settings {
@@ -171,6 +220,23 @@ impl Default for Settings {
             joint_limits: true,
             solver: Default::default(),
             active_set: true,
+            relaxation: Relaxation::default(),
+            relax_infeasible: true,
+            tick_budget: None,
+        }
+    }
+}
+
+impl Settings {
+    /// The defaults for a real-time loop of period `dt`: the tick's budget is the period, so a
+    /// tick that cannot finish in time returns [`Status::OverBudget`] instead of overrunning.
+    /// (The first tick of each new problem shape builds clarabel's symbolic factorisation and
+    /// may need more: run one tick before the loop starts.)
+    pub fn real_time(dt: f64) -> Settings {
+        Settings {
+            dt,
+            tick_budget: Some(dt),
+            ..Settings::default()
         }
     }
 }
@@ -344,6 +410,13 @@ impl Controller {
     /// epigraph `‖W_j^{1/2} (A_j q̈ − b_j)‖ ≤ r_j* + ε`, `ε = 1e-6 max(1, r_j*)`.
     pub fn step(&mut self, q: &[f64], v: &[f64]) -> Result<&Command, ControlError> {
         let t_start = Instant::now();
+        let budget = self
+            .settings
+            .tick_budget
+            .filter(|b| b.is_finite() && *b > 0.0);
+        self.conic
+            .deadline
+            .set(budget.map(|b| t_start + Duration::from_secs_f64(b)));
         dynamics::kinematics::check_state(&self.model, q, Some(v), None)?;
         compute_all_terms(&self.model, &mut self.data, q, v)?;
         let tick = TickInput {
@@ -370,10 +443,16 @@ impl Controller {
             Outcome::Solved { exact: true } => self.accept(Status::Solved),
             Outcome::Solved { exact: false } => self.accept(Status::AlmostSolved),
             Outcome::LevelFailed { level } => self.accept(Status::LevelFailed { level }),
-            Outcome::Failed => {
-                stats.path = SolvePath::None;
-                self.fallback()
+            Outcome::Failed { over_budget: false } if self.settings.relax_infeasible => {
+                match self.solve_relaxed(&mut stats) {
+                    Some(relaxed) => self.accept(Status::Relaxed {
+                        contact_motion: relaxed.contact_motion_relaxed(),
+                        joint_limits: relaxed.joint_limits_relaxed(),
+                    }),
+                    None => self.fallback(&mut stats, false),
+                }
             }
+            Outcome::Failed { over_budget } => self.fallback(&mut stats, over_budget),
         };
         stats.assemble_us = t_start.elapsed().as_secs_f64() * 1e6 - stats.solve_us;
         self.command.status = status;
@@ -424,7 +503,9 @@ impl Controller {
                 Err(e) => {
                     stats.record_failure(&e);
                     return if level == 0 {
-                        Outcome::Failed
+                        Outcome::Failed {
+                            over_budget: matches!(e, SolveError::OverBudget { .. }),
+                        }
                     } else {
                         Outcome::LevelFailed { level }
                     };
@@ -437,6 +518,39 @@ impl Controller {
             self.active_set.warm_start(self.formulation.problem(), x);
         }
         Outcome::Solved { exact }
+    }
+
+    /// The relaxed problem of level 0 (see [`crate::formulation::Relaxation`]), by clarabel; its
+    /// slacks when it solved.
+    fn solve_relaxed(&mut self, stats: &mut Stats) -> Option<Relaxed> {
+        let eps = self.settings.qdd_regularization;
+        self.formulation.set_relaxed(true, self.settings.relaxation);
+        self.formulation.prepare_level(0, eps);
+        let t = Instant::now();
+        let result = self.conic.solve(&self.model, self.formulation.problem());
+        stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
+        let relaxed = match result {
+            Ok(report) => {
+                stats.record(&report);
+                let st = self.formulation.problem();
+                let r = st.relaxed_amounts(self.conic.solution());
+                stats.relaxed = r;
+                if r.largest() <= self.settings.relaxation.max_slack {
+                    self.keep_level(0, SolverChoice::Conic);
+                    Some(r)
+                } else {
+                    stats.solver_status = "relaxation too large";
+                    None
+                }
+            }
+            Err(e) => {
+                stats.record_failure(&e);
+                None
+            }
+        };
+        self.formulation
+            .set_relaxed(false, self.settings.relaxation);
+        relaxed
     }
 
     /// Records a solved level's optimum and copies its solution into the command.
@@ -466,9 +580,10 @@ impl Controller {
     /// The fallback policy: the last good command, its torques clamped to the limits, or zero
     /// torques when there is none yet. (The buffers hold the last good command: a level's
     /// solution is copied in only when it solved.)
-    fn fallback(&mut self) -> Status {
+    fn fallback(&mut self, stats: &mut Stats, over_budget: bool) -> Status {
+        stats.path = SolvePath::None;
         self.fallbacks = self.fallbacks.saturating_add(1);
-        if self.has_good {
+        let status = if self.has_good {
             // Damped: each consecutive failed tick scales the torques by FALLBACK_DECAY, so a
             // run of failures (a robot already falling, its contacts gone) does not keep driving
             // light links with a stale torque until they spin up without bound.
@@ -484,6 +599,11 @@ impl Controller {
                 .iter_mut()
                 .for_each(|f| *f = Vector3::zeros());
             Status::FallbackZero
+        };
+        if over_budget {
+            Status::OverBudget
+        } else {
+            status
         }
     }
 }
@@ -494,8 +614,8 @@ enum Outcome {
     Solved { exact: bool },
     /// Level `level` ≥ 1 failed; the levels before it solved.
     LevelFailed { level: usize },
-    /// Level 0 failed.
-    Failed,
+    /// Level 0 failed (`over_budget`: stopped by the tick's deadline).
+    Failed { over_budget: bool },
 }
 
 /// Which solver's solution to take.

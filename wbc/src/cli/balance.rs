@@ -45,6 +45,11 @@ pub struct BalanceArgs {
     /// Solve every tick with clarabel (the exact active-set solve off), for comparison.
     #[arg(long)]
     clarabel_only: bool,
+    /// A real-time budget per tick (ms, wall clock): clarabel stops when it runs out and the tick
+    /// falls back (status "over budget", counted in the summary). Off by default, so that a run
+    /// gives the same result on any machine.
+    #[arg(long, value_name = "MS")]
+    tick_budget: Option<f64>,
     /// Recording file.
     #[arg(long, default_value = "balance.rrd")]
     save: PathBuf,
@@ -88,6 +93,7 @@ impl BalanceArgs {
             plant: super::plant_config(robot, self.plant.as_deref(), self.noise, self.delay)?,
             log_every: self.log_every,
             clarabel_only: self.clarabel_only,
+            tick_budget: self.tick_budget.map(|ms| ms * 1e-3),
             ..Default::default()
         })
     }
@@ -184,7 +190,7 @@ pub fn describe(s: &TrialSummary) -> String {
         "{robot}: {outcome}{mismatch}\n  push {:.1} N for {:.3} s at {:.2} s = {:.2} N·s; 0-step bounds: finite-push {:.2} N·s (ratio {:.2}), impulsive {:.2} N·s\n  \
          at the end: CoM speed {:.3} m/s, capture-point margin {:.4} m; max stance slip {:.4} m; max joint-limit excess {:.2e} rad\n  \
          peak CoM excursion {:.4} m, peak capture-point excursion {:.4} m, min capture-point margin {:.4} m\n  \
-         tick {:.0} µs mean ({:.0} assembly + {:.0} solve), {:.0} µs median, {:.0} µs p99, {:.0} µs max; {} ticks over the {:.0} ms period; {:.2} % settled by the active set, {:.1} clarabel iterations per tick; {} QP failures over {} ticks\n  \
+         tick {:.0} µs mean ({:.0} assembly + {:.0} solve), {:.0} µs median, {:.0} µs p99, {:.0} µs max; {} ticks over the {:.0} ms period; {:.2} % settled by the active set, {:.1} clarabel iterations per tick; {} QP failures ({} over budget), {} relaxed, over {} ticks\n  \
          plant vs prediction (after {:.1} s, no push, {} ticks): q̈ relative RMS median {:.3}, worst {:.3} ({}); per foot: {}{}",
         (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt(),
         s.push.duration_s,
@@ -211,6 +217,8 @@ pub fn describe(s: &TrialSummary) -> String {
         100.0 * s.active_set_share,
         s.qp_iterations_mean,
         s.qp_failures,
+        s.over_budget_ticks,
+        s.relaxed_ticks,
         s.ticks,
         p.settle_s,
         p.ticks,

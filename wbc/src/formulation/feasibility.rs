@@ -1,5 +1,5 @@
 //! The constraint checker of the stacked problem: how far a decision vector `x = [q̈ | F | τ]`
-//! is from satisfying every row (dynamics, contact motion, force bounds, friction cones, torque
+//! (with the slacks of the relaxed problem, when relaxed) is from satisfying every row (dynamics, contact motion, force bounds, friction cones, torque
 //! and acceleration bounds, earlier levels). Every solver's answer passes through it before the
 //! controller accepts it: the active set's exact solution and clarabel's `Solved` and
 //! `AlmostSolved` alike. Allocation-free (row by row).
@@ -43,6 +43,17 @@ impl Violation {
 impl StackedProblem {
     /// The worst constraint violation of `x` (length `layout.n()`).
     pub fn violation(&self, x: &[f64]) -> Violation {
+        self.check(x, true)
+    }
+
+    /// The worst violation of the hard rows alone (dynamics, force bounds, friction cones, torque
+    /// limits, earlier levels): what a relaxed solution must still satisfy when `x` is read
+    /// against the unrelaxed problem (the contact motion and acceleration-bound rows skipped).
+    pub fn hard_violation(&self, x: &[f64]) -> Violation {
+        self.check(x, false)
+    }
+
+    fn check(&self, x: &[f64], soft_rows: bool) -> Violation {
         let l = self.layout;
         let mut worst = Violation {
             amount: 0.0,
@@ -70,9 +81,10 @@ impl StackedProblem {
             }
             worst.note(res.abs() / scale, "dynamics");
         }
-        // Contact motion: J_c q̈ = r_c.
-        for r in 0..l.n_motion {
-            let mut res = -self.motion_rhs[r];
+        // Contact motion: J_c q̈ − s_c = r_c (s_c only in the relaxed problem).
+        let motion_slack = &x[l.motion_slack()];
+        for r in (0..l.n_motion).filter(|_| soft_rows) {
+            let mut res = -self.motion_rhs[r] - motion_slack.get(r).copied().unwrap_or(0.0);
             for (c, a) in qdd.iter().enumerate() {
                 res += self.motion_jacobian[(r, c)] * a;
             }
@@ -97,9 +109,10 @@ impl StackedProblem {
             let m = self.tau_max[i];
             worst.note((t.abs() - m) / m.max(1.0), "torque limit");
         }
-        if l.joint_limits {
+        if l.joint_limits && soft_rows {
+            let joint_slack = &x[l.joint_slack()];
             for i in 0..l.na {
-                let a = qdd[l.actuated_dof(i)];
+                let a = qdd[l.actuated_dof(i)] - joint_slack.get(i).copied().unwrap_or(0.0);
                 let (lo, hi) = (self.qdd_lo[i], self.qdd_hi[i]);
                 worst.note((lo - a) / lo.abs().max(1.0), "acceleration bound");
                 worst.note((a - hi) / hi.abs().max(1.0), "acceleration bound");

@@ -209,6 +209,7 @@ impl InverseDynamics {
         st.nle.copy_from(&data.nle);
         fill_contacts(st, model, data, &mut self.contacts);
         st.layout.joint_limits = tick.joint_bounds.is_some();
+        st.layout.relaxed = false;
         st.tau_max
             .as_mut_slice()
             .copy_from_slice(self.actuation.limits());
@@ -259,6 +260,13 @@ impl InverseDynamics {
             }
             rows.optimum = self.level_optimum[j];
         }
+    }
+
+    /// Switches the stacked problem to the relaxed problem (slacks on the contact motion and
+    /// joint-limit rows, penalised by `relaxation`; see [`super::Relaxation`]) or back.
+    pub fn set_relaxed(&mut self, relaxed: bool, relaxation: super::Relaxation) {
+        self.stack.layout.relaxed = relaxed;
+        self.stack.relaxation = relaxation;
     }
 
     /// Records level `level`'s optimal residual at its solution's `q̈`, for the levels after it.

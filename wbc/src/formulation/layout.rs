@@ -3,6 +3,7 @@
 //!
 //! ```text
 //! x = [ q̈ (nv) | f_0 … f_{np−1} (3 each, world) | τ (na) ]
+//! x = [ q̈ | F | τ | s_c (n_motion) | s_q (na, with joint limits) ]        (relaxed problem)
 //! ```
 //!
 //! The conic program's rows, in order (clarabel's cones, see [`crate::solvers::conic`]):
@@ -31,12 +32,38 @@ pub struct DecisionLayout {
     pub n_motion: usize,
     /// Whether the q̈ bounds of the joint limits are rows of the program.
     pub joint_limits: bool,
+    /// The relaxed problem: slack columns on the contact motion rows and the joint-limit rows
+    /// (see [`crate::formulation::Relaxation`]).
+    pub relaxed: bool,
 }
 
 impl DecisionLayout {
-    /// Length of the decision vector, `nv + 3 np + na`.
+    /// Length of the decision vector, `nv + 3 np + na` (plus the slacks when relaxed).
     pub fn n(&self) -> usize {
-        self.nv + 3 * self.np + self.na
+        self.nv + 3 * self.np + self.na + self.n_slack()
+    }
+
+    /// Number of slack columns: one per contact motion row and one per actuated joint with
+    /// joint limits, when relaxed; else 0.
+    pub fn n_slack(&self) -> usize {
+        if self.relaxed {
+            self.n_motion + if self.joint_limits { self.na } else { 0 }
+        } else {
+            0
+        }
+    }
+
+    /// The contact-motion slacks `s_c` (`J_c q̈ − s_c = r_c`; empty unless relaxed).
+    pub fn motion_slack(&self) -> Range<usize> {
+        let s = self.nv + 3 * self.np + self.na;
+        s..s + if self.relaxed { self.n_motion } else { 0 }
+    }
+
+    /// The joint-limit slacks `s_q` (`q̈_lo ≤ q̈_i − s_q,i ≤ q̈_hi`; empty unless relaxed with
+    /// joint limits).
+    pub fn joint_slack(&self) -> Range<usize> {
+        let s = self.motion_slack().end;
+        s..self.n()
     }
 
     /// Length of `y = [q̈ | F]` (the active set's variables, τ eliminated).
@@ -62,7 +89,7 @@ impl DecisionLayout {
 
     /// τ's range.
     pub fn tau(&self) -> Range<usize> {
-        self.nv + 3 * self.np..self.n()
+        self.nv + 3 * self.np..self.nv + 3 * self.np + self.na
     }
 
     /// The dof (index in v and in q̈) of actuated joint i.
@@ -137,6 +164,7 @@ mod tests {
             actuated_offset: 6,
             n_motion: 12,
             joint_limits: true,
+            relaxed: false,
         };
         assert_eq!(l.qdd().end, l.forces().start);
         assert_eq!(l.forces().end, l.tau().start);
@@ -146,5 +174,13 @@ mod tests {
         assert_eq!(l.force_bound_rows(7).end, l.joint_bound_rows(0).start);
         assert_eq!(l.joint_bound_rows(11).end, l.cone_rows(0).start);
         assert_eq!(l.cone_rows(7).end, l.hierarchy_start());
+        assert_eq!(l.n_slack(), 0);
+        let r = DecisionLayout { relaxed: true, ..l };
+        assert_eq!(r.tau().end, r.motion_slack().start);
+        assert_eq!(r.motion_slack().len(), 12);
+        assert_eq!(r.motion_slack().end, r.joint_slack().start);
+        assert_eq!(r.joint_slack().len(), 12);
+        assert_eq!(r.joint_slack().end, r.n());
+        assert_eq!(r.hierarchy_start(), l.hierarchy_start());
     }
 }

@@ -17,9 +17,11 @@
 mod feasibility;
 mod inverse_dynamics;
 mod layout;
+mod relaxation;
 mod stack;
 
 pub use feasibility::{Violation, FEASIBILITY_TOL};
 pub use inverse_dynamics::{InverseDynamics, TaskEntry, TickInput, MAX_CONTACTS, MAX_LEVELS};
 pub use layout::DecisionLayout;
+pub use relaxation::{Relaxation, Relaxed, SLACK_TOL};
 pub use stack::{LevelRows, StackedProblem};

@@ -12,7 +12,7 @@
 //!            ‖W_j^{1/2}(A_j q̈ − b_j)‖ ≤ r_j* + ε_j          for every earlier level j
 //! ```
 
-use super::DecisionLayout;
+use super::{DecisionLayout, Relaxation};
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// The rows of one earlier priority level, kept at its optimum by the levels after it.
@@ -83,6 +83,8 @@ pub struct StackedProblem {
     pub level: usize,
     /// The earlier levels' rows (`hierarchy[j]` for j < `level`; longer buffers are kept).
     pub hierarchy: Vec<LevelRows>,
+    /// The slack penalties, read when `layout.relaxed`.
+    pub relaxation: Relaxation,
 }
 
 impl StackedProblem {
@@ -116,6 +118,7 @@ impl StackedProblem {
             force_share: 0.0,
             level: 0,
             hierarchy: Vec::new(),
+            relaxation: Relaxation::default(),
         }
     }
 

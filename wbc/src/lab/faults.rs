@@ -256,7 +256,9 @@ pub struct ScenarioResult {
     pub solved: usize,
     /// Solved to reduced accuracy.
     pub almost_solved: usize,
-    /// Fell back to the last good command.
+    /// Solved the relaxed problem (the hard one infeasible).
+    pub relaxed: usize,
+    /// Fell back to the last good command (a failed solve or an exhausted tick budget).
     pub fallback_last: usize,
     /// Fell back to zero torques.
     pub fallback_zero: usize,
@@ -293,6 +295,7 @@ pub fn controller_campaign(
             rejected: 0,
             solved: 0,
             almost_solved: 0,
+            relaxed: 0,
             fallback_last: 0,
             fallback_zero: 0,
             non_finite_torques: 0,
@@ -319,7 +322,8 @@ impl ScenarioResult {
                 match cmd.status {
                     Status::Solved => self.solved += 1,
                     Status::AlmostSolved | Status::LevelFailed { .. } => self.almost_solved += 1,
-                    Status::FallbackLastCommand => self.fallback_last += 1,
+                    Status::Relaxed { .. } => self.relaxed += 1,
+                    Status::FallbackLastCommand | Status::OverBudget => self.fallback_last += 1,
                     Status::FallbackZero => self.fallback_zero += 1,
                 }
             }

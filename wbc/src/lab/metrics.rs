@@ -128,6 +128,10 @@ pub struct TrialMetrics {
     pub failures: usize,
     /// Ticks a strict hierarchy's lower level failed (the higher levels' solution was used).
     pub level_failures: usize,
+    /// Ticks the hard problem was infeasible and the relaxed one was applied.
+    pub relaxed_ticks: usize,
+    /// Ticks whose budget ran out (a fallback command, counted in `failures` too).
+    pub over_budget_ticks: usize,
     /// Ticks the active set settled.
     pub active_set_ticks: usize,
     /// Ticks whose joint bounds had a velocity/position conflict.
@@ -214,6 +218,8 @@ impl TrialMetrics {
         self.active_set_ticks += (cmd.stats.path == crate::SolvePath::ActiveSet) as usize;
         self.joint_bound_conflict_ticks += (cmd.stats.joint_bound_conflicts > 0) as usize;
         self.level_failures += matches!(cmd.status, crate::Status::LevelFailed { .. }) as usize;
+        self.relaxed_ticks += matches!(cmd.status, crate::Status::Relaxed { .. }) as usize;
+        self.over_budget_ticks += (cmd.status == crate::Status::OverBudget) as usize;
         if cmd.status.is_solved() {
             self.iterations += cmd.stats.iterations as f64;
             self.solved += 1;

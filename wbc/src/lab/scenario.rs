@@ -9,6 +9,11 @@ use tasks::{AngularMomentumTask, ComTask, Contact, ContactShape, FrameTask, Post
 
 /// The balance controller of a robot config: its contacts, and the CoM, torso-orientation,
 /// posture and angular-momentum tasks with the config's gains, holding the standing state.
+///
+/// Its tick has no wall-clock budget ([`Settings::tick_budget`] `None`, the default): a simulated experiment
+/// must give the same result on any machine and under any load. Ticks over the control period are
+/// still counted (`deadline_misses`), and the plant's `compute_latency` models what a real
+/// overrun does; `wbc balance --tick-budget` turns the budget on.
 pub fn balance_controller(
     robot: &Robot,
     q0: &[f64],

@@ -42,6 +42,9 @@ pub struct TrialOptions {
     pub ramp_at_push: Option<f64>,
     /// Solve every tick with clarabel (the active-set solve off), for comparison.
     pub clarabel_only: bool,
+    /// The controller's real-time budget per tick (s; see [`crate::Settings::tick_budget`]).
+    /// `None` (the default): no budget, reproducible on any machine.
+    pub tick_budget: Option<f64>,
 }
 
 impl Default for TrialOptions {
@@ -59,6 +62,7 @@ impl Default for TrialOptions {
             log_every: 1,
             ramp_at_push: None,
             clarabel_only: false,
+            tick_budget: None,
         }
     }
 }
@@ -136,6 +140,12 @@ pub struct TrialSummary {
     pub qp_failures: usize,
     /// Ticks a lower hierarchy level failed (the higher levels' solution was applied).
     pub level_failures: usize,
+    /// Ticks whose hard problem was infeasible and whose relaxed problem was applied (not
+    /// failures: a command of this tick, soft rows relaxed).
+    pub relaxed_ticks: usize,
+    /// Ticks whose real-time budget ran out (fallbacks, counted in `qp_failures` too; only with
+    /// a tick budget).
+    pub over_budget_ticks: usize,
     /// Ticks whose joint velocity bounds gave way to the position bounds.
     pub joint_bound_conflict_ticks: usize,
     /// Plant versus prediction.
@@ -226,6 +236,7 @@ pub fn run_trial(
     let dt = 1e-3;
     let mut ctrl = scenario::balance_controller(robot, q0.as_slice(), dt)?;
     ctrl.settings.active_set = !opts.clarabel_only;
+    ctrl.settings.tick_budget = opts.tick_budget;
     let mut plant = plant(robot, q0.as_slice(), opts, dt)?;
     let ticks = (opts.duration / dt).round() as usize;
     let mut metrics = TrialMetrics::new(&ctrl, ticks, PREDICTION_SETTLE_S.min(opts.push_start));
@@ -422,6 +433,8 @@ fn summarise(
         log_us_mean: log,
         qp_failures: m.failures,
         level_failures: m.level_failures,
+        relaxed_ticks: m.relaxed_ticks,
+        over_budget_ticks: m.over_budget_ticks,
         joint_bound_conflict_ticks: m.joint_bound_conflict_ticks,
         prediction_error: m.prediction(),
         recording,

@@ -83,6 +83,13 @@ pub enum SolveError {
         /// What clarabel reported.
         info: conic::ConicInfo,
     },
+    /// The tick's real-time budget ran out during the solve (clarabel stopped by its deadline
+    /// callback, see [`conic::Deadline`]).
+    #[error("over the tick's budget after {iterations} iterations")]
+    OverBudget {
+        /// Interior-point iterations done.
+        iterations: u32,
+    },
     /// The solver's answer failed the constraint check ([`StackedProblem::violation`]), e.g. a
     /// clarabel `AlmostSolved` too far outside a cone.
     #[error("solution violates the {} rows by {:.2e}", violation.constraint, violation.amount)]

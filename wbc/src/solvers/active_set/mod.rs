@@ -292,7 +292,7 @@ impl HqpSolver for ActiveSet {
 
     /// Single-level problems only (strict hierarchies go to the conic program).
     fn accepts(&self, problem: &StackedProblem) -> bool {
-        problem.level == 0 && problem.earlier_levels().is_empty()
+        problem.level == 0 && problem.earlier_levels().is_empty() && !problem.layout.relaxed
     }
 
     fn solve(

@@ -12,6 +12,9 @@ use super::{HqpSolver, SolveError, SolvePath, SolveReport};
 use crate::formulation::{DecisionLayout, StackedProblem};
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder};
 use dynamics::Model;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
 
 /// Most program shapes kept (contact sets × levels); the oldest is dropped beyond it.
 pub const MAX_CACHED_PROGRAMS: usize = 16;
@@ -58,6 +61,49 @@ pub fn clarabel_settings(o: &SolverOptions) -> DefaultSettings<f64> {
         .max_iter(o.max_iter)
         .build()
         .expect("valid settings")
+}
+
+/// The wall-clock deadline of a tick's solves, shared with every program's clarabel termination
+/// callback (checked once per interior-point iteration): the solve stops with
+/// [`SolveError::OverBudget`] once `Instant::now()` passes it. Setting it is allocation-free (an
+/// atomic store of nanoseconds since the solver's creation).
+#[derive(Clone, Debug)]
+pub struct Deadline {
+    epoch: Instant,
+    at_ns: Arc<AtomicU64>,
+}
+
+impl Default for Deadline {
+    fn default() -> Self {
+        Deadline {
+            epoch: Instant::now(),
+            at_ns: Arc::new(AtomicU64::new(u64::MAX)),
+        }
+    }
+}
+
+impl Deadline {
+    /// Sets the deadline (`None`: no deadline).
+    pub fn set(&self, at: Option<Instant>) {
+        let ns = at.map_or(u64::MAX, |t| {
+            t.saturating_duration_since(self.epoch)
+                .as_nanos()
+                .min(u64::MAX as u128 - 1) as u64
+        });
+        self.at_ns.store(ns, Ordering::Relaxed);
+    }
+
+    /// Whether the deadline has passed.
+    pub fn passed(&self) -> bool {
+        let at = self.at_ns.load(Ordering::Relaxed);
+        at != u64::MAX && self.epoch.elapsed().as_nanos() >= at as u128
+    }
+
+    /// Clarabel's termination callback for this deadline.
+    fn callback<I>(&self) -> impl FnMut(&I) -> bool + Send + Sync + 'static {
+        let d = self.clone();
+        move |_| d.passed()
+    }
 }
 
 /// What clarabel reported for one solve.
@@ -121,6 +167,8 @@ impl Shape {
 pub struct ConicSolver {
     /// Clarabel's options; a change builds new programs.
     pub options: SolverOptions,
+    /// The deadline of the current tick's solves.
+    pub deadline: Deadline,
     cache: Vec<(Shape, ConicProgram)>,
     last: Option<usize>,
 }
@@ -130,6 +178,7 @@ impl ConicSolver {
     pub fn new(options: SolverOptions) -> Self {
         ConicSolver {
             options,
+            deadline: Deadline::default(),
             cache: Vec::new(),
             last: None,
         }
@@ -174,7 +223,7 @@ impl HqpSolver for ConicSolver {
     ) -> Result<SolveReport, SolveError> {
         let i = self.program(model, problem);
         self.last = None;
-        let info = self.cache[i].1.solve(model, problem)?;
+        let info = self.cache[i].1.solve(model, problem, &self.deadline)?;
         // Solved or AlmostSolved: accepted only when every row holds at the solution.
         let violation = problem.violation(self.cache[i].1.solution());
         if !violation.acceptable() {

@@ -4,7 +4,7 @@
 //! the symbolic factorisation is reused.
 
 use super::rows::{write_program, ProgramSink};
-use super::{ConicInfo, SolverOptions};
+use super::{ConicInfo, Deadline, SolverOptions};
 use crate::formulation::StackedProblem;
 use crate::solvers::SolveError;
 use clarabel::algebra::CscMatrix;
@@ -156,7 +156,12 @@ impl ConicProgram {
 
     /// Writes this tick's values and solves; the first call builds the solver (symbolic
     /// analysis), later calls only update values.
-    pub fn solve(&mut self, model: &Model, st: &StackedProblem) -> Result<ConicInfo, SolveError> {
+    pub fn solve(
+        &mut self,
+        model: &Model,
+        st: &StackedProblem,
+        deadline: &Deadline,
+    ) -> Result<ConicInfo, SolveError> {
         let mut values = ValueSink {
             a: &mut self.a,
             b: &mut self.b,
@@ -180,7 +185,7 @@ impl ConicProgram {
                 s.update_b(&self.b).map_err(update("update b"))?;
             }
             None => {
-                let s = DefaultSolver::new(
+                let mut s = DefaultSolver::new(
                     &self.p_pattern.to_csc(&self.p_vals),
                     &self.q,
                     &self.a_pattern.to_csc(&self.a_vals),
@@ -192,6 +197,7 @@ impl ConicProgram {
                     stage: "setup",
                     reason: format!("{e:?}"),
                 })?;
+                s.set_termination_callback(deadline.callback());
                 self.solver = Some(s);
             }
         }
@@ -206,6 +212,11 @@ impl ConicProgram {
             r_dual: sol.r_dual,
             objective: sol.obj_val,
         };
+        if sol.status == SolverStatus::CallbackTerminated {
+            return Err(SolveError::OverBudget {
+                iterations: sol.iterations,
+            });
+        }
         let usable = matches!(
             sol.status,
             SolverStatus::Solved | SolverStatus::AlmostSolved
@@ -238,6 +249,7 @@ fn status_name(s: SolverStatus) -> &'static str {
         SolverStatus::MaxTime => "max time",
         SolverStatus::NumericalError => "numerical error",
         SolverStatus::InsufficientProgress => "insufficient progress",
+        SolverStatus::CallbackTerminated => "over budget",
         _ => "unsolved",
     }
 }

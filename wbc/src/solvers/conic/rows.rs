@@ -14,6 +14,7 @@
 //! friction cone p   −[μ n_pᵀ; t₁ᵀ; t₂ᵀ] on f_p   (b − A x ∈ SOC(3))        0
 //! level j < k       [0; W_j^{1/2} A_j] on q̈       (b − A x ∈ SOC(1 + d_j))  [r_j* + ε; W^{1/2} b_j]
 //! cost              P = diag(H (upper), w_F I, 0),  q = [g | −w_F share e_z | 0]
+//! relaxed           −1 on s_c in the motion rows, ∓1 on s_q in the q̈ rows, P += diag(w_c, w_q)
 //! ```
 
 use crate::formulation::StackedProblem;
@@ -75,6 +76,10 @@ fn write_motion(model: &Model, st: &StackedProblem, sink: &mut impl ProgramSink)
         }
         sink.b(r, st.motion_rhs[k]);
     }
+    // Relaxed: J_c q̈ − s_c = r_c.
+    for (r, s) in l.motion_rows().zip(l.motion_slack()) {
+        sink.a(r, s, -1.0);
+    }
 }
 
 /// `n·f_p ≤ f_max,p`, `−n·f_p ≤ −f_min,p`.
@@ -111,6 +116,12 @@ fn write_joint_bounds(st: &StackedProblem, sink: &mut impl ProgramSink) {
             sink.a(r + 3, a, -1.0);
             sink.b(r + 3, -st.qdd_lo[i]);
         }
+    }
+    // Relaxed: q̈_lo ≤ q̈_i − s_q,i ≤ q̈_hi.
+    for (i, s) in l.joint_slack().enumerate() {
+        let r = l.joint_bound_rows(i).start;
+        sink.a(r + 2, s, -1.0);
+        sink.a(r + 3, s, 1.0);
     }
 }
 
@@ -170,5 +181,14 @@ fn write_cost(st: &StackedProblem, sink: &mut impl ProgramSink) {
     for t in l.tau() {
         sink.p(t, t, 0.0);
         sink.q(t, 0.0);
+    }
+    for (range, w) in [
+        (l.motion_slack(), st.relaxation.motion_weight),
+        (l.joint_slack(), st.relaxation.joint_weight),
+    ] {
+        for s in range {
+            sink.p(s, s, w);
+            sink.q(s, 0.0);
+        }
     }
 }
