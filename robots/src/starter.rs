@@ -36,7 +36,10 @@ struct Foot {
     lowest: Vector3<f64>,
 }
 
-/// The joint values of the SRDF's `group_state` named `state` (`<joint name=… value=…/>`).
+/// The joint values of the SRDF's `group_state` named `state` (`<joint name=… value=…/>`). A
+/// joint with several values (a free-flyer's `x y z qx qy qz qw`, as Pinocchio's SRDFs state the
+/// root joint) is skipped: the base placement comes from the feet, which the standing
+/// configuration puts on the ground.
 pub fn srdf_state(srdf: &str, state: &str) -> Result<BTreeMap<String, f64>, ConfigError> {
     let bad = |reason: String| ConfigError::Invalid {
         key: "srdf".into(),
@@ -57,6 +60,9 @@ pub fn srdf_state(srdf: &str, state: &str) -> Result<BTreeMap<String, f64>, Conf
         let (Some(name), Some(value)) = (attribute(tag, "name"), attribute(tag, "value")) else {
             continue;
         };
+        if value.split_whitespace().count() > 1 {
+            continue;
+        }
         let v: f64 = value
             .trim()
             .parse()
@@ -290,4 +296,25 @@ pub fn starter_config(
         let _ = writeln!(s, "{name} = {v}");
     }
     Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::srdf_state;
+
+    #[test]
+    fn an_srdf_state_skips_the_multi_valued_root_joint_and_rejects_junk() {
+        let srdf = r#"<robot><group_state name="standing" group="all">
+            <joint name="root_joint" value="0. 0. 0.335 0. 0. 0. 1." />
+            <joint name="FL_thigh_joint" value="0.8" />
+            <joint name="FL_calf_joint" value="-1.6"/>
+        </group_state></robot>"#;
+        let v = srdf_state(srdf, "standing").unwrap();
+        assert_eq!(v.len(), 2);
+        assert_eq!(v["FL_thigh_joint"], 0.8);
+        assert_eq!(v["FL_calf_joint"], -1.6);
+        let junk = srdf.replace("0.8", "fast");
+        assert!(srdf_state(&junk, "standing").is_err());
+        assert!(srdf_state(srdf, "sitting").is_err());
+    }
 }
