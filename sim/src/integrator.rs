@@ -120,8 +120,9 @@ impl Simulator {
             }
         }
         self.dv.as_mut_slice().fill(0.0);
-        self.steps += 1;
-        self.t = self.steps as f64 * h;
+        // Within the period; `step_with_latency` sets the period's end exactly (periods run × T),
+        // so no rounding accumulates over a run.
+        self.t += h;
         Ok(())
     }
 }

@@ -114,6 +114,14 @@ pub struct StepReport {
     pub qdd_mean: DVector<f64>,
 }
 
+/// Largest rotation (rad) of any joint or of the base within one integration step: a period in
+/// which a joint spins faster than `MAX_STEP_ANGLE / h` is split into more substeps (see
+/// [`Simulator::substeps_now`]).
+pub const MAX_STEP_ANGLE: f64 = 0.05;
+
+/// Most substeps one control period is split into when joints spin fast.
+pub const MAX_ADAPTIVE_SUBSTEPS: usize = 64;
+
 /// Stiffness frequency of the hard joint stops (rad/s).
 const STOP_OMEGA: f64 = 300.0;
 
@@ -172,6 +180,7 @@ pub struct Simulator {
     pub(crate) stage_states: Vec<ContactState>,
     pub(crate) limits: Vec<StabilityLimits>,
     pub(crate) ws: Workspace,
+    /// Control periods run (the clock: t = steps × T at the end of each).
     pub(crate) steps: u64,
     pub(crate) periods: u64,
 }
@@ -371,7 +380,9 @@ impl Simulator {
             self.update_stability_limits(h)?;
         }
         self.periods += 1;
-        for _ in 0..self.config.substeps {
+        let substeps = self.substeps_now();
+        let h = self.config.control_period / substeps as f64;
+        for _ in 0..substeps {
             self.actuate(h);
             match self.substep(h) {
                 Ok(()) => {}
@@ -384,13 +395,38 @@ impl Simulator {
                 Err(e) => return Err(e),
             }
             for (m, s) in self.mean_forces.iter_mut().zip(&self.states) {
-                *m += s.force / self.config.substeps as f64;
+                *m += s.force / substeps as f64;
             }
+        }
+        self.steps += 1;
+        if self.q[0].is_finite() {
+            self.t = self.steps as f64 * self.config.control_period;
         }
         self.report.qdd_mean.copy_from(&self.v);
         self.report.qdd_mean -= &self.v_start;
         self.report.qdd_mean /= self.config.control_period;
         Ok(&self.report)
+    }
+
+    /// The substeps of the coming period: the configured ones, or more when a joint (or the
+    /// base's rotation) moves faster than [`MAX_STEP_ANGLE`] per step, `n = ⌈T ‖ω‖∞ / Δθ⌉` (at most
+    /// [`MAX_ADAPTIVE_SUBSTEPS`]). RK4 on the configuration manifold is accurate for rotations well
+    /// under a radian per step; a light link spun up by a falling robot's stale torques at
+    /// 10³ rad/s would otherwise turn ~1 rad per 1 ms step, where the integration creates energy
+    /// and blows up. Standing and balancing (a few rad/s) never trigger it.
+    pub fn substeps_now(&self) -> usize {
+        let skip = if self.model.has_free_flyer() { 3 } else { 0 };
+        let fastest = self
+            .v
+            .iter()
+            .skip(skip)
+            .fold(0.0_f64, |m, x| m.max(x.abs()));
+        let n = (self.config.control_period * fastest / MAX_STEP_ANGLE).ceil();
+        if n.is_finite() {
+            (n as usize).clamp(self.config.substeps.max(1), MAX_ADAPTIVE_SUBSTEPS)
+        } else {
+            self.config.substeps.max(1)
+        }
     }
 
     /// Effective mass of every contact point, `m = 1/λ_max(J M⁻¹ Jᵀ)` (the lightest direction), and the
