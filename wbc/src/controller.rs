@@ -86,12 +86,10 @@ impl Status {
             Status::Relaxed {
                 contact_motion,
                 joint_limits,
-            } => match (contact_motion, joint_limits) {
-                (true, true) => "relaxed: contact motion, joint limits".into(),
-                (true, false) => "relaxed: contact motion".into(),
-                (false, true) => "relaxed: joint limits".into(),
-                (false, false) => "relaxed".into(),
-            },
+            } => format!(
+                "relaxed: {}",
+                crate::formulation::relaxed_rows(*contact_motion, *joint_limits)
+            ),
             Status::OverBudget => "fallback: over budget".into(),
             Status::FallbackLastCommand => "fallback: last command".into(),
             Status::FallbackZero => "fallback: zero torque".into(),
@@ -445,11 +443,11 @@ impl Controller {
             Outcome::LevelFailed { level } => self.accept(Status::LevelFailed { level }),
             Outcome::Failed { over_budget: false } if self.settings.relax_infeasible => {
                 match self.solve_relaxed(&mut stats) {
-                    Some(relaxed) => self.accept(Status::Relaxed {
+                    Ok(relaxed) => self.accept(Status::Relaxed {
                         contact_motion: relaxed.contact_motion_relaxed(),
                         joint_limits: relaxed.joint_limits_relaxed(),
                     }),
-                    None => self.fallback(&mut stats, false),
+                    Err(over_budget) => self.fallback(&mut stats, over_budget),
                 }
             }
             Outcome::Failed { over_budget } => self.fallback(&mut stats, over_budget),
@@ -520,9 +518,10 @@ impl Controller {
         Outcome::Solved { exact }
     }
 
-    /// The relaxed problem of level 0 (see [`crate::formulation::Relaxation`]), by clarabel; its
-    /// slacks when it solved.
-    fn solve_relaxed(&mut self, stats: &mut Stats) -> Option<Relaxed> {
+    /// The relaxed problem of level 0 (see [`crate::formulation::Relaxation`]), by clarabel: its
+    /// slacks when it solved within [`Relaxation::max_slack`], else whether the tick's budget
+    /// ran out during it.
+    fn solve_relaxed(&mut self, stats: &mut Stats) -> Result<Relaxed, bool> {
         let eps = self.settings.qdd_regularization;
         self.formulation.set_relaxed(true, self.settings.relaxation);
         self.formulation.prepare_level(0, eps);
@@ -537,15 +536,15 @@ impl Controller {
                 stats.relaxed = r;
                 if r.largest() <= self.settings.relaxation.max_slack {
                     self.keep_level(0, SolverChoice::Conic);
-                    Some(r)
+                    Ok(r)
                 } else {
                     stats.solver_status = "relaxation too large";
-                    None
+                    Err(false)
                 }
             }
             Err(e) => {
                 stats.record_failure(&e);
-                None
+                Err(matches!(e, SolveError::OverBudget { .. }))
             }
         };
         self.formulation

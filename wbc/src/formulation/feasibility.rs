@@ -83,7 +83,7 @@ impl StackedProblem {
         }
         // Contact motion: J_c q̈ − s_c = r_c (s_c only in the relaxed problem).
         let motion_slack = &x[l.motion_slack()];
-        for r in (0..l.n_motion).filter(|_| soft_rows) {
+        for r in 0..if soft_rows { l.n_motion } else { 0 } {
             let mut res = -self.motion_rhs[r] - motion_slack.get(r).copied().unwrap_or(0.0);
             for (c, a) in qdd.iter().enumerate() {
                 res += self.motion_jacobian[(r, c)] * a;

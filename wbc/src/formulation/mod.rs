@@ -23,5 +23,5 @@ mod stack;
 pub use feasibility::{Violation, FEASIBILITY_TOL};
 pub use inverse_dynamics::{InverseDynamics, TaskEntry, TickInput, MAX_CONTACTS, MAX_LEVELS};
 pub use layout::DecisionLayout;
-pub use relaxation::{Relaxation, Relaxed, SLACK_TOL};
+pub use relaxation::{relaxed_rows, Relaxation, Relaxed, SLACK_TOL};
 pub use stack::{LevelRows, StackedProblem};

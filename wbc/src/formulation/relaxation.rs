@@ -78,14 +78,20 @@ impl Relaxed {
         self.joint_limits > SLACK_TOL
     }
 
-    /// What was relaxed, as text ("contact motion", "joint limits", both, or "nothing").
+    /// What was relaxed, as text (see [`relaxed_rows`]).
     pub fn name(&self) -> &'static str {
-        match (self.contact_motion_relaxed(), self.joint_limits_relaxed()) {
-            (true, true) => "contact motion and joint limits",
-            (true, false) => "contact motion",
-            (false, true) => "joint limits",
-            (false, false) => "nothing",
-        }
+        relaxed_rows(self.contact_motion_relaxed(), self.joint_limits_relaxed())
+    }
+}
+
+/// The rows a relaxed solution relaxed, as text: "contact motion", "joint limits", both, or
+/// "nothing".
+pub fn relaxed_rows(contact_motion: bool, joint_limits: bool) -> &'static str {
+    match (contact_motion, joint_limits) {
+        (true, true) => "contact motion and joint limits",
+        (true, false) => "contact motion",
+        (false, true) => "joint limits",
+        (false, false) => "nothing",
     }
 }
 
