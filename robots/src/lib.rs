@@ -11,7 +11,10 @@ use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 pub mod contact_geometry;
+pub mod gains;
 pub mod starter;
+
+pub use gains::{Gains, GainsConfig, StandingScale};
 
 /// Errors of config loading and validation; each names the offending key or frame.
 #[derive(Debug, Error)]
@@ -92,9 +95,14 @@ pub struct ContactConfig {
     /// The contact normal in the frame; default the rectangle's z axis (after `rpy`), or, for
     /// explicit or collision points, the frame direction that points up in the standing posture.
     pub normal: Option<[f64; 3]>,
-    /// Friction coefficient μ.
+    /// Friction coefficient μ of the foot on the ground (the simulated plant's, too).
     #[serde(default = "default_friction")]
     pub friction: f64,
+    /// The share of μ the controller keeps in reserve: its friction cones have
+    /// `μ_c = (1 − friction_margin) μ` ([`ContactConfig::controller_friction`]; default
+    /// [`DEFAULT_FRICTION_MARGIN`]).
+    #[serde(default = "default_friction_margin")]
+    pub friction_margin: f64,
     /// Minimum normal force per contact point (N); default [`DEFAULT_MIN_LOAD_SHARE`] of the
     /// robot's weight (see [`ContactConfig::min_normal_force_for`]).
     #[serde(default)]
@@ -110,14 +118,31 @@ pub struct ContactConfig {
 /// 0.36-of-the-bound sideways push with no minimum, 0.4 mm with 5 N).
 pub const DEFAULT_MIN_LOAD_SHARE: f64 = 0.01;
 
+/// The default friction margin (20 %). The controller's forces are a prediction: the plant's contact
+/// forces differ from them by the model's errors, most on a lightly loaded point, where the
+/// least error tips a force on the cone over it and the point slides. With the whole μ, a
+/// sideways push of 0.35 of the bound slid ANYmal's unloading foot 35 mm; with 0.8 μ it held (8 mm
+/// with the default minimum load). In an 8-direction sweep of the zoo the margin raised the worst
+/// direction of every robot but HyQ (Go2 0.49 → 0.82, Romeo 0.49 → 0.68, Talos 0.35 → 0.47 of the
+/// bound) and lowered no robot's best one.
+pub const DEFAULT_FRICTION_MARGIN: f64 = 0.2;
+
 fn default_friction() -> f64 {
     0.8
+}
+fn default_friction_margin() -> f64 {
+    DEFAULT_FRICTION_MARGIN
 }
 fn default_fmax() -> f64 {
     1500.0
 }
 
 impl ContactConfig {
+    /// The friction coefficient of the controller's cones, `(1 − friction_margin) μ`.
+    pub fn controller_friction(&self) -> f64 {
+        (1.0 - self.friction_margin) * self.friction
+    }
+
     /// The minimum normal force per point for a robot of weight `weight` (N): the configured
     /// value, else [`DEFAULT_MIN_LOAD_SHARE`] × weight.
     pub fn min_normal_force_for(&self, weight: f64) -> f64 {
@@ -163,49 +188,6 @@ impl ContactConfig {
     }
 }
 
-/// Gains and weights of the balance controller (`[gains]`), each with a default.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Gains {
-    /// CoM task stiffness (1/s²).
-    pub com_kp: f64,
-    /// CoM task damping (1/s); default `2√kp`.
-    pub com_kd: Option<f64>,
-    /// CoM task weight.
-    pub com_weight: f64,
-    /// Torso orientation stiffness.
-    pub torso_kp: f64,
-    /// Torso orientation weight.
-    pub torso_weight: f64,
-    /// Posture stiffness.
-    pub posture_kp: f64,
-    /// Posture weight.
-    pub posture_weight: f64,
-    /// Centroidal angular momentum damping (1/s).
-    pub angular_momentum_kd: f64,
-    /// Centroidal angular momentum weight.
-    pub angular_momentum_weight: f64,
-    /// Contact force regularisation weight.
-    pub force_weight: f64,
-}
-
-impl Default for Gains {
-    fn default() -> Self {
-        Gains {
-            com_kp: 100.0,
-            com_kd: None,
-            com_weight: 1.0,
-            torso_kp: 100.0,
-            torso_weight: 0.5,
-            posture_kp: 30.0,
-            posture_weight: 0.05,
-            angular_momentum_kd: 5.0,
-            angular_momentum_weight: 0.05,
-            force_weight: 1e-6,
-        }
-    }
-}
-
 /// A robot config file.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -225,9 +207,9 @@ pub struct RobotConfig {
     /// Effort limits for joints whose URDF has none (or to lower them).
     #[serde(default)]
     pub effort_limits: BTreeMap<String, f64>,
-    /// Controller gains and weights.
+    /// Controller gains and weights as stated; the rest are derived ([`Robot::gains`]).
     #[serde(default)]
-    pub gains: Gains,
+    pub gains: GainsConfig,
     /// How the simulated plant differs from this model (`[plant]`; parsed and validated by the
     /// lab's plant module, whose errors name the key).
     #[serde(default)]
@@ -370,20 +352,58 @@ impl Robot {
         }
         let mut data = dynamics::Data::new(model);
         if dynamics::update_placements(model, &mut data, q.as_slice()).is_ok() {
-            let mut lowest = f64::INFINITY;
-            for c in &self.config.contacts {
-                if let Ok(f) = model.frame_id(&c.frame) {
-                    let m = dynamics::kinematics::frame_placement_of(model, &data, f);
-                    for p in c.points() {
-                        lowest = lowest.min(m.act_point(&p).z);
-                    }
-                }
-            }
+            let lowest = self.lowest_contact_point(&data);
             if model.has_free_flyer() && lowest.is_finite() {
                 q[2] = -lowest;
             }
         }
         q
+    }
+}
+
+impl Robot {
+    /// The standing scale the derived gains come from: the total mass, and the CoM height above
+    /// the lowest contact point at [`Robot::standing_configuration`] (for a fixed base, above the
+    /// lowest contact point too; at least 1 cm).
+    pub fn standing_scale(&self) -> StandingScale {
+        let model = &self.model;
+        let q = self.standing_configuration();
+        let mut data = dynamics::Data::new(model);
+        let mut height = f64::NAN;
+        if dynamics::update_placements(model, &mut data, q.as_slice()).is_ok() {
+            dynamics::com::center_of_mass_position(model, &mut data);
+            height = data.com.z - self.lowest_contact_point(&data);
+        }
+        let gravity = model.gravity.norm();
+        StandingScale {
+            mass: model.total_mass(),
+            com_height: if height.is_finite() {
+                height.max(0.01)
+            } else {
+                1.0
+            },
+            gravity: if gravity > 0.0 { gravity } else { 9.81 },
+        }
+    }
+
+    /// The controller's gains: the config's `[gains]` with every missing key derived from
+    /// [`Robot::standing_scale`] ([`gains`] documents the formulas).
+    pub fn gains(&self) -> Gains {
+        self.config.gains.resolve(&self.standing_scale())
+    }
+
+    /// The lowest contact point's height in the placements of `data`.
+    fn lowest_contact_point(&self, data: &dynamics::Data) -> f64 {
+        let mut lowest = f64::INFINITY;
+        for c in &self.config.contacts {
+            if let Ok(f) = self.model.frame_id(&c.frame) {
+                let m = dynamics::kinematics::frame_placement_of(&self.model, data, f);
+                for p in c.points() {
+                    lowest = lowest.min(m.act_point(&p).z);
+                }
+            }
+        }
+        lowest
     }
 }
 
@@ -417,15 +437,12 @@ pub fn validate(config: &RobotConfig, model: &mut Model) -> Result<(), ConfigErr
         validate_contact(k, c, model)?;
     }
     validate_joint_tables(config, model)?;
-    let g = &config.gains;
-    for (key, v) in [
-        ("gains.com_kp", g.com_kp),
-        ("gains.torso_kp", g.torso_kp),
-        ("gains.posture_kp", g.posture_kp),
-        ("gains.com_weight", g.com_weight),
-    ] {
+    for (key, v) in config.gains.stated() {
         if !(v.is_finite() && v >= 0.0) {
-            return invalid(key.into(), format!("must be finite and ≥ 0, got {v}"));
+            return invalid(
+                format!("gains.{key}"),
+                format!("must be finite and ≥ 0, got {v}"),
+            );
         }
     }
     Ok(())
@@ -448,6 +465,12 @@ fn validate_contact(k: usize, c: &ContactConfig, model: &Model) -> Result<(), Co
             )
         }
         Ok(_) => {}
+    }
+    if !(c.friction_margin.is_finite() && (0.0..1.0).contains(&c.friction_margin)) {
+        return invalid(
+            format!("contacts[{k}].friction_margin"),
+            format!("must be in [0, 1), got {}", c.friction_margin),
+        );
     }
     if !(c.friction.is_finite() && c.friction > 0.0) {
         return invalid(

@@ -218,7 +218,10 @@ fn write_foot(s: &mut String, foot: &Foot, n_feet: usize) {
             }
         );
     }
-    let _ = writeln!(s, "friction = 0.8");
+    let _ = writeln!(
+        s,
+        "friction = 0.8   # μ on the ground; the controller's cones keep friction_margin = 0.2 of it spare"
+    );
 }
 
 /// The starter config of a URDF (`urdf_key`: the value of its `urdf` key).
@@ -295,7 +298,41 @@ pub fn starter_config(
     for (name, v) in &posture {
         let _ = writeln!(s, "{name} = {v}");
     }
+    write_derived_gains(&mut s, urdf, urdf_key);
     Ok(s)
+}
+
+/// `v` to four significant digits, in plain notation between 10⁻² and 10⁵.
+fn four_digits(v: f64) -> String {
+    if v != 0.0 && !(1e-2..1e5).contains(&v.abs()) {
+        return format!("{v:.3e}");
+    }
+    let decimals = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// The derived gains of the config written so far, as a commented `[gains]` table to edit (written
+/// only when the config loads, i.e. it has feet).
+fn write_derived_gains(s: &mut String, urdf: &str, urdf_key: &str) {
+    let Ok(config) = crate::parse_config(s, urdf_key) else {
+        return;
+    };
+    let Ok(robot) = crate::Robot::from_parts("starter", urdf, config, None) else {
+        return;
+    };
+    let scale = robot.standing_scale();
+    let _ = writeln!(
+        s,
+        "\n# The gains, each one derived from the robot (m = {:.1} kg, CoM {:.3} m above the feet,\n\
+         # ω = {:.2} 1/s; formulas in the `robots::gains` docs). Uncomment a key to override it.\n\
+         # [gains]",
+        scale.mass,
+        scale.com_height,
+        scale.omega()
+    );
+    for (key, v) in robot.gains().entries() {
+        let _ = writeln!(s, "# {key} = {}", four_digits(v));
+    }
 }
 
 #[cfg(test)]

@@ -151,12 +151,50 @@ pub fn contact_force(
         } else {
             Vector3::zeros()
         };
-        // Drag the anchor: −k_t (p − anchor) alone gives the capped force.
-        state.anchor = p_plane + ft / kt;
+        // Drag the anchor towards the point: the spring's stretch shrinks to what the cap leaves
+        // it, never grows (re-pointing it along the capped force, damping included, would store
+        // energy the sliding point never gave).
+        let stretch = et.norm();
+        if stretch * kt > limit {
+            state.anchor = p_plane - et * (limit / (kt * stretch));
+        }
     }
     let f = n * fn_mag + ft;
     state.force = f;
     f
+}
+
+/// The elastic energy the contact law stores at a point (J): the normal spring's
+/// `∫₀^δ k s^{3/2} ds = (2/5) k δ^{5/2}` (continued by its linear extension past `δ_max`,
+/// `k δ_m^{3/2} (δ − δ_m) + (3/4) k √δ_m (δ − δ_m)²`) and the tangential spring's `½ k_t ‖e_t‖²`,
+/// `e_t` the stretch from the stiction anchor, both under the same caps as [`contact_force`]. The
+/// dampers and the Coulomb cap only take energy out, so that with this potential added the total
+/// energy of a passive robot never rises (`tests/physics.rs` holds the plant to it).
+pub fn contact_potential(
+    ground: &Ground,
+    params: &ContactParams,
+    limits: &StabilityLimits,
+    p: &Vector3<f64>,
+    state: &ContactState,
+) -> f64 {
+    let n = ground.normal;
+    let delta = -ground.distance(p);
+    if delta <= 0.0 || !state.active {
+        return 0.0;
+    }
+    let k = params.stiffness;
+    let dm = limits.max_penetration;
+    let normal = if delta <= dm {
+        0.4 * k * delta.powf(2.5)
+    } else {
+        let e = delta - dm;
+        0.4 * k * dm.powf(2.5) + k * dm.powf(1.5) * e + 0.75 * k * dm.sqrt() * e * e
+    };
+    let p_plane = p + n * delta;
+    let et = p_plane - state.anchor;
+    let et = et - n * n.dot(&et);
+    let kt = params.tangential_stiffness.min(limits.max_stiffness);
+    normal + 0.5 * kt * et.norm_squared()
 }
 
 /// Stability caps of the contact law for a point of effective mass `m` integrated with step `h`:

@@ -575,6 +575,30 @@ impl Simulator {
         )
     }
 
+    /// The elastic energy stored in the contact law at the current state (J,
+    /// [`crate::contact::contact_potential`]); with [`Simulator::energy`] the total energy of the
+    /// plant.
+    pub fn contact_energy(&mut self) -> f64 {
+        if dynamics::update_placements(&self.model, &mut self.data, self.q.as_slice()).is_err() {
+            return f64::NAN;
+        }
+        self.points
+            .iter()
+            .zip(&self.states)
+            .zip(&self.limits)
+            .map(|((p, s), lim)| {
+                let pw = self.data.o_m_i[p.body].act_point(&p.point);
+                crate::contact::contact_potential(
+                    &self.config.ground,
+                    &self.config.contact,
+                    lim,
+                    &pw,
+                    s,
+                )
+            })
+            .sum()
+    }
+
     /// Total spatial momentum `Σ oX*_i I_i v_i` (world axes, about the world origin).
     pub fn momentum(&mut self) -> Force {
         let zero = DVector::zeros(self.model.nv);

@@ -350,3 +350,65 @@ proptest! {
         prop_assert!(sim.q().iter().chain(sim.v().iter()).all(|x| x.is_finite()));
     }
 }
+
+/// Total energy of the plant: kinetic, gravity and the contact law's springs.
+fn total_energy(sim: &mut Simulator) -> f64 {
+    let (k, p) = sim.energy();
+    k + p + sim.contact_energy()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, .. ProptestConfig::default() })]
+    /// The contact law never creates energy: a passive Solo-12 (links of tens of grams, a 1 kg
+    /// base) dropped onto its feet from up to 10 cm with random joint and base velocities bounces,
+    /// slides and settles with its total energy (kinetic + gravity + the springs of the contact
+    /// law) never more than 10⁻³ of the energy in play above where it was one control period
+    /// before. The step resolves the contacts (20 substeps, 50 µs): what is left is the
+    /// integrator's error (worst 5·10⁻⁴ over these cases; 4·10⁻⁵ on frictionless ground). At the
+    /// default 1 ms step a 0.5 m/s foot impact is resolved by two or three steps and can gain
+    /// up to 0.2 of the energy in play (README, "The plant").
+    #[test]
+    fn the_contact_law_never_creates_energy(seed: u64) {
+        let model = Model::from_urdf_file(robots::robot_file("solo12", "urdf"), true).unwrap();
+        let mut points = Vec::new();
+        for foot in ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"] {
+            points.push(ContactPoint::at_frame(&model, foot, foot, Vector3::zeros()).unwrap());
+        }
+        let config = SimConfig { substeps: 20, ..SimConfig::default() };
+        let mut sim = Simulator::new(model, config, points).unwrap();
+        let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+        let mut q = dynamics::neutral(sim.model());
+        for k in 7..19 {
+            q[k] = rng.random_range(-0.5..0.5);
+        }
+        // Lowest foot 0–10 cm above the ground.
+        let mut data = dynamics::Data::new(sim.model());
+        dynamics::update_placements(sim.model(), &mut data, q.as_slice()).unwrap();
+        let lowest = sim
+            .contact_points()
+            .iter()
+            .map(|p| data.o_m_i[p.body].act_point(&p.point).z)
+            .fold(f64::INFINITY, f64::min);
+        q[2] -= lowest - rng.random_range(0.0..0.1);
+        let v = DVector::from_fn(18, |i, _| {
+            if i < 6 { rng.random_range(-0.5..0.5) } else { rng.random_range(-3.0..3.0) }
+        });
+        sim.set_state(q.as_slice(), v.as_slice()).unwrap();
+        let mut before = total_energy(&mut sim);
+        let scale = before.abs().max(sim.model().total_mass() * G * 0.1);
+        let mut worst_rise = f64::NEG_INFINITY;
+        let mut touched = false;
+        for _ in 0..1000 {
+            sim.step(&[0.0; 12]).unwrap();
+            touched |= sim.contact_states().iter().any(|s| s.active);
+            let now = total_energy(&mut sim);
+            worst_rise = worst_rise.max(now - before);
+            before = now;
+        }
+        prop_assert!(touched, "the feet never reached the ground");
+        prop_assert!(
+            worst_rise <= 1e-3 * scale,
+            "energy rose by {worst_rise:.3e} J in a period (energy in play {scale:.3} J)"
+        );
+    }
+}

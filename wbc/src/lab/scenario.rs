@@ -20,7 +20,7 @@ pub fn balance_controller(
     dt: f64,
 ) -> Result<Controller, crate::ControlError> {
     let model = robot.model.clone();
-    let g = &robot.config.gains;
+    let g = robot.gains();
     let mut c = Controller::new(
         model.clone(),
         Settings {
@@ -41,7 +41,7 @@ pub fn balance_controller(
                 &cc.name,
                 frame,
                 shape,
-                cc.friction,
+                cc.controller_friction(),
                 cc.min_normal_force_for(model.total_mass() * -model.gravity.z),
                 cc.max_normal_force,
             )
@@ -53,9 +53,7 @@ pub fn balance_controller(
     let v0 = vec![0.0; model.nv];
     dynamics::compute_all_terms(&model, &mut data, q0, &v0)?;
     let mut com = ComTask::new(model.nv, data.com, g.com_kp);
-    if let Some(kd) = g.com_kd {
-        com.kd = kd;
-    }
+    com.kd = g.com_kd;
     c.add_task(Box::new(com), g.com_weight)?;
     let torso = model.frame_id(&robot.config.torso_frame)?;
     let m = dynamics::kinematics::frame_placement_of(&model, &data, torso);
