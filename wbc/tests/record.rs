@@ -68,3 +68,63 @@ fn mesh_visuals_are_logged_and_missing_ones_fall_back_to_collision() {
         "{rows:?}"
     );
 }
+
+/// The angle (rad) between the eye's view axis and the ray from the eye to `p`.
+fn off_axis(eye: &wbc::record::Eye, p: &[f64; 3]) -> f64 {
+    let e = eye.position.map(f64::from);
+    let t = eye.look_target.map(f64::from);
+    let axis: [f64; 3] = std::array::from_fn(|k| t[k] - e[k]);
+    let ray: [f64; 3] = std::array::from_fn(|k| p[k] - e[k]);
+    let dot: f64 = (0..3).map(|k| axis[k] * ray[k]).sum();
+    let n = |v: &[f64; 3]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    (dot / (n(&axis) * n(&ray))).clamp(-1.0, 1.0).acos()
+}
+
+#[test]
+fn the_first_tick_frames_the_whole_robot_and_its_support_polygon() {
+    use wbc::record::{Eye, TickFrame};
+    // The framing: every point inside a cone of half-angle 25° (the viewer's 3-D field of view is
+    // wider), for a humanoid's and a small quadruped's extents alike.
+    for points in [
+        vec![
+            [0.1, 0.1, 0.0],
+            [-0.1, -0.1, 0.0],
+            [0.0, 0.0, 1.7],
+            [0.0, 0.3, 1.2],
+        ],
+        vec![[0.2, 0.15, 0.0], [-0.2, -0.15, 0.0], [0.0, 0.0, 0.25]],
+    ] {
+        let eye = Eye::framing(&points).unwrap();
+        for p in &points {
+            assert!(
+                off_axis(&eye, p) < 25f64.to_radians(),
+                "{p:?} outside {eye:?}"
+            );
+        }
+        assert!(
+            eye.position[2] > eye.look_target[2],
+            "the eye looks down on the robot"
+        );
+    }
+    assert!(Eye::framing(&[[f64::NAN, 0.0, 0.0]]).is_none());
+    // A recording whose first tick was logged carries the 3-D view's eye in its layout.
+    let robot = robots::Robot::builtin("biped").unwrap();
+    let q0 = robot.standing_configuration();
+    let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    ctrl.step(q0.as_slice(), &vec![0.0; robot.model.nv])
+        .unwrap();
+    let path = std::env::temp_dir().join(format!("wbc-rec-eye-{}.rrd", std::process::id()));
+    let mut rec =
+        wbc::record::Recorder::create(&path.to_string_lossy(), &robot.model, &robot.urdf_text)
+            .unwrap();
+    rec.log_tick(&TickFrame::of_controller(0, 0.0, &ctrl));
+    rec.flush().unwrap();
+    drop(rec);
+    let rows = wbc::record::readback::entity_rows(&path.to_string_lossy()).unwrap();
+    let eyes: Vec<&String> = rows
+        .keys()
+        .filter(|k| k.ends_with("/EyeControls3D"))
+        .collect();
+    assert_eq!(eyes.len(), 1, "{rows:?}");
+    assert!(rows.keys().any(|k| k == "/viewport"), "{rows:?}");
+}

@@ -28,6 +28,7 @@
 
 pub mod ellipsoids;
 mod layout;
+pub use layout::Eye;
 pub mod meshes;
 pub mod readback;
 mod scene;
@@ -82,6 +83,7 @@ pub struct Recorder {
     path: String,
     link_frames: Vec<(usize, String)>,
     tracking_named: bool,
+    framed: bool,
     warnings: Vec<String>,
 }
 
@@ -152,6 +154,7 @@ impl Recorder {
             path,
             link_frames: scene.link_frames,
             tracking_named: false,
+            framed: false,
             warnings: scene.warnings,
         })
     }

@@ -3,7 +3,7 @@
 //! (found by [`MeshSearch`]); a mesh that cannot be found is a warning, and its link is drawn by
 //! its collision primitives instead.
 
-use super::layout::{default_layout, series_names};
+use super::layout::{send_default_layout, series_names};
 use super::meshes::MeshSearch;
 use super::{rerun_error, RecordError};
 use dynamics::Model;
@@ -43,7 +43,7 @@ pub fn log_static_scene(
         urdf_rs::read_from_string(urdf_text).map_err(|e| RecordError::Urdf(e.to_string()))?;
     let log = |r: Result<(), rerun::RecordingStreamError>| r.map_err(|e| rerun_error(path, e));
     log(rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP()))?;
-    log(default_layout().send(rec, rerun::blueprint::BlueprintActivation::default()))?;
+    log(send_default_layout(rec, None))?;
     let mut scene = StaticScene {
         link_frames: Vec::new(),
         warnings: Vec::new(),

@@ -73,12 +73,35 @@ impl Recorder {
     pub fn log_tick(&mut self, frame: &TickFrame) {
         self.rec.set_time_sequence("tick", frame.tick as i64);
         self.rec.set_duration_secs("sim_time", frame.time);
+        if !self.framed {
+            self.frame_the_robot(frame);
+        }
         self.log_scene(frame);
         self.log_contacts(frame);
         self.log_qp(frame);
         self.log_torques(frame);
         self.log_tracking(frame);
         self.log_prediction_and_energy(frame);
+    }
+
+    /// At the first tick: the layout again, its 3-D eye framing the robot's links and its support
+    /// polygon as they stand ([`super::Eye::framing`]).
+    fn frame_the_robot(&mut self, frame: &TickFrame) {
+        let ctrl = frame.controller;
+        let d = frame.plant.map_or(ctrl.data(), |p| p.data);
+        let mut points: Vec<[f64; 3]> = self
+            .link_frames
+            .iter()
+            .map(|(fid, _)| {
+                let t = dynamics::kinematics::frame_placement_of(ctrl.model(), d, *fid).translation;
+                [t.x, t.y, t.z]
+            })
+            .collect();
+        points.extend(frame.support_polygon.iter().map(|p| [p.x, p.y, 0.0]));
+        if let Some(eye) = super::Eye::framing(&points) {
+            let _ = super::layout::send_default_layout(&self.rec, Some(&eye));
+            self.framed = true;
+        }
     }
 
     /// Link transforms, CoM, capture point, support polygon and push.
