@@ -2,9 +2,10 @@
 //! example-robot-data, `tests/data/zoo/`) and a config of at most 12 lines written by `wbc init`.
 //! What every one of them must do with the default gains: stand 10 s at rest with zero QP
 //! failures and no slip, recover forward and backward pushes of 0.6 × the finite-push 0-step bound
-//! (their measured limits there are 0.70–0.84, README "The zoo"), and end pushes of 3 × the bound
-//! in a clean fall, never a blown-up state. What they do not yet do — 0.9 × the bound in every
-//! direction — is measured in the README, not asserted.
+//! with zero QP failures (their measured limits there are 0.70–0.89, README "The zoo"), and end
+//! pushes of 3 × the bound in a clean fall, never a blown-up state. Go2, the one that comes near the
+//! issue's 0.9 everywhere, is held to 0.8 in all 8 directions. What the others do not yet do — 0.9 ×
+//! the bound in every direction — is measured in the README, not asserted.
 
 use robots::Robot;
 use std::path::PathBuf;
@@ -13,18 +14,6 @@ use wbc::lab::trial::{run_trial, TrialOptions};
 
 /// Go2, ANYmal C and HyQ (quadrupeds); Romeo and G1 (humanoids).
 const ZOO: [&str; 5] = ["go2", "anymal_c", "hyq", "romeo", "g1"];
-
-/// The known shortfall, held as a ceiling so that it cannot grow unnoticed: G1's forward push of
-/// 0.6 × the bound recovers, but 5 of its ticks fail (one hard problem infeasible and relaxed,
-/// then clarabel calls the relaxed problem itself primal infeasible, which it cannot be; issue 15
-/// stays open on it). Every other robot and direction: zero.
-fn qp_failure_ceiling(name: &str, angle: f64) -> usize {
-    if name == "g1" && angle == 0.0 {
-        5
-    } else {
-        0
-    }
-}
 
 fn zoo_robot(name: &str) -> Robot {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/zoo");
@@ -84,8 +73,9 @@ fn every_zoo_robot_recovers_forward_and_backward_pushes_of_0_6_of_the_bound() {
                 s.fall_reason
             );
             assert!((s.impulse_to_bound - 0.6).abs() < 1e-9);
-            assert!(
-                s.qp_failures <= qp_failure_ceiling(name, angle),
+            assert_eq!(
+                s.qp_failures,
+                0,
                 "{name} at {:.0}°: {} QP failures, {} relaxed",
                 angle.to_degrees(),
                 s.qp_failures,
@@ -113,5 +103,26 @@ fn pushes_of_three_times_the_bound_end_every_zoo_robot_in_a_clean_fall() {
                 angle.to_degrees()
             );
         }
+    }
+}
+
+/// Go2 recovers 0.82–0.84 of the bound in every one of 8 directions (README "The zoo"): held at 0.8,
+/// with zero QP failures and no slip past 1 cm.
+#[test]
+fn go2_recovers_0_8_of_the_bound_in_eight_directions() {
+    let robot = zoo_robot("go2");
+    let base = TrialOptions::default();
+    for k in 0..8 {
+        let angle = std::f64::consts::FRAC_PI_4 * k as f64;
+        let opts = campaign_trial(&robot, &base, angle, 0.8, 0).unwrap();
+        let s = run_trial(&robot, &opts, None).unwrap();
+        assert_eq!(
+            s.recovered,
+            Some(true),
+            "at {:.0}°: {:?}",
+            angle.to_degrees(),
+            s.recovery.failed
+        );
+        assert_eq!(s.qp_failures, 0, "at {:.0}°", angle.to_degrees());
     }
 }
