@@ -18,7 +18,8 @@
 //!
 //! The constants are the built-in biped's hand-tuned values (`com_kp` 100, `torso_kp` 100,
 //! `posture_kp` 30, `angular_momentum_kd` 5, weights 0.05 and 10⁻⁶ at m = 49 kg, h = 0.76 m,
-//! ω = 3.6 s⁻¹) written in those units: the biped's derived gains are its tuned ones to 2 %.
+//! ω = 3.6 s⁻¹) written in those units: the biped's derived gains are its tuned ones to 2 % (the
+//! force weight to 8 %).
 
 use serde::Deserialize;
 

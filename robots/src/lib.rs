@@ -120,11 +120,10 @@ pub const DEFAULT_MIN_LOAD_SHARE: f64 = 0.01;
 
 /// The default friction margin (20 %). The controller's forces are a prediction: the plant's contact
 /// forces differ from them by the model's errors, most on a lightly loaded point, where the
-/// least error tips a force on the cone over it and the point slides. With the whole μ, a
-/// sideways push of 0.35 of the bound slid ANYmal's unloading foot 35 mm; with 0.8 μ it held (8 mm
-/// with the default minimum load). In an 8-direction sweep of the zoo the margin raised the worst
-/// direction of every robot but HyQ (Go2 0.49 → 0.82, Romeo 0.49 → 0.68, Talos 0.35 → 0.47 of the
-/// bound) and lowered no robot's best one.
+/// least error tips a force on the cone over it and the point slides. With the whole μ, a diagonal
+/// push of 0.34 of the bound slid ANYmal's unloading foot 35 mm; with 0.8 μ, 8 mm. In an
+/// 8-direction sweep of the zoo the margin raised the worst direction of Go2 from 0.49 to 0.82 of
+/// the bound, Romeo's from 0.49 to 0.68 and the biped's from 0.66 to 0.75 (README, "The zoo").
 pub const DEFAULT_FRICTION_MARGIN: f64 = 0.2;
 
 fn default_friction() -> f64 {
