@@ -328,16 +328,21 @@ fn torques_above_the_limit_are_clipped_and_reported() {
     assert_eq!(report.tau_applied.as_slice(), &[2.0, -0.5]);
 }
 
+/// Solo-12 (free-flying) with its four feet as contact points.
+fn solo12_on_its_feet(config: SimConfig) -> Simulator {
+    let model = Model::from_urdf_file(robots::robot_file("solo12", "urdf"), true).unwrap();
+    let points = ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"]
+        .iter()
+        .map(|foot| ContactPoint::at_frame(&model, foot, foot, Vector3::zeros()).unwrap())
+        .collect();
+    Simulator::new(model, config, points).unwrap()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 12, .. ProptestConfig::default() })]
     #[test]
     fn random_states_and_torques_stay_finite(seed: u64) {
-        let model = Model::from_urdf_file(robots::robot_file("solo12", "urdf"), true).unwrap();
-        let mut points = Vec::new();
-        for foot in ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"] {
-            points.push(ContactPoint::at_frame(&model, foot, foot, Vector3::zeros()).unwrap());
-        }
-        let mut sim = Simulator::new(model, SimConfig::default(), points).unwrap();
+        let mut sim = solo12_on_its_feet(SimConfig::default());
         let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
         let mut q = dynamics::random_configuration(sim.model(), &mut rng);
         q[2] = rng.random_range(0.3..0.6);
@@ -369,13 +374,7 @@ proptest! {
     /// up to 0.2 of the energy in play (README, "The plant").
     #[test]
     fn the_contact_law_never_creates_energy(seed: u64) {
-        let model = Model::from_urdf_file(robots::robot_file("solo12", "urdf"), true).unwrap();
-        let mut points = Vec::new();
-        for foot in ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"] {
-            points.push(ContactPoint::at_frame(&model, foot, foot, Vector3::zeros()).unwrap());
-        }
-        let config = SimConfig { substeps: 20, ..SimConfig::default() };
-        let mut sim = Simulator::new(model, config, points).unwrap();
+        let mut sim = solo12_on_its_feet(SimConfig { substeps: 20, ..SimConfig::default() });
         let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
         let mut q = dynamics::neutral(sim.model());
         for k in 7..19 {

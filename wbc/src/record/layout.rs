@@ -88,15 +88,9 @@ fn part_id(k: u128) -> (String, rerun::external::re_sdk_types::datatypes::Uuid) 
     )
 }
 
-/// Sends the default layout to `rec`: the 3-D scene on the left (its eye at `eye` if given, else
-/// the viewer's own choice), the QP, torque, tracking, prediction and energy plots in a grid on
-/// the right. The layout is written archetype by archetype (rerun 0.36's `Blueprint` builder has
-/// no way to set a view's eye).
-pub fn send_default_layout(
-    rec: &rerun::RecordingStream,
-    eye: Option<&Eye>,
-) -> rerun::RecordingStreamResult<()> {
-    use rerun::external::re_log_types::{BlueprintActivationCommand, RecordingId};
+/// Logs the layout's containers, views, viewport and (if given) the 3-D view's eye to the
+/// blueprint stream `bp`.
+fn log_layout(bp: &rerun::RecordingStream, eye: Option<&Eye>) -> rerun::RecordingStreamResult<()> {
     use rerun::external::re_sdk_types::blueprint::archetypes::{
         ContainerBlueprint, EyeControls3D, ViewBlueprint, ViewContents, ViewportBlueprint,
     };
@@ -105,14 +99,6 @@ pub fn send_default_layout(
         ViewClass,
     };
     use rerun::external::re_sdk_types::components::{Name, Position3D, Vector3D};
-    let app = rec
-        .store_info()
-        .map(|i| i.application_id().clone())
-        .unwrap_or_else(|| "wbc".into());
-    let (bp, storage) = rerun::RecordingStreamBuilder::new(app)
-        .recording_id(RecordingId::random())
-        .blueprint()
-        .memory()?;
     bp.set_time_sequence("blueprint", 0);
     let view = |id: &str, class: &str, name: &str, origin: &str| {
         bp.log(
@@ -164,6 +150,27 @@ pub fn send_default_layout(
         "viewport",
         &ViewportBlueprint::new().with_root_container(RootContainer(root_uuid)),
     )?;
+    Ok(())
+}
+
+/// Sends the default layout to `rec`: the 3-D scene on the left (its eye at `eye` if given, else
+/// the viewer's own choice), the QP, torque, tracking, prediction and energy plots in a grid on
+/// the right. The layout is written archetype by archetype (rerun 0.36's `Blueprint` builder has
+/// no way to set a view's eye).
+pub fn send_default_layout(
+    rec: &rerun::RecordingStream,
+    eye: Option<&Eye>,
+) -> rerun::RecordingStreamResult<()> {
+    use rerun::external::re_log_types::{BlueprintActivationCommand, RecordingId};
+    let app = rec
+        .store_info()
+        .map(|i| i.application_id().clone())
+        .unwrap_or_else(|| "wbc".into());
+    let (bp, storage) = rerun::RecordingStreamBuilder::new(app)
+        .recording_id(RecordingId::random())
+        .blueprint()
+        .memory()?;
+    log_layout(&bp, eye)?;
     let msgs = storage.take();
     let Some(blueprint_id) = msgs.first().map(|m| m.store_id().clone()) else {
         return Ok(());
