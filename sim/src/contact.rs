@@ -197,9 +197,12 @@ pub fn contact_potential(
     normal + 0.5 * kt * et.norm_squared()
 }
 
-/// Stability caps of the contact law for a point of effective mass `m` integrated with step `h`:
-/// stiffness `≤ m (1.5/h)²` (|ω h| ≤ 1.5) and damping `≤ m/h` (|λ h| ≤ 1), both well inside the
-/// stability region of RK4 (2.8 on the real and imaginary axes).
+/// Stability caps of the contact law for a body of effective mass `m` (all its contact points
+/// together; see `Simulator`'s stability update) integrated with step `h`: stiffness
+/// `≤ m (1.5/h)²` (|ω h| ≤ 1.5) and damping `≤ 2 m/h` (|λ h| ≤ 2). Every mode
+/// `z = h s`, `s² + (d/m) s + k/m = 0`, within both caps lies inside the stability region of RK4
+/// (|R(z)| ≤ 1 on the whole rectangle, checked in the tests; the region reaches 2.79 on the real
+/// axis and 2.83 on the imaginary one).
 #[derive(Clone, Copy, Debug)]
 pub struct StabilityLimits {
     /// Largest tangential stiffness and normal stiffness slope (N/m).
@@ -225,7 +228,7 @@ impl StabilityLimits {
         let max_stiffness = m * (1.5 / h).powi(2);
         StabilityLimits {
             max_stiffness,
-            max_damping: m / h,
+            max_damping: 2.0 * m / h,
             max_penetration: (max_stiffness / (1.5 * k)).powi(2),
         }
     }

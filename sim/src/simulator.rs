@@ -52,8 +52,13 @@ impl ContactPoint {
 pub struct SimConfig {
     /// Control period (s); torques are held over it.
     pub control_period: f64,
-    /// Integration substeps per control period.
+    /// Integration substeps per control period (the least; see [`Simulator::substeps_now`]).
     pub substeps: usize,
+    /// Split each period into as many substeps as the contact law needs to integrate its
+    /// tangential stiffness on the lightest contact body without capping it (default on): a
+    /// light foot on a capped, softened contact rolls and lifts its partner (G1, 47 g of
+    /// effective mass under its four sole points, needs 2 at 1 ms; Solo-12's 21 g feet need 3).
+    pub contact_substeps: bool,
     /// The time integrator.
     pub integrator: Integrator,
     /// Recompute the contact points' effective masses (the contact law's stability caps) every
@@ -88,6 +93,7 @@ impl Default for SimConfig {
         SimConfig {
             control_period: 1e-3,
             substeps: 1,
+            contact_substeps: true,
             integrator: Integrator::RungeKutta4,
             stability_update_every: 20,
             ground: Ground::default(),
@@ -121,6 +127,10 @@ pub const MAX_STEP_ANGLE: f64 = 0.05;
 
 /// Most substeps one control period is split into when joints spin fast.
 pub const MAX_ADAPTIVE_SUBSTEPS: usize = 64;
+
+/// Most substeps the contact rule asks for ([`SimConfig::contact_substeps`]); past it the contact
+/// law's stability caps soften the springs instead.
+pub const MAX_CONTACT_SUBSTEPS: usize = 8;
 
 /// Stiffness frequency of the hard joint stops (rad/s).
 const STOP_OMEGA: f64 = 300.0;
@@ -179,6 +189,10 @@ pub struct Simulator {
     pub(crate) report: StepReport,
     pub(crate) stage_states: Vec<ContactState>,
     pub(crate) limits: Vec<StabilityLimits>,
+    /// The contact rule's substeps (see [`SimConfig::contact_substeps`]).
+    pub(crate) contact_substeps: usize,
+    /// The lightest contact body's effective mass at the last stability update (kg).
+    pub(crate) lightest_contact_mass: f64,
     pub(crate) ws: Workspace,
     /// Control periods run (the clock: t = steps × T at the end of each).
     pub(crate) steps: u64,
@@ -250,6 +264,8 @@ impl Simulator {
             },
             stage_states: vec![ContactState::default(); n],
             limits: vec![StabilityLimits::none(); n],
+            contact_substeps: 1,
+            lightest_contact_mass: f64::INFINITY,
             ws: Workspace {
                 a: std::array::from_fn(|_| DVector::zeros(nv)),
                 v: std::array::from_fn(|_| DVector::zeros(nv)),
@@ -372,12 +388,11 @@ impl Simulator {
         for f in &mut self.mean_forces {
             *f = Vector3::zeros();
         }
-        let h = self.config.control_period / self.config.substeps as f64;
         if self
             .periods
             .is_multiple_of(self.config.stability_update_every.max(1) as u64)
         {
-            self.update_stability_limits(h)?;
+            self.update_stability_limits()?;
         }
         self.periods += 1;
         let substeps = self.substeps_now();
@@ -408,9 +423,17 @@ impl Simulator {
         Ok(&self.report)
     }
 
-    /// The substeps of the coming period: the configured ones, or more when a joint (or the
-    /// base's rotation) moves faster than [`MAX_STEP_ANGLE`] per step, `n = ⌈T ‖ω‖∞ / Δθ⌉` (at most
-    /// [`MAX_ADAPTIVE_SUBSTEPS`]). RK4 on the configuration manifold is accurate for rotations well
+    /// The effective mass of the lightest contact body (kg), `min_b 1/λ_max(J_b M⁻¹ J_bᵀ)` over
+    /// the bodies that carry contact points, at the last stability update (infinite before the
+    /// first step).
+    pub fn lightest_contact_mass(&self) -> f64 {
+        self.lightest_contact_mass
+    }
+
+    /// The substeps of the coming period: the largest of the configured ones, the contact
+    /// substeps (the fewest that integrate the lightest contact body's tangential spring uncapped;
+    /// see [`SimConfig::contact_substeps`]) and, when a joint (or the base's rotation) moves faster
+    /// than [`MAX_STEP_ANGLE`] per step, `n = ⌈T ‖ω‖∞ / Δθ⌉` (at most [`MAX_ADAPTIVE_SUBSTEPS`]). RK4 on the configuration manifold is accurate for rotations well
     /// under a radian per step; a light link spun up by a falling robot's stale torques at
     /// 10³ rad/s would otherwise turn ~1 rad per 1 ms step, where the integration creates energy
     /// and blows up. Standing and balancing (a few rad/s) never trigger it.
@@ -421,17 +444,27 @@ impl Simulator {
             .iter()
             .skip(skip)
             .fold(0.0_f64, |m, x| m.max(x.abs()));
+        let floor = self.config.substeps.max(self.contact_substeps).max(1);
         let n = (self.config.control_period * fastest / MAX_STEP_ANGLE).ceil();
         if n.is_finite() {
-            (n as usize).clamp(self.config.substeps.max(1), MAX_ADAPTIVE_SUBSTEPS)
+            (n as usize).clamp(floor, MAX_ADAPTIVE_SUBSTEPS.max(floor))
         } else {
-            self.config.substeps.max(1)
+            floor
         }
     }
 
-    /// Effective mass of every contact point, `m = 1/λ_max(J M⁻¹ Jᵀ)` (the lightest direction), and the
-    /// contact-law caps it implies at step h. Once per control period.
-    fn update_stability_limits(&mut self, h: f64) -> Result<(), SimError> {
+    /// The effective mass of every contact body and the contact law's stability caps it implies;
+    /// once every [`SimConfig::stability_update_every`] periods.
+    ///
+    /// The points on one body act in parallel (n springs of stiffness k on one foot are n k on its
+    /// modes), so a body's effective mass is that of its lightest mode under all its points,
+    /// `m_b = 1/λ_max(J_b M⁻¹ J_bᵀ)`, `J_b` the stacked 3-row Jacobians of its points. The
+    /// contact substeps ([`SimConfig::contact_substeps`]) are the fewest that integrate the
+    /// tangential spring of the lightest body uncapped, `n = ⌈T √(k_t/m_b) / 1.5⌉`
+    /// (|ω h| ≤ 1.5), at most [`MAX_CONTACT_SUBSTEPS`]; the caps ([`StabilityLimits::for_mass`])
+    /// are then taken at the step `h = T/n` that will run, and bind only on what is stiffer than
+    /// that (the dampers, a deep penetration).
+    fn update_stability_limits(&mut self) -> Result<(), SimError> {
         dynamics::crba(&self.model, &mut self.data, self.q.as_slice())?;
         for k in 0..self.model.nv {
             self.joint_inertia[k] = self.data.mass_matrix[(k, k)];
@@ -443,23 +476,53 @@ impl Simulator {
             return Ok(());
         };
         let nv = self.model.nv;
-        let mut jt = nalgebra::DMatrix::zeros(nv, 3);
-        for (p, lim) in self.points.iter().zip(self.limits.iter_mut()) {
-            let pw = self.data.o_m_i[p.body].act_point(&p.point);
-            jt.as_mut_slice().fill(0.0);
-            for &d in &self.model.supports[p.body] {
-                let c = self.data.j.column(d);
-                let lin =
-                    Vector3::new(c[0], c[1], c[2]) - pw.cross(&Vector3::new(c[3], c[4], c[5]));
-                for r in 0..3 {
-                    jt[(d, r)] = lin[r];
+        let mut body_mass = vec![f64::INFINITY; self.points.len()];
+        let mut lightest = f64::INFINITY;
+        for i in 0..self.points.len() {
+            if body_mass[i].is_finite() {
+                continue;
+            }
+            let body = self.points[i].body;
+            let members: Vec<usize> = (i..self.points.len())
+                .filter(|&k| self.points[k].body == body)
+                .collect();
+            let mut jt = nalgebra::DMatrix::zeros(nv, 3 * members.len());
+            for (c, &k) in members.iter().enumerate() {
+                let p = &self.points[k];
+                let pw = self.data.o_m_i[body].act_point(&p.point);
+                for &d in &self.model.supports[body] {
+                    let col = self.data.j.column(d);
+                    let lin = Vector3::new(col[0], col[1], col[2])
+                        - pw.cross(&Vector3::new(col[3], col[4], col[5]));
+                    for r in 0..3 {
+                        jt[(d, 3 * c + r)] = lin[r];
+                    }
                 }
             }
-            let minv_jt = chol.solve(&jt);
-            let lambda_inv = jt.transpose() * minv_jt;
+            let lambda_inv = jt.transpose() * chol.solve(&jt);
             let lmax = lambda_inv.symmetric_eigenvalues().max();
-            *lim = if lmax > 0.0 {
-                StabilityLimits::for_mass(1.0 / lmax, h, self.config.contact.stiffness)
+            let m = if lmax > 0.0 { 1.0 / lmax } else { f64::MAX };
+            lightest = lightest.min(m);
+            for &k in &members {
+                body_mass[k] = m;
+            }
+        }
+        self.lightest_contact_mass = lightest;
+        let t = self.config.control_period;
+        self.contact_substeps = if self.config.contact_substeps {
+            let n = (t * (self.config.contact.tangential_stiffness / lightest).sqrt() / 1.5).ceil();
+            if n.is_finite() {
+                (n as usize).clamp(1, MAX_CONTACT_SUBSTEPS)
+            } else {
+                1
+            }
+        } else {
+            1
+        };
+        let h = t / self.contact_substeps.max(self.config.substeps.max(1)) as f64;
+        for (lim, &m) in self.limits.iter_mut().zip(&body_mass) {
+            *lim = if m < f64::MAX {
+                StabilityLimits::for_mass(m, h, self.config.contact.stiffness)
             } else {
                 StabilityLimits::none()
             };

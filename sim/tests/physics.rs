@@ -411,3 +411,65 @@ proptest! {
         );
     }
 }
+
+/// RK4's amplification of the mode `z = h s`: `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24`.
+fn rk4_amplification(z: nalgebra::Complex<f64>) -> f64 {
+    (1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0).norm()
+}
+
+/// Every mode the capped contact law can give a body, `m s² + d s + k = 0` with `d` up to the
+/// damping cap and `k` up to the stiffness cap, is one RK4 integrates without growth at the step
+/// the caps were taken for.
+#[test]
+fn the_stability_caps_keep_every_contact_mode_inside_rk4s_region() {
+    use nalgebra::Complex;
+    for &(m, h) in &[(0.02, 1e-3), (0.15, 1e-3), (2.0, 5e-4)] {
+        let caps = sim::contact::StabilityLimits::for_mass(m, h, 2e7);
+        let mut worst: f64 = 0.0;
+        for i in 0..=60 {
+            for j in 0..=60 {
+                let d = caps.max_damping * i as f64 / 60.0;
+                let k = caps.max_stiffness * j as f64 / 60.0;
+                let disc = Complex::new(d * d - 4.0 * m * k, 0.0).sqrt();
+                for root in [(-d + disc) / (2.0 * m), (-d - disc) / (2.0 * m)] {
+                    worst = worst.max(rk4_amplification(root * h));
+                }
+            }
+        }
+        assert!(worst <= 1.0 + 1e-12, "m {m} h {h}: |R| {worst}");
+    }
+}
+
+/// The contact substeps are the fewest that integrate the lightest foot's tangential spring
+/// uncapped, `n = ⌈T √(k_t/m) / 1.5⌉`: Solo-12's feet weigh tens of grams, so n > 1, and n − 1
+/// would not do. Switched off, the period is one step.
+#[test]
+fn contact_substeps_follow_the_lightest_foot() {
+    let mut sim = solo12_on_its_feet(SimConfig::default());
+    let q0 = dynamics::neutral(sim.model());
+    let mut q = q0.clone();
+    q[2] = 0.5;
+    sim.set_state(q.as_slice(), &[0.0; 18]).unwrap();
+    sim.step(&[0.0; 12]).unwrap();
+    let m = sim.lightest_contact_mass();
+    assert!(m > 1e-3 && m < 0.1, "Solo-12's lightest foot: {m} kg");
+    let cfg = SimConfig::default();
+    let omega_t = (cfg.contact.tangential_stiffness / m).sqrt();
+    let n = sim.substeps_now();
+    assert!(n > 1, "{n}");
+    assert!(
+        cfg.control_period / n as f64 * omega_t <= 1.5,
+        "{n} substeps"
+    );
+    assert!(
+        cfg.control_period / (n - 1) as f64 * omega_t > 1.5,
+        "{n} substeps"
+    );
+    let mut off = solo12_on_its_feet(SimConfig {
+        contact_substeps: false,
+        ..SimConfig::default()
+    });
+    off.set_state(q.as_slice(), &[0.0; 18]).unwrap();
+    off.step(&[0.0; 12]).unwrap();
+    assert_eq!(off.substeps_now(), 1);
+}

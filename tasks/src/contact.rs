@@ -3,7 +3,7 @@
 //! `‖f_t‖ ≤ μ f_n` with `f_min ≤ f_n ≤ f_max`, and force ramping at make and break.
 
 use dynamics::{frame_drift, frame_jacobian, Data, Model, ReferenceFrame};
-use nalgebra::{Matrix6xX, Vector3};
+use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
 /// Where a contact's forces act.
 #[derive(Clone, Debug)]
@@ -24,6 +24,12 @@ pub struct Ramp {
     pub rate: f64,
 }
 
+/// The default Baumgarte stiffness of the contact motion rows (1/s², [`Contact::kp`]); with the
+/// damping `k_d = 10` 1/s the contact error decays with ω = 10 rad/s, ζ = 0.5. Measured on Talos
+/// (8-direction sweep, ratio to the finite-push bound): sideways 0.45 without it, 0.52 at 30,
+/// 0.80 at 100 and 300.
+pub const CONTACT_KP: f64 = 100.0;
+
 /// A contact between a robot frame and the environment.
 #[derive(Clone, Debug)]
 pub struct Contact {
@@ -39,8 +45,18 @@ pub struct Contact {
     pub fmin: f64,
     /// Maximum normal force per point (N).
     pub fmax: f64,
-    /// Baumgarte damping of the contact motion rows (1/s): `J q̈ = −J̇ v − k_d J v`.
+    /// Baumgarte damping of the contact motion rows (1/s):
+    /// `J q̈ = −J̇ v − k_d J v + k_p e` (see [`Contact::kp`]).
     pub kd: f64,
+    /// Baumgarte stiffness of the contact motion rows (1/s², default [`CONTACT_KP`]): `e` is the
+    /// frame's error from the placement it had when the contact was made ([`Contact::reference`]),
+    /// position `p* − p` and orientation `−log₃(R R*ᵀ)` (world axes), as TSID's contacts hold their
+    /// reference with `Kp`. Velocity damping alone lets a foot that has crept keep its new place:
+    /// the unloaded foot of a humanoid pushed sideways twists on its last newtons.
+    pub kp: f64,
+    /// The placement the contact holds (world position and rotation): the frame's placement at the
+    /// first [`Contact::update`] after the contact was made.
+    pub reference: Option<(Vector3<f64>, Matrix3<f64>)>,
     /// Force ramp.
     pub ramp: Ramp,
     /// While breaking: per point, the normal force the ramp scales its upper bound down from (the
@@ -71,6 +87,8 @@ impl Contact {
             fmin,
             fmax,
             kd: 10.0,
+            kp: CONTACT_KP,
+            reference: None,
             ramp: Ramp {
                 scale: 1.0,
                 rate: 0.0,
@@ -121,7 +139,8 @@ impl Contact {
     }
 
     /// Writes this tick's frame Jacobian (LOCAL_WORLD_ALIGNED) into the contact's buffer and returns
-    /// the motion rows' right-hand side `−J̇ v − k_d J v` (6 entries; the first 3 for a point).
+    /// the motion rows' right-hand side `−J̇ v − k_d J v + k_p e` (6 entries; the first 3 for a
+    /// point), taking the [`Contact::reference`] placement at the first call.
     pub fn update(&mut self, model: &Model, data: &Data) -> [f64; 6] {
         frame_jacobian(
             model,
@@ -135,9 +154,14 @@ impl Contact {
         let vel =
             dynamics::frame_velocity(model, data, self.frame, ReferenceFrame::LocalWorldAligned)
                 .to_vector();
+        let m = dynamics::kinematics::frame_placement_of(model, data, self.frame);
+        let (p0, r0) = *self.reference.get_or_insert((m.translation, m.rotation));
+        let ep = p0 - m.translation;
+        let er = -dynamics::spatial::log3(&(m.rotation * r0.transpose()));
+        let err = [ep.x, ep.y, ep.z, er.x, er.y, er.z];
         let mut rhs = [0.0; 6];
         for k in 0..6 {
-            rhs[k] = -drift[k] - self.kd * vel[k];
+            rhs[k] = self.kp * err[k] - drift[k] - self.kd * vel[k];
         }
         rhs
     }

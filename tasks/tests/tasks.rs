@@ -195,3 +195,59 @@ proptest::proptest! {
         let _ = drive(&bounds, -1.0 - q.abs(), 4.0 * v, upper_side, 50);
     }
 }
+
+/// The contact rows hold the placement the foot had when the contact was made: at rest the
+/// right-hand side is the Baumgarte stiffness times the error, `k_p (p* − p)` and
+/// `−k_p log₃(R R*ᵀ)`, minus the drift (zero at rest), so a foot that crept is driven back.
+#[test]
+fn contact_rows_pull_a_crept_foot_back_to_where_the_contact_was_made() {
+    let robot = biped();
+    let model = &robot.model;
+    let q0 = robot.standing_configuration();
+    let frame = model.frame_id(&robot.config.contacts[0].frame).unwrap();
+    let mut contact = tasks::Contact::new(
+        model,
+        "left",
+        frame,
+        tasks::ContactShape::Surface(robot.config.contacts[0].points()),
+        0.8,
+        1.0,
+        1000.0,
+    );
+    let zero = vec![0.0; model.nv];
+    let mut data = Data::new(model);
+    dynamics::compute_all_terms(model, &mut data, q0.as_slice(), &zero).unwrap();
+    let rest = contact.update(model, &data);
+    assert!(rest.iter().all(|x| x.abs() < 1e-12), "{rest:?}");
+    let (p0, r0) = contact.reference.unwrap();
+    // Creep: the whole robot shifted by 3 mm and turned by 0.02 rad about z.
+    let mut q = q0.clone();
+    q[0] += 0.003;
+    let yaw = nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, 0.02)
+        * nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            q0[6], q0[3], q0[4], q0[5],
+        ));
+    let c = yaw.quaternion().coords;
+    q[3] = c[0];
+    q[4] = c[1];
+    q[5] = c[2];
+    q[6] = c[3];
+    dynamics::compute_all_terms(model, &mut data, q.as_slice(), &zero).unwrap();
+    let rhs = contact.update(model, &data);
+    let m = dynamics::kinematics::frame_placement_of(model, &data, frame);
+    let ep = p0 - m.translation;
+    let er = -dynamics::spatial::log3(&(m.rotation * r0.transpose()));
+    assert!((er.z + 0.02).abs() < 1e-9, "yaw error {er}");
+    for k in 0..3 {
+        assert!(
+            (rhs[k] - contact.kp * ep[k]).abs() < 1e-9,
+            "row {k}: {rhs:?}"
+        );
+        assert!(
+            (rhs[3 + k] - contact.kp * er[k]).abs() < 1e-9,
+            "row {}: {rhs:?}",
+            3 + k
+        );
+    }
+    assert!(ep.norm() > 5e-4, "the foot crept: {ep}");
+}

@@ -31,7 +31,8 @@ pub fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), 
             &mut jac,
         );
         let m = dynamics::kinematics::frame_placement_of(model, &data, c.frame);
-        // Contact acceleration rows: J q̈ + J̇ v + k_d J v = 0.
+        // Contact acceleration rows: J q̈ + J̇ v + k_d J v − k_p e = 0, e the frame's error from
+        // the placement the contact holds.
         let drift = dynamics::frame_drift(
             model,
             &data,
@@ -46,7 +47,15 @@ pub fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), 
             dynamics::ReferenceFrame::LocalWorldAligned,
         )
         .to_vector();
-        let acc = &jac * &cmd.qdd + drift + vel * c.kd;
+        let mut acc = &jac * &cmd.qdd + drift + vel * c.kd;
+        if let Some((p0, r0)) = c.reference {
+            let ep = p0 - m.translation;
+            let er = -dynamics::spatial::log3(&(m.rotation * r0.transpose()));
+            for r in 0..3 {
+                acc[r] -= c.kp * ep[r];
+                acc[3 + r] -= c.kp * er[r];
+            }
+        }
         for r in 0..c.n_motion_rows() {
             if acc[r].abs() > 1e-6 * (1.0 + drift.amax()) {
                 return Err(format!(
