@@ -1,6 +1,10 @@
 //! Contacts: a rigid surface (6-D motion constraint on the frame, forces at its corner points) or a
-//! point (3-D constraint, one force), each point force in an exact friction cone
-//! `‖f_t‖ ≤ μ f_n` with `f_min ≤ f_n ≤ f_max`, and force ramping at make and break.
+//! point (3-D constraint, one force), each point force in an exact friction cone whose apex sits
+//! at the minimum normal force, `‖f_t‖ ≤ μ (f_n − f_min)` with `f_min ≤ f_n ≤ f_max`, and force
+//! ramping at make and break. A point's first `f_min` newtons buy no friction: the controller keeps
+//! a lightly loaded corner pressed without also asking it for friction at the edge of its cone,
+//! which a light foot that unloads in the plant cannot give (G1's unloaded foot slid 4 cm under a
+//! sideways push of 0.45 of the bound with the cone at zero, 1.4 cm with it at `f_min`).
 
 use dynamics::{frame_drift, frame_jacobian, Data, Model, ReferenceFrame};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};

@@ -76,14 +76,16 @@ pub fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), 
             let fnorm = f.dot(&n);
             let ft = (f - n * fnorm).norm();
             let scale = 1.0 + f.norm();
-            if ft > c.mu * fnorm + 1e-7 * scale {
+            // The cone's apex sits at the minimum normal force: ‖f_t‖ ≤ μ (f_n − f_min).
+            let fmin = c.fmin * c.ramp.scale;
+            if ft > c.mu * (fnorm - fmin) + 1e-7 * scale {
                 return Err(format!(
-                    "{} point {pk}: friction cone violated {ft} > {} · {fnorm}",
+                    "{} point {pk}: friction cone violated {ft} > {} · ({fnorm} − {fmin})",
                     c.name, c.mu
                 ));
             }
             let fmax = c.max_normal_force(pk);
-            if fnorm > fmax + 1e-7 * scale || fnorm < c.fmin * c.ramp.scale - 1e-7 * scale {
+            if fnorm > fmax + 1e-7 * scale || fnorm < fmin - 1e-7 * scale {
                 return Err(format!(
                     "{} point {pk}: normal force {fnorm} outside bounds",
                     c.name

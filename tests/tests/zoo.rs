@@ -3,9 +3,9 @@
 //! What every one of them must do with the default gains: stand 10 s at rest with zero QP
 //! failures and no slip, recover forward and backward pushes of 0.6 × the finite-push 0-step bound
 //! with zero QP failures (their measured limits there are 0.70–0.89, README "The zoo"), and end
-//! pushes of 3 × the bound in a clean fall, never a blown-up state. Go2, the one that comes near the
-//! issue's 0.9 everywhere, is held to 0.8 in all 8 directions. What the others do not yet do — 0.9 ×
-//! the bound in every direction — is measured in the README, not asserted.
+//! pushes of 3 × the bound in a clean fall, never a blown-up state. In all 8 directions Go2 is held
+//! to 0.8, Talos to 0.75 (with at most 2 failed ticks) and G1 to 0.35 of the bound. What they do not yet do — 0.9 × the bound in
+//! every direction — is measured in the README, not asserted.
 
 use robots::Robot;
 use std::path::PathBuf;
@@ -106,23 +106,51 @@ fn pushes_of_three_times_the_bound_end_every_zoo_robot_in_a_clean_fall() {
     }
 }
 
-/// Go2 recovers 0.82–0.84 of the bound in every one of 8 directions (README "The zoo"): held at 0.8,
-/// with zero QP failures and no slip past 1 cm.
-#[test]
-fn go2_recovers_0_8_of_the_bound_in_eight_directions() {
-    let robot = zoo_robot("go2");
+/// `robot` recovers `share` of the finite-push bound in each of 8 directions with at most
+/// `failed_ticks` QP failures per trial.
+fn recovers_in_eight_directions(robot: &Robot, share: f64, failed_ticks: usize) {
     let base = TrialOptions::default();
     for k in 0..8 {
         let angle = std::f64::consts::FRAC_PI_4 * k as f64;
-        let opts = campaign_trial(&robot, &base, angle, 0.8, 0).unwrap();
-        let s = run_trial(&robot, &opts, None).unwrap();
+        let opts = campaign_trial(robot, &base, angle, share, 0).unwrap();
+        let s = run_trial(robot, &opts, None).unwrap();
         assert_eq!(
             s.recovered,
             Some(true),
-            "at {:.0}°: {:?}",
+            "{} at {:.0}°: {:?}",
+            robot.config.torso_frame,
             angle.to_degrees(),
             s.recovery.failed
         );
-        assert_eq!(s.qp_failures, 0, "at {:.0}°", angle.to_degrees());
+        assert!(
+            s.qp_failures <= failed_ticks,
+            "at {:.0}°: {} failed ticks",
+            angle.to_degrees(),
+            s.qp_failures
+        );
     }
+}
+
+/// Go2 recovers 0.82–0.84 of the bound in every one of 8 directions (README "The zoo"): held at 0.8,
+/// zero QP failures.
+#[test]
+fn go2_recovers_0_8_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&zoo_robot("go2"), 0.8, 0);
+}
+
+/// Talos (built-in; μ = 0.3) recovers 0.80–0.84 in every direction since its contacts hold the
+/// placement they were made at (sideways 0.40 before, with velocity damping only and 250 N per
+/// corner): held at 0.75. Not yet with zero QP failures: at 135° 2 ticks of 3,600 fail (at 0.7
+/// too) and repeat the last command, a documented ceiling of 2.
+#[test]
+fn talos_recovers_0_75_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&Robot::builtin("talos").unwrap(), 0.75, 2);
+}
+
+/// G1's light feet (47 g of effective mass under four sole points) recover 0.40–0.89 of the bound
+/// since the plant's caps count a foot's points together, its substeps follow the lightest foot
+/// and the cones' apex sits at the minimum load (0.21 sideways before): held at 0.35 everywhere.
+#[test]
+fn g1_recovers_0_35_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&zoo_robot("g1"), 0.35, 0);
 }

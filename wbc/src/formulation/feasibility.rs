@@ -103,7 +103,10 @@ impl StackedProblem {
                 (self.fmin[p] - fn_).max(fn_ - self.fmax[p]) / s,
                 "normal force",
             );
-            worst.note((ft - self.mu[p] * fn_) / s, "friction cone");
+            worst.note(
+                (ft - self.mu[p] * (fn_ - self.fmin[p])) / s,
+                "friction cone",
+            );
         }
         for (i, t) in tau.iter().enumerate() {
             let m = self.tau_max[i];

@@ -4,10 +4,10 @@
 //! ```text
 //! minimise   ½ Σ_t w_t ‖A_t q̈ − b_t‖² + ½ w_F ‖F − F_ref‖² + ½ ε ‖q̈‖²     (tasks of the level)
 //! subject to M q̈ − J_cᵀ F − Sᵀ τ = −h                                     (dynamics)
-//!            J_frame q̈ = −J̇ v − k_d J v   for every contact                 (contact motion)
+//!            J_frame q̈ = −J̇ v − k_d J v + k_p e   for every contact         (contact motion)
 //!            s f_min ≤ n·f_p ≤ s f_max   (s the contact's ramp)             (force bounds)
 //!            |τ| ≤ τ_max,  q̈_lo ≤ q̈_a ≤ q̈_hi                                (bounds)
-//!            ‖(t₁·f_p, t₂·f_p)‖ ≤ μ n·f_p                                    (exact friction cones)
+//!            ‖(t₁·f_p, t₂·f_p)‖ ≤ μ (n·f_p − s f_min)                        (exact friction cones)
 //!            every earlier level j kept at its optimum                       (strict hierarchy)
 //! ```
 //!

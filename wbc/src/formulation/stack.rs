@@ -58,7 +58,8 @@ pub struct StackedProblem {
     pub point_frames: Vec<[Vector3<f64>; 3]>,
     /// Each point's friction coefficient.
     pub mu: Vec<f64>,
-    /// Each point's lower normal-force bound now (`ramp · f_min`).
+    /// Each point's lower normal-force bound now (`ramp · f_min`), also the apex of its friction
+    /// cone, `‖f_t‖ ≤ μ (n·f − f_min)`.
     pub fmin: Vec<f64>,
     /// Each point's upper normal-force bound now (see [`tasks::Contact::max_normal_force`]).
     pub fmax: Vec<f64>,

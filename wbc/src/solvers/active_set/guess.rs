@@ -51,9 +51,11 @@ impl ActiveSet {
             let (fn_, ft) = components(&stack.point_frames[p], &x[d.force(p)]);
             let ftn = ft[0].hypot(ft[1]);
             let scale = stack.fmax[p].abs().max(1.0);
-            self.cone[p] = if fn_.abs() + ftn <= 1e-6 * scale && stack.fmin[p] <= 0.0 {
+            // The cone's apex sits at the minimum normal force: `‖f_t‖ ≤ μ (f_n − f_min)`.
+            let lift = fn_ - stack.fmin[p];
+            self.cone[p] = if lift.abs() + ftn <= 1e-6 * scale {
                 ConeState::Apex
-            } else if ftn > 0.0 && stack.mu[p] * fn_ - ftn <= 1e-6 * scale {
+            } else if ftn > 0.0 && stack.mu[p] * lift - ftn <= 1e-6 * scale {
                 ConeState::Boundary([ft[0] / ftn, ft[1] / ftn])
             } else {
                 ConeState::Interior
@@ -169,7 +171,9 @@ impl ActiveSet {
         for p in 0..d.np {
             let (fn_, ft) = components(&stack.point_frames[p], &self.y[d.force(p)]);
             let (fmin, fmax) = (stack.fmin[p], stack.fmax[p]);
-            match self.check_cone(p, fn_, ft, stack.mu[p], fmin <= 0.0) {
+            // The cone in the normal force above its apex, `f_n − f_min`: the apex `f = f_min n`
+            // meets the lower bound, so the normal bounds do not apply there.
+            match self.check_cone(p, fn_ - fmin, ft, stack.mu[p]) {
                 CheckedCone::Settled => {}
                 CheckedCone::Moved => ok = false,
                 CheckedCone::ToApex => {
@@ -178,13 +182,6 @@ impl ActiveSet {
                 }
             }
             if self.cone[p] == ConeState::Apex {
-                // The apex (f = 0) is admissible only without a positive minimum normal force
-                // (a ramp can raise f_min while a warm-started guess still sits at the apex).
-                if fmin > 0.0 {
-                    self.cone[p] = ConeState::Interior;
-                    self.normal[p] = Bound::Lower;
-                    ok = false;
-                }
                 continue;
             }
             if fn_ > fmax + tol(fmax) {
@@ -196,16 +193,11 @@ impl ActiveSet {
         ok
     }
 
-    /// The friction cone of point p at the force `(f_n, f_t)`: a boundary cone's Newton
-    /// curvature and direction, an interior cone that the force left.
-    fn check_cone(
-        &mut self,
-        p: usize,
-        fn_: f64,
-        ft: [f64; 2],
-        mu: f64,
-        apex_allowed: bool,
-    ) -> CheckedCone {
+    /// The friction cone of point p at the force `(f_n, f_t)`, `lift = f_n − f_min` the normal
+    /// force above the cone's apex: a boundary cone's Newton curvature and direction, an interior
+    /// cone that the force left.
+    fn check_cone(&mut self, p: usize, lift: f64, ft: [f64; 2], mu: f64) -> CheckedCone {
+        let fn_ = lift;
         let ftn = ft[0].hypot(ft[1]);
         let to_apex = |s: &mut Self| {
             s.cone[p] = ConeState::Apex;
@@ -224,7 +216,7 @@ impl ActiveSet {
                 // Through the apex (negative normal force, or a tangential force that turned
                 // by more than a right angle): try the apex.
                 let reversed = ft[0] * u[0] + ft[1] * u[1] < 0.0;
-                if (fn_ < 0.0 || reversed) && apex_allowed {
+                if fn_ < 0.0 || reversed {
                     return to_apex(self);
                 }
                 if ftn > 0.0 {
@@ -240,7 +232,7 @@ impl ActiveSet {
                 if ftn - mu * fn_ <= PRIMAL_TOL * fn_.abs().max(1.0) {
                     return CheckedCone::Settled;
                 }
-                if fn_ <= 0.0 && apex_allowed {
+                if fn_ <= 0.0 {
                     return to_apex(self);
                 }
                 if ftn > 0.0 {

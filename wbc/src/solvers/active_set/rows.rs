@@ -68,11 +68,12 @@ impl ActiveSet {
             let f0 = d.nv + 3 * p;
             match self.cone[p] {
                 ConeState::Apex => {
-                    for axis in [n, t1, t2] {
+                    for (k, axis) in [n, t1, t2].into_iter().enumerate() {
                         let row = self.row_mut(d, r);
                         row.fill(0.0);
                         row[f0..f0 + 3].copy_from_slice(axis.as_slice());
-                        self.b[r] = 0.0;
+                        // The apex: f = f_min n.
+                        self.b[r] = if k == 0 { stack.fmin[p] } else { 0.0 };
                         self.rows.push(Row::Apex(p));
                         r += 1;
                     }
@@ -85,7 +86,8 @@ impl ActiveSet {
                     let row = self.row_mut(d, r);
                     row.fill(0.0);
                     row[f0..f0 + 3].copy_from_slice(a.as_slice());
-                    self.b[r] = 0.0;
+                    // ‖f_t‖ = μ (n·f − f_min) along u.
+                    self.b[r] = -stack.mu[p] * stack.fmin[p];
                     self.rows.push(Row::Boundary(p));
                     r += 1;
                 }

@@ -125,7 +125,8 @@ fn write_joint_bounds(st: &StackedProblem, sink: &mut impl ProgramSink) {
     }
 }
 
-/// `(μ n·f, t₁·f, t₂·f) ∈ SOC(3)`: rows `−[μ nᵀ; t₁ᵀ; t₂ᵀ]`, b = 0.
+/// `(μ (n·f − f_min), t₁·f, t₂·f) ∈ SOC(3)`: rows `−[μ nᵀ; t₁ᵀ; t₂ᵀ]`, b = `(−μ f_min, 0, 0)`
+/// (the cone's apex at the minimum normal force; see [`StackedProblem::fmin`]).
 fn write_cones(st: &StackedProblem, sink: &mut impl ProgramSink) {
     let l = st.layout;
     for p in 0..l.np {
@@ -137,6 +138,7 @@ fn write_cones(st: &StackedProblem, sink: &mut impl ProgramSink) {
             sink.a(r + 2, f + k, -t2[k]);
             sink.b(r + k, 0.0);
         }
+        sink.b(r, -st.mu[p] * st.fmin[p]);
     }
 }
 
