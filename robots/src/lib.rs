@@ -115,7 +115,10 @@ pub struct ContactConfig {
 /// The default minimum normal force per contact point as a share of the robot's weight (1 %):
 /// a corner at zero load holds no friction, so a foot the controller lets unload completely
 /// slides and twists under the leg's reaction (the biped's trailing foot slid 9 mm under a
-/// 0.36-of-the-bound sideways push with no minimum, 0.4 mm with 5 N).
+/// 0.36-of-the-bound sideways push with no minimum, 0.4 mm with 5 N). The controller's friction
+/// cones have their apex at this minimum (`‖f_t‖ ≤ μ (f_n − f_min)`), so a point held at it carries
+/// no friction. A larger share keeps unloading feet down but holds the CoP off the support's edge:
+/// over the zoo, 2 % and 3 % raise the worst direction and lower the best (README, "The zoo").
 pub const DEFAULT_MIN_LOAD_SHARE: f64 = 0.01;
 
 /// The default friction margin (20 %). The controller's forces are a prediction: the plant's contact
