@@ -191,8 +191,10 @@ pub struct Simulator {
     pub(crate) limits: Vec<StabilityLimits>,
     /// The contact rule's substeps (see [`SimConfig::contact_substeps`]).
     pub(crate) contact_substeps: usize,
-    /// The lightest contact body's effective mass at the last stability update (kg).
-    pub(crate) lightest_contact_mass: f64,
+    /// The contact points grouped by the body they sit on (point indices, in order).
+    pub(crate) contact_bodies: Vec<Vec<usize>>,
+    /// Each such body's effective mass at the last stability update (kg).
+    pub(crate) contact_body_mass: Vec<f64>,
     pub(crate) ws: Workspace,
     /// Control periods run (the clock: t = steps × T at the end of each).
     pub(crate) steps: u64,
@@ -227,6 +229,16 @@ impl Simulator {
                 )));
             }
             foot_bodies[p.body] = true;
+        }
+        let mut contact_bodies: Vec<Vec<usize>> = Vec::new();
+        for (k, p) in points.iter().enumerate() {
+            match contact_bodies
+                .iter_mut()
+                .find(|g| points[g[0]].body == p.body)
+            {
+                Some(g) => g.push(k),
+                None => contact_bodies.push(vec![k]),
+            }
         }
         let data = Data::new(&model);
         let q = dynamics::neutral(&model);
@@ -265,7 +277,8 @@ impl Simulator {
             stage_states: vec![ContactState::default(); n],
             limits: vec![StabilityLimits::none(); n],
             contact_substeps: 1,
-            lightest_contact_mass: f64::INFINITY,
+            contact_body_mass: vec![f64::INFINITY; contact_bodies.len()],
+            contact_bodies,
             ws: Workspace {
                 a: std::array::from_fn(|_| DVector::zeros(nv)),
                 v: std::array::from_fn(|_| DVector::zeros(nv)),
@@ -427,7 +440,9 @@ impl Simulator {
     /// the bodies that carry contact points, at the last stability update (infinite before the
     /// first step).
     pub fn lightest_contact_mass(&self) -> f64 {
-        self.lightest_contact_mass
+        self.contact_body_mass
+            .iter()
+            .fold(f64::INFINITY, |a, &m| a.min(m))
     }
 
     /// The substeps of the coming period: the largest of the configured ones, the contact
@@ -475,39 +490,12 @@ impl Simulator {
         let Some(chol) = self.data.mass_matrix.clone().cholesky() else {
             return Ok(());
         };
-        let nv = self.model.nv;
-        let mut body_mass = vec![f64::INFINITY; self.points.len()];
-        let mut lightest = f64::INFINITY;
-        for i in 0..self.points.len() {
-            if body_mass[i].is_finite() {
-                continue;
-            }
-            let body = self.points[i].body;
-            let members: Vec<usize> = (i..self.points.len())
-                .filter(|&k| self.points[k].body == body)
-                .collect();
-            let mut jt = nalgebra::DMatrix::zeros(nv, 3 * members.len());
-            for (c, &k) in members.iter().enumerate() {
-                let p = &self.points[k];
-                let pw = self.data.o_m_i[body].act_point(&p.point);
-                for &d in &self.model.supports[body] {
-                    let col = self.data.j.column(d);
-                    let lin = Vector3::new(col[0], col[1], col[2])
-                        - pw.cross(&Vector3::new(col[3], col[4], col[5]));
-                    for r in 0..3 {
-                        jt[(d, 3 * c + r)] = lin[r];
-                    }
-                }
-            }
-            let lambda_inv = jt.transpose() * chol.solve(&jt);
-            let lmax = lambda_inv.symmetric_eigenvalues().max();
-            let m = if lmax > 0.0 { 1.0 / lmax } else { f64::MAX };
-            lightest = lightest.min(m);
-            for &k in &members {
-                body_mass[k] = m;
-            }
+        // The caps are taken at the step that will run, known only once the lightest body is:
+        // first the masses, then the caps.
+        for g in 0..self.contact_bodies.len() {
+            self.contact_body_mass[g] = self.body_effective_mass(&chol, &self.contact_bodies[g]);
         }
-        self.lightest_contact_mass = lightest;
+        let lightest = self.lightest_contact_mass();
         let t = self.config.control_period;
         self.contact_substeps = if self.config.contact_substeps {
             let n = (t * (self.config.contact.tangential_stiffness / lightest).sqrt() / 1.5).ceil();
@@ -520,14 +508,48 @@ impl Simulator {
             1
         };
         let h = t / self.contact_substeps.max(self.config.substeps.max(1)) as f64;
-        for (lim, &m) in self.limits.iter_mut().zip(&body_mass) {
-            *lim = if m < f64::MAX {
+        for (members, &m) in self.contact_bodies.iter().zip(&self.contact_body_mass) {
+            let lim = if m < f64::MAX {
                 StabilityLimits::for_mass(m, h, self.config.contact.stiffness)
             } else {
                 StabilityLimits::none()
             };
+            for &k in members {
+                self.limits[k] = lim;
+            }
         }
         Ok(())
+    }
+
+    /// A body's effective mass under the points `members` (all on that body),
+    /// `1/λ_max(J_b M⁻¹ J_bᵀ)` with `J_b` their stacked linear Jacobians (`f64::MAX` when the
+    /// points cannot move).
+    fn body_effective_mass(
+        &self,
+        chol: &nalgebra::Cholesky<f64, nalgebra::Dyn>,
+        members: &[usize],
+    ) -> f64 {
+        let body = self.points[members[0]].body;
+        let mut jt = nalgebra::DMatrix::zeros(self.model.nv, 3 * members.len());
+        for (c, &k) in members.iter().enumerate() {
+            let pw = self.data.o_m_i[body].act_point(&self.points[k].point);
+            for &d in &self.model.supports[body] {
+                let col = self.data.j.column(d);
+                let lin = Vector3::new(col[0], col[1], col[2])
+                    - pw.cross(&Vector3::new(col[3], col[4], col[5]));
+                for r in 0..3 {
+                    jt[(d, 3 * c + r)] = lin[r];
+                }
+            }
+        }
+        let lmax = (jt.transpose() * chol.solve(&jt))
+            .symmetric_eigenvalues()
+            .max();
+        if lmax > 0.0 {
+            1.0 / lmax
+        } else {
+            f64::MAX
+        }
     }
 
     /// Accelerations at time `t` and state `state` (None: the current one), with contact and push

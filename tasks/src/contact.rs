@@ -160,9 +160,7 @@ impl Contact {
                 .to_vector();
         let m = dynamics::kinematics::frame_placement_of(model, data, self.frame);
         let (p0, r0) = *self.reference.get_or_insert((m.translation, m.rotation));
-        let ep = p0 - m.translation;
-        let er = -dynamics::spatial::log3(&(m.rotation * r0.transpose()));
-        let err = [ep.x, ep.y, ep.z, er.x, er.y, er.z];
+        let err = crate::frame::placement_error(&m, &p0, &r0);
         let mut rhs = [0.0; 6];
         for k in 0..6 {
             rhs[k] = self.kp * err[k] - drift[k] - self.kd * vel[k];

@@ -4,6 +4,18 @@ use crate::task::{default_kd, Task, TaskContext, TaskRows};
 use dynamics::{frame_drift, frame_jacobian, Model, ReferenceFrame};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
+/// The error of placement `m` from a reference `(position, rotation)`, LOCAL_WORLD_ALIGNED
+/// `[p* − p; −log₃(R R*ᵀ)]`: what a frame task (and a contact's Baumgarte term) drives to zero.
+pub fn placement_error(
+    m: &dynamics::spatial::Se3,
+    position: &Vector3<f64>,
+    rotation: &Matrix3<f64>,
+) -> [f64; 6] {
+    let ep = position - m.translation;
+    let er = -dynamics::spatial::log3(&(m.rotation * rotation.transpose()));
+    [ep.x, ep.y, ep.z, er.x, er.y, er.z]
+}
+
 /// SE(3) frame task in LOCAL_WORLD_ALIGNED rows `[p̈; ω̇] = J q̈ + J̇ v` with an axis mask
 /// (`mask[k]` keeps row k: 0–2 position, 3–5 orientation). Desired:
 /// `p̈* = K_p (p_ref − p) − K_d ṗ`, `ω̇* = −K_p log(R R_refᵀ) − K_d ω` (world axes).
@@ -79,9 +91,7 @@ impl Task for FrameTask {
             dynamics::frame_velocity(model, data, self.frame, ReferenceFrame::LocalWorldAligned)
                 .to_vector();
         let m = dynamics::kinematics::frame_placement_of(model, data, self.frame);
-        let ep = self.position - m.translation;
-        let er = -dynamics::spatial::log3(&(m.rotation * self.rotation.transpose()));
-        let err6 = [ep.x, ep.y, ep.z, er.x, er.y, er.z];
+        let err6 = placement_error(&m, &self.position, &self.rotation);
         for (r, &k) in self.axes.iter().enumerate() {
             self.rows.a.row_mut(r).copy_from(&self.jac.row(k));
             self.rows.error[r] = err6[k];

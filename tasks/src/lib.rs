@@ -20,7 +20,7 @@ pub use actuation_bounds::{ActuationBounds, BoundsError};
 pub use angular_momentum::AngularMomentumTask;
 pub use com::ComTask;
 pub use contact::{Contact, ContactShape, Ramp};
-pub use frame::FrameTask;
+pub use frame::{placement_error, FrameTask};
 pub use joint_bounds::{JointBounds, JointBoundsReport};
 pub use posture::PostureTask;
 pub use reference::{MinJerk, VectorReference};

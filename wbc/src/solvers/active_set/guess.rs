@@ -197,7 +197,6 @@ impl ActiveSet {
     /// force above the cone's apex: a boundary cone's Newton curvature and direction, an interior
     /// cone that the force left.
     fn check_cone(&mut self, p: usize, lift: f64, ft: [f64; 2], mu: f64) -> CheckedCone {
-        let fn_ = lift;
         let ftn = ft[0].hypot(ft[1]);
         let to_apex = |s: &mut Self| {
             s.cone[p] = ConeState::Apex;
@@ -209,14 +208,14 @@ impl ActiveSet {
             ConeState::Boundary(u) => {
                 // ν/‖f_t‖ taken at the radius the constraint gives, μ f_n: the same at the
                 // solution, and the right curvature while f_t is still far off the cone.
-                let radius = if mu * fn_ > 0.0 { mu * fn_ } else { ftn };
+                let radius = if mu * lift > 0.0 { mu * lift } else { ftn };
                 if radius > 0.0 {
                     self.curvature[p] /= radius;
                 }
                 // Through the apex (negative normal force, or a tangential force that turned
                 // by more than a right angle): try the apex.
                 let reversed = ft[0] * u[0] + ft[1] * u[1] < 0.0;
-                if fn_ < 0.0 || reversed {
+                if lift < 0.0 || reversed {
                     return to_apex(self);
                 }
                 if ftn > 0.0 {
@@ -229,10 +228,10 @@ impl ActiveSet {
                 CheckedCone::Settled
             }
             ConeState::Interior => {
-                if ftn - mu * fn_ <= PRIMAL_TOL * fn_.abs().max(1.0) {
+                if ftn - mu * lift <= PRIMAL_TOL * lift.abs().max(1.0) {
                     return CheckedCone::Settled;
                 }
-                if fn_ <= 0.0 {
+                if lift <= 0.0 {
                     return to_apex(self);
                 }
                 if ftn > 0.0 {
