@@ -36,8 +36,9 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Allocations over 200 ticks of a standing biped after two warm-up ticks, and how many of the
-/// ticks the active set settled.
+/// Allocations over 200 ticks of a standing biped after two warm-up ticks, each tick with the
+/// disturbance observer's update before it (its known force from the last command and the QP's
+/// forces as the measured ones), and how many of the ticks the active set settled.
 fn allocations_over_200_ticks(active_set: bool) -> (usize, usize) {
     let robot = robots::Robot::builtin("biped").unwrap();
     let q0 = robot.standing_configuration();
@@ -48,12 +49,22 @@ fn allocations_over_200_ticks(active_set: bool) -> (usize, usize) {
     // First tick builds the QP (allocates); a second one warms any lazily sized buffer.
     ctrl.step(q.as_slice(), v.as_slice()).unwrap();
     ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+    let nv = robot.model.nv;
+    let mut observer = wbc::estimation::MomentumObserver::new(nv, 100.0).unwrap();
+    let mut known = nalgebra::DVector::zeros(nv);
+    let mut forces = ctrl.command().forces.clone();
     TRACE.store(std::env::var_os("ALLOC_TRACE").is_some(), Ordering::SeqCst);
     COUNT.store(0, Ordering::SeqCst);
     ARMED.store(true, Ordering::SeqCst);
     let mut settled = 0;
     for k in 0..200 {
         q[7] = q0[7] + 1e-4 * k as f64;
+        forces.copy_from_slice(&ctrl.command().forces);
+        ctrl.known_generalized_force(ctrl.command().tau.as_slice(), &forces, &mut known);
+        let r = observer
+            .update(ctrl.data(), v.as_slice(), known.as_slice(), 1e-3)
+            .unwrap();
+        ctrl.set_external_force(r.as_slice()).unwrap();
         let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
         assert!(cmd.status.is_solved());
         settled += (cmd.stats.path == wbc::SolvePath::ActiveSet) as usize;

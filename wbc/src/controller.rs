@@ -299,6 +299,45 @@ impl Controller {
         self.formulation.set_torque_limits(&self.model, limits)
     }
 
+    /// The external generalised force `τ_ext` (nv) the next ticks' dynamics rows account for,
+    /// `M q̈ + h − τ_ext = Sᵀτ + J_cᵀF` (see [`crate::estimation::MomentumObserver`]); an error
+    /// for the wrong length or a non-finite entry, the last value kept.
+    pub fn set_external_force(&mut self, tau_ext: &[f64]) -> Result<(), ControlError> {
+        self.formulation.set_external_force(tau_ext)
+    }
+
+    /// `out = Sᵀτ + Σ_p J_pᵀ f_p`: the generalised force of the torques `tau` (n_actuated) and of
+    /// the point forces `forces` (world, on the robot, one per contact point in the order of
+    /// [`Command::forces`]), with the point Jacobians of the last tick. The known force of a
+    /// [`crate::estimation::MomentumObserver`]; points beyond `forces` count as unloaded.
+    pub fn known_generalized_force(
+        &self,
+        tau: &[f64],
+        forces: &[Vector3<f64>],
+        out: &mut DVector<f64>,
+    ) {
+        out.fill(0.0);
+        let off = self.model.actuated_offset();
+        for (i, t) in tau.iter().enumerate().take(self.model.nv - off) {
+            out[off + i] = *t;
+        }
+        for (jp, f) in self
+            .formulation
+            .problem()
+            .point_jacobians
+            .iter()
+            .zip(forces)
+        {
+            out.gemv_tr(1.0, jp, f, 1.0);
+        }
+    }
+
+    /// The external generalised force the dynamics rows account for (see
+    /// [`Controller::set_external_force`]; zero unless set).
+    pub fn external_force(&self) -> &DVector<f64> {
+        self.formulation.external_force()
+    }
+
     /// Torque limits, one per actuated joint.
     pub fn torque_limits(&self) -> &[f64] {
         self.formulation.actuation_bounds().limits()

@@ -64,6 +64,7 @@
 pub mod contact_wrench;
 pub mod controller;
 pub mod error;
+pub mod estimation;
 pub mod formulation;
 pub mod solvers;
 

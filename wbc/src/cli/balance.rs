@@ -45,6 +45,14 @@ pub struct BalanceArgs {
     /// Solve every tick with clarabel (the exact active-set solve off), for comparison.
     #[arg(long)]
     clarabel_only: bool,
+    /// The gain K (1/s) of the controller's disturbance observer, which estimates the push from
+    /// the generalised momentum and the feet's contact forces (time constant 1/K).
+    #[arg(long, default_value_t = crate::estimation::DEFAULT_OBSERVER_GAIN, conflicts_with = "no_observer")]
+    observer_gain: f64,
+    /// Turn the disturbance observer off (the controller then sees a push only through the
+    /// state it moved).
+    #[arg(long)]
+    no_observer: bool,
     /// A real-time budget per tick (ms, wall clock): clarabel stops when it runs out and the tick
     /// falls back (status "over budget", counted in the summary). Off by default, so that a run
     /// gives the same result on any machine.
@@ -93,6 +101,7 @@ impl BalanceArgs {
             plant: super::plant_config(robot, self.plant.as_deref(), self.noise, self.delay)?,
             log_every: self.log_every,
             clarabel_only: self.clarabel_only,
+            observer_gain: (!self.no_observer).then_some(self.observer_gain),
             tick_budget: self.tick_budget.map(|ms| ms * 1e-3),
             ..Default::default()
         })

@@ -41,6 +41,10 @@ pub struct SweepArgs {
     /// Ground friction coefficient (default: the config's per contact).
     #[arg(long)]
     friction: Option<f64>,
+    /// Turn the controller's disturbance observer off (it estimates the push from the
+    /// generalised momentum and the feet's contact forces).
+    #[arg(long)]
+    no_observer: bool,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -94,6 +98,7 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
         trial_duration: a.trial_duration,
         plant: super::plant_config(&robot, a.plant.as_deref(), false, 0)?,
         friction: a.friction,
+        observer_gain: (!a.no_observer).then_some(crate::estimation::DEFAULT_OBSERVER_GAIN),
     };
     let t = std::time::Instant::now();
     let bar = ProgressBar::new(0);

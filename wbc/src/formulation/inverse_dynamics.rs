@@ -28,6 +28,7 @@ pub struct InverseDynamics {
     contacts: Vec<Contact>,
     actuation: ActuationBounds,
     level_optimum: [f64; MAX_LEVELS],
+    external: DVector<f64>,
     stack: StackedProblem,
 }
 
@@ -39,6 +40,7 @@ impl InverseDynamics {
             contacts: Vec::new(),
             actuation: ActuationBounds::from_model(model),
             level_optimum: [0.0; MAX_LEVELS],
+            external: DVector::zeros(model.nv),
             stack: StackedProblem::new(model.nv, model.n_actuated()),
         }
     }
@@ -164,6 +166,35 @@ impl InverseDynamics {
         Ok(())
     }
 
+    /// The external generalised force `τ_ext` (nv) the dynamics rows account for from the next
+    /// [`InverseDynamics::compute`] on: `M q̈ + h − τ_ext = Sᵀτ + J_cᵀF` (an estimate of the
+    /// wrenches on the robot other than its contacts', e.g. from a
+    /// [`crate::estimation::MomentumObserver`]). Zero by default.
+    pub fn set_external_force(&mut self, tau_ext: &[f64]) -> Result<(), ControlError> {
+        if tau_ext.len() != self.external.len() {
+            return Err(dynamics::Error::Dimension {
+                what: "external generalised force",
+                expected: self.external.len(),
+                got: tau_ext.len(),
+            }
+            .into());
+        }
+        if let Some(index) = tau_ext.iter().position(|x| !x.is_finite()) {
+            return Err(dynamics::Error::NonFinite {
+                what: "external generalised force",
+                index,
+            }
+            .into());
+        }
+        self.external.as_mut_slice().copy_from_slice(tau_ext);
+        Ok(())
+    }
+
+    /// The external generalised force the dynamics rows account for.
+    pub fn external_force(&self) -> &DVector<f64> {
+        &self.external
+    }
+
     /// Active contacts.
     pub fn contacts(&self) -> &[Contact] {
         &self.contacts
@@ -207,6 +238,7 @@ impl InverseDynamics {
         let st = &mut self.stack;
         st.mass_matrix.copy_from(&data.mass_matrix);
         st.nle.copy_from(&data.nle);
+        st.nle -= &self.external;
         fill_contacts(st, model, data, &mut self.contacts);
         st.layout.joint_limits = tick.joint_bounds.is_some();
         st.layout.relaxed = false;

@@ -122,7 +122,7 @@ pub fn soak(robot: &Robot, ticks: u64, seed: u64) -> Result<SoakReport, LabError
             pushes += 1;
             next_push = t + rng.random_range(1.5..3.0);
         }
-        hist.add(closed_loop_step(&mut ctrl, &mut plant, false)?.tick_us);
+        hist.add(closed_loop_step(&mut ctrl, &mut plant, None, false)?.tick_us);
         let cmd = ctrl.command();
         non_finite += !cmd.tau.iter().all(|x| x.is_finite()) as u64;
         failures += !cmd.status.is_solved() as u64;

@@ -29,7 +29,7 @@ pub fn push_trial_states(robot: &Robot, push: f64, ticks: usize) -> Result<State
     )?);
     let mut states = Vec::with_capacity(ticks);
     for _ in 0..ticks {
-        let sensed = super::trial::closed_loop_step(&mut ctrl, &mut plant, false)?;
+        let sensed = super::trial::closed_loop_step(&mut ctrl, &mut plant, None, false)?;
         states.push((sensed.q, sensed.v));
     }
     match plant.fallen() {

@@ -32,6 +32,9 @@ pub struct SweepOptions {
     pub plant: PlantConfig,
     /// Ground friction override.
     pub friction: Option<f64>,
+    /// The controller's disturbance-observer gain (1/s; `None`: off; see
+    /// [`TrialOptions::observer_gain`]).
+    pub observer_gain: Option<f64>,
 }
 
 impl Default for SweepOptions {
@@ -44,6 +47,7 @@ impl Default for SweepOptions {
             trial_duration: 3.6,
             plant: PlantConfig::ideal(),
             friction: None,
+            observer_gain: TrialOptions::default().observer_gain,
         }
     }
 }
@@ -109,6 +113,7 @@ pub fn direction_trial(angle_deg: f64, impulse: f64, opts: &SweepOptions) -> Tri
         duration: opts.trial_duration,
         plant: opts.plant.clone(),
         friction: opts.friction,
+        observer_gain: opts.observer_gain,
         ..TrialOptions::default()
     }
 }

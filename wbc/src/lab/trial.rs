@@ -7,8 +7,9 @@ use super::metrics::{PredictionError, TickTimes, TrialMetrics};
 use super::plant::PlantConfig;
 use super::recovery::{Recovery, RecoveryCriteria, RecoveryWatch};
 use super::{scenario, LabError};
+use crate::estimation::MomentumObserver;
 use crate::Controller;
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{DVector, Vector2, Vector3};
 use robots::Robot;
 use serde::Serialize;
 use sim::{Push, SimConfig, Simulator};
@@ -45,6 +46,9 @@ pub struct TrialOptions {
     /// The controller's real-time budget per tick (s; see [`crate::Settings::tick_budget`]).
     /// `None` (the default): no budget, reproducible on any machine.
     pub tick_budget: Option<f64>,
+    /// The gain K (1/s) of the controller's disturbance observer ([`PlantObserver`]), fed by the
+    /// plant's contact forces; `None`: the controller does not estimate external forces.
+    pub observer_gain: Option<f64>,
 }
 
 impl Default for TrialOptions {
@@ -63,6 +67,7 @@ impl Default for TrialOptions {
             ramp_at_push: None,
             clarabel_only: false,
             tick_budget: None,
+            observer_gain: Some(crate::estimation::DEFAULT_OBSERVER_GAIN),
         }
     }
 }
@@ -238,6 +243,10 @@ pub fn run_trial(
     ctrl.settings.active_set = !opts.clarabel_only;
     ctrl.settings.tick_budget = opts.tick_budget;
     let mut plant = plant(robot, q0.as_slice(), opts, dt)?;
+    let mut disturbance = opts
+        .observer_gain
+        .map(|k| PlantObserver::new(&ctrl, k))
+        .transpose()?;
     let ticks = (opts.duration / dt).round() as usize;
     let mut metrics = TrialMetrics::new(&ctrl, ticks, PREDICTION_SETTLE_S.min(opts.push_start));
     let mut watch = RecoveryWatch::new(&plant, opts.recovery);
@@ -253,6 +262,7 @@ pub fn run_trial(
         closed_loop_tick(
             &mut ctrl,
             &mut plant,
+            disturbance.as_mut(),
             &mut metrics,
             opts.plant.compute_latency,
         )?;
@@ -328,16 +338,113 @@ pub struct SensedTick {
     pub tick_us: f64,
 }
 
-/// The closed loop, wired once: sense → [`Controller::step`] (timed) → actuate one control period.
-/// With `compute_latency`, a tick that overran the control period delays its command by the
-/// overrun. The command is then `ctrl.command()`, the plant's period `plant.last_report()`.
+/// The controller's disturbance observer in the closed loop: a [`MomentumObserver`] whose known
+/// forces are the last command's torques and the plant's contact point forces (the robot's foot
+/// force sensing), mapped to the controller's contact points by name (`{contact}_{k}`); its
+/// estimate is the controller's external generalised force. Allocates only when the controller's
+/// contacts change.
+pub struct PlantObserver {
+    observer: MomentumObserver,
+    /// The controller's contacts the map was built for (name, number of points).
+    contacts: Vec<(String, usize)>,
+    /// Plant contact point of each controller point.
+    map: Vec<Option<usize>>,
+    forces: Vec<Vector3<f64>>,
+    known: DVector<f64>,
+}
+
+impl PlantObserver {
+    /// An observer of gain `gain` (1/s) for `ctrl`'s robot.
+    pub fn new(ctrl: &Controller, gain: f64) -> Result<Self, LabError> {
+        let nv = ctrl.model().nv;
+        let observer = MomentumObserver::new(nv, gain).map_err(|e| LabError::Option {
+            option: "observer gain",
+            reason: e.to_string(),
+        })?;
+        Ok(PlantObserver {
+            observer,
+            contacts: Vec::new(),
+            map: Vec::new(),
+            forces: Vec::new(),
+            known: DVector::zeros(nv),
+        })
+    }
+
+    /// The estimate of the external generalised force (nv).
+    pub fn estimate(&self) -> &DVector<f64> {
+        self.observer.estimate()
+    }
+
+    fn same_contacts(&self, ctrl: &Controller) -> bool {
+        self.contacts.len() == ctrl.contacts().len()
+            && self
+                .contacts
+                .iter()
+                .zip(ctrl.contacts())
+                .all(|((n, k), c)| *n == c.name && *k == c.n_points())
+    }
+
+    fn remap(&mut self, ctrl: &Controller, plant: &Simulator) {
+        self.contacts = ctrl
+            .contacts()
+            .iter()
+            .map(|c| (c.name.clone(), c.n_points()))
+            .collect();
+        self.map.clear();
+        for (name, n) in &self.contacts {
+            for k in 0..*n {
+                let point = format!("{name}_{k}");
+                self.map
+                    .push(plant.contact_points().iter().position(|p| p.name == point));
+            }
+        }
+        self.forces = vec![Vector3::zeros(); self.map.len()];
+    }
+
+    /// One period: the sensed velocity `v` (before [`Controller::step`]), the plant's contact
+    /// forces now; sets the controller's external force to the new estimate.
+    pub fn update(
+        &mut self,
+        ctrl: &mut Controller,
+        plant: &Simulator,
+        v: &[f64],
+    ) -> Result<(), LabError> {
+        if !self.same_contacts(ctrl) {
+            self.remap(ctrl, plant);
+        }
+        let states = plant.contact_states();
+        for (f, m) in self.forces.iter_mut().zip(&self.map) {
+            *f = m.map_or(Vector3::zeros(), |i| states[i].force);
+        }
+        ctrl.known_generalized_force(ctrl.command().tau.as_slice(), &self.forces, &mut self.known);
+        let dt = plant.config.control_period;
+        let estimate = self
+            .observer
+            .update(ctrl.data(), v, self.known.as_slice(), dt)
+            .map_err(|e| LabError::Option {
+                option: "observer",
+                reason: e.to_string(),
+            })?;
+        ctrl.set_external_force(estimate.as_slice())?;
+        Ok(())
+    }
+}
+
+/// The closed loop, wired once: sense → the disturbance observer, if any → [`Controller::step`]
+/// (both timed) → actuate one control period. With `compute_latency`, a tick that overran the
+/// control period delays its command by the overrun. The command is then `ctrl.command()`, the
+/// plant's period `plant.last_report()`.
 pub fn closed_loop_step(
     ctrl: &mut Controller,
     plant: &mut Simulator,
+    observer: Option<&mut PlantObserver>,
     compute_latency: bool,
 ) -> Result<SensedTick, LabError> {
     let (q, v) = plant.sense();
     let t0 = Instant::now();
+    if let Some(o) = observer {
+        o.update(ctrl, plant, v.as_slice())?;
+    }
     let cmd = ctrl.step(q.as_slice(), v.as_slice())?;
     let tick_us = t0.elapsed().as_secs_f64() * 1e6;
     let overrun = if compute_latency {
@@ -353,10 +460,11 @@ pub fn closed_loop_step(
 fn closed_loop_tick(
     ctrl: &mut Controller,
     plant: &mut Simulator,
+    observer: Option<&mut PlantObserver>,
     metrics: &mut TrialMetrics,
     compute_latency: bool,
 ) -> Result<(), LabError> {
-    let sensed = closed_loop_step(ctrl, plant, compute_latency)?;
+    let sensed = closed_loop_step(ctrl, plant, observer, compute_latency)?;
     let cmd = ctrl.command();
     metrics.record_command(sensed.tick_us, plant.config.control_period, cmd);
     metrics.record_prediction(plant, cmd);
