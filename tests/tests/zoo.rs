@@ -1,11 +1,11 @@
 //! The zoo (issue 15, item 8): robots nobody here tuned, each from its vendor URDF (copied from
 //! example-robot-data, `tests/data/zoo/`) and a config of at most 12 lines written by `wbc init`.
 //! What every one of them must do with the default gains: stand 10 s at rest with zero QP
-//! failures and no slip, recover forward and backward pushes of 0.6 × the finite-push 0-step bound
-//! with zero QP failures (their measured limits there are 0.70–0.89, README "The zoo"), and end
-//! pushes of 3 × the bound in a clean fall, never a blown-up state. In all 8 directions Go2 is held
-//! to 0.8, Talos to 0.75 (with at most 2 failed ticks) and G1 to 0.35 of the bound. What they do not yet do — 0.9 × the bound in
-//! every direction — is measured in the README, not asserted.
+//! failures and no slip, recover pushes of a share of the finite-push 0-step bound in each of 8
+//! directions with zero QP failures (0.8 for Go2, ANYmal C, G1 and Talos, 0.75 for Solo-12, 0.65
+//! for HyQ and Romeo), and end pushes of 3 × the bound in a clean fall, never a blown-up state.
+//! What they do not yet do — 0.9 × the bound in every direction — is measured in the README, not
+//! asserted.
 
 use robots::Robot;
 use std::path::PathBuf;
@@ -57,35 +57,6 @@ fn every_zoo_robot_stands_ten_seconds_at_rest() {
 }
 
 #[test]
-fn every_zoo_robot_recovers_forward_and_backward_pushes_of_0_6_of_the_bound() {
-    let base = TrialOptions::default();
-    for name in ZOO {
-        let robot = zoo_robot(name);
-        for angle in [0.0, std::f64::consts::PI] {
-            let opts = campaign_trial(&robot, &base, angle, 0.6, 0).unwrap();
-            let s = run_trial(&robot, &opts, None).unwrap();
-            assert_eq!(
-                s.recovered,
-                Some(true),
-                "{name} at {:.0}°: {:?}, {:?}",
-                angle.to_degrees(),
-                s.recovery.failed,
-                s.fall_reason
-            );
-            assert!((s.impulse_to_bound - 0.6).abs() < 1e-9);
-            assert_eq!(
-                s.qp_failures,
-                0,
-                "{name} at {:.0}°: {} QP failures, {} relaxed",
-                angle.to_degrees(),
-                s.qp_failures,
-                s.relaxed_ticks
-            );
-        }
-    }
-}
-
-#[test]
 fn pushes_of_three_times_the_bound_end_every_zoo_robot_in_a_clean_fall() {
     let base = TrialOptions::default();
     for name in ZOO {
@@ -118,7 +89,7 @@ fn recovers_in_eight_directions(robot: &Robot, share: f64, failed_ticks: usize) 
             s.recovered,
             Some(true),
             "{} at {:.0}°: {:?}",
-            robot.config.torso_frame,
+            robot.name,
             angle.to_degrees(),
             s.recovery.failed
         );
@@ -131,26 +102,43 @@ fn recovers_in_eight_directions(robot: &Robot, share: f64, failed_ticks: usize) 
     }
 }
 
-/// Go2 recovers 0.82–0.84 of the bound in every one of 8 directions (README "The zoo"): held at 0.8,
-/// zero QP failures.
+// The floors below sit under each robot's worst direction in the README's 8-direction sweep
+// (`wbc push-sweep --directions 8 --steps 6`, resolution 0.023 of the bound), with the controller's
+// disturbance observer on: Go2 0.84–0.91, ANYmal C 0.82–0.87, G1 0.84–0.87, Talos 0.82–0.84,
+// Solo-12 0.80–0.87, HyQ 0.68–0.89, Romeo 0.70–0.77. Before the observer ANYmal's worst direction was
+// 0.42, G1's 0.40, HyQ's 0.47 (README, "The zoo").
+
 #[test]
 fn go2_recovers_0_8_of_the_bound_in_eight_directions() {
     recovers_in_eight_directions(&zoo_robot("go2"), 0.8, 0);
 }
 
-/// Talos (built-in; μ = 0.3) recovers 0.80–0.84 in every direction since its contacts hold the
-/// placement they were made at (sideways 0.40 before, with velocity damping only and 250 N per
-/// corner): held at 0.75. Not yet with zero QP failures: at 135° 2 ticks of 3,600 fail (at 0.7
-/// too) and repeat the last command, a documented ceiling of 2.
 #[test]
-fn talos_recovers_0_75_of_the_bound_in_eight_directions() {
-    recovers_in_eight_directions(&Robot::builtin("talos").unwrap(), 0.75, 2);
+fn anymal_c_recovers_0_8_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&zoo_robot("anymal_c"), 0.8, 0);
 }
 
-/// G1's light feet (47 g of effective mass under four sole points) recover 0.40–0.89 of the bound
-/// since the plant's caps count a foot's points together, its substeps follow the lightest foot
-/// and the cones' apex sits at the minimum load (0.21 sideways before): held at 0.35 everywhere.
+/// G1's light feet (47 g of effective mass under four sole points): 0.40 sideways before the
+/// observer.
 #[test]
-fn g1_recovers_0_35_of_the_bound_in_eight_directions() {
-    recovers_in_eight_directions(&zoo_robot("g1"), 0.35, 0);
+fn g1_recovers_0_8_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&zoo_robot("g1"), 0.8, 0);
+}
+
+/// Talos (built-in; μ = 0.3).
+#[test]
+fn talos_recovers_0_8_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&Robot::builtin("talos").unwrap(), 0.8, 0);
+}
+
+#[test]
+fn solo12_recovers_0_75_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&Robot::builtin("solo12").unwrap(), 0.75, 0);
+}
+
+/// HyQ's and Romeo's weakest directions (HyQ's diagonals, Romeo's back-diagonals) are the zoo's.
+#[test]
+fn hyq_and_romeo_recover_0_65_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&zoo_robot("hyq"), 0.65, 0);
+    recovers_in_eight_directions(&zoo_robot("romeo"), 0.65, 0);
 }
