@@ -202,3 +202,63 @@ fn a_huge_tree_builds_without_overflowing_the_stack() {
     let m = Model::from_urdf_str(&s, BuildOptions::default()).unwrap();
     assert_eq!(m.nv, n - 1);
 }
+
+/// iCub's vendor URDF writes `<texture />` without a filename in every material (urdfdom, and so
+/// Pinocchio, accepts it; urdf-rs does not): such textures are dropped, a named one is kept, and
+/// the model is the one without them.
+#[test]
+fn a_material_texture_without_a_filename_is_ignored() {
+    let link = |name: &str, material: &str| {
+        format!(
+            "<link name=\"{name}\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial>\
+             <visual><geometry><box size=\"0.1 0.1 0.1\"/></geometry>{material}</visual></link>"
+        )
+    };
+    let joint = "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>";
+    let robot = |ma: &str, mb: &str| {
+        format!(
+            "<robot name=\"r\">{}{}{joint}</robot>",
+            link("a", ma),
+            link("b", mb)
+        )
+    };
+    let plain = robot("", "");
+    let textured = robot(
+        "<material name=\"m\"><texture /><color rgba=\"0 0 0 1\"/></material>",
+        "<material name=\"n\"><texture></texture><texture filename=\"skin.png\"/></material>",
+    );
+    let a = Model::from_urdf_str(&plain, BuildOptions::default()).unwrap();
+    let b = Model::from_urdf_str(&textured, BuildOptions::default()).unwrap();
+    assert_eq!((a.nq, a.nv, a.njoints()), (b.nq, b.nv, b.njoints()));
+    assert_eq!(a.total_mass(), b.total_mass());
+    let parsed = dynamics::parsers::urdf::read(&textured).unwrap();
+    let textures: Vec<_> = parsed
+        .links
+        .iter()
+        .flat_map(|l| &l.visual)
+        .filter_map(|v| v.material.as_ref()?.texture.as_ref())
+        .map(|t| t.filename.clone())
+        .collect();
+    assert_eq!(textures, vec!["skin.png".to_string()]);
+}
+
+/// A point mass written with a rounding-level product of inertia (iCub's ankle links: 0.2675 kg, all
+/// zeros but ixz = 1.35525e-20) is a point mass; a product of inertia that makes the tensor truly
+/// indefinite (ixz = 1e-3 on zeros: eigenvalues ±1e-3) is still an error.
+#[test]
+fn a_point_mass_with_a_rounding_level_product_of_inertia_is_accepted() {
+    let urdf = |ixz: &str| {
+        format!(
+            "<robot name=\"r\"><link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial></link>\
+             <link name=\"b\"><inertial><mass value=\"0.2675\"/><origin xyz=\"0.008 0 0.0553\"/><inertia ixx=\"0\" ixy=\"0\" ixz=\"{ixz}\" iyy=\"0\" iyz=\"0\" izz=\"0\"/></inertial></link>\
+             <joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>"
+        )
+    };
+    let m = Model::from_urdf_str(&urdf("1.35525e-20"), BuildOptions::default()).unwrap();
+    assert!((m.total_mass() - 1.2675).abs() < 1e-12);
+    let err = Model::from_urdf_str(&urdf("1e-3"), BuildOptions::default()).unwrap_err();
+    assert!(
+        err.to_string().contains("not positive semi-definite"),
+        "{err}"
+    );
+}

@@ -139,9 +139,9 @@ pub fn resolve(config: &mut RobotConfig, model: &Model, urdf: &str) -> Result<()
     })?;
     let parsed = if config.contacts.iter().any(|c| c.from_collision) {
         Some(
-            urdf_rs::read_from_string(urdf).map_err(|e| ConfigError::Model {
+            dynamics::parsers::urdf::read(urdf).map_err(|source| ConfigError::Model {
                 path: config.urdf.clone(),
-                source: dynamics::Error::Parse(e.to_string()),
+                source,
             })?,
         )
     } else {
@@ -171,7 +171,7 @@ pub fn resolve(config: &mut RobotConfig, model: &Model, urdf: &str) -> Result<()
 /// body is judged by its origin). An unreadable URDF gives no probes.
 pub fn body_probes(urdf: &str, model: &Model) -> Vec<Vec<Vector3<f64>>> {
     let mut probes = vec![Vec::new(); model.njoints()];
-    let Ok(robot) = urdf_rs::read_from_string(urdf) else {
+    let Ok(robot) = dynamics::parsers::urdf::read(urdf) else {
         return probes;
     };
     let mut dirs: Vec<Vector3<f64>> = Vec::with_capacity(14);

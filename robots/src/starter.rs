@@ -230,9 +230,9 @@ pub fn starter_config(
     urdf_key: &str,
     opts: &StarterOptions,
 ) -> Result<String, ConfigError> {
-    let robot = urdf_rs::read_from_string(urdf).map_err(|e| ConfigError::Model {
+    let robot = dynamics::parsers::urdf::read(urdf).map_err(|source| ConfigError::Model {
         path: urdf_key.into(),
-        source: dynamics::Error::Parse(e.to_string()),
+        source,
     })?;
     let floating = opts
         .floating_base

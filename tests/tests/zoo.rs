@@ -1,11 +1,11 @@
 //! The zoo (issue 15, item 8): robots nobody here tuned, each from its vendor URDF (copied from
 //! example-robot-data, `tests/data/zoo/`) and a config of at most 12 lines written by `wbc init`.
 //! What every one of them must do with the default gains: stand 10 s at rest with zero QP
-//! failures and no slip, recover pushes of a share of the finite-push 0-step bound in each of 8
-//! directions with zero QP failures (0.8 for Go2, ANYmal C, G1 and Talos, 0.75 for Solo-12, 0.65
-//! for HyQ and Romeo), and end pushes of 3 × the bound in a clean fall, never a blown-up state.
-//! What they do not yet do — 0.9 × the bound in every direction — is measured in the README, not
-//! asserted.
+//! failures and no slip, recover pushes (through the CoM) of a share of the finite-push 0-step
+//! bound in each of 8 directions with zero QP failures (0.9 for G1, Romeo and Talos, 0.8 for Go2
+//! and ANYmal C, 0.75 for Solo-12, 0.7 for HyQ), and end pushes of 3 × the bound in a clean fall,
+//! never a blown-up state. What the quadrupeds do not yet do — 0.9 × the bound on their diagonals
+//! — is measured in the README, not asserted.
 
 use robots::Robot;
 use std::path::PathBuf;
@@ -103,32 +103,33 @@ fn recovers_in_eight_directions(robot: &Robot, share: f64, failed_ticks: usize) 
 }
 
 // The floors below sit under each robot's worst direction in the README's 8-direction sweep
-// (`wbc push-sweep --directions 8 --steps 6`, resolution 0.023 of the bound), with the controller's
-// disturbance observer on: Go2 0.84–0.91, ANYmal C 0.82–0.87, G1 0.84–0.87, Talos 0.82–0.84,
-// Solo-12 0.80–0.87, HyQ 0.68–0.89, Romeo 0.70–0.77. Before the observer ANYmal's worst direction was
-// 0.42, G1's 0.40, HyQ's 0.47 (README, "The zoo").
+// (`wbc push-sweep --directions 8 --steps 6`, resolution 0.023 of the bound; pushes through the
+// CoM, the disturbance observer on): Go2 0.84–0.96, ANYmal C 0.84–0.96, HyQ 0.73–0.96, Romeo
+// 0.91–1.01, G1 0.94–0.96, Talos 1.01–1.03, Solo-12 0.80–0.91. The humanoids meet the issue's 0.9
+// in every direction; the quadrupeds' diagonals do not yet (README, "The zoo").
 
 #[test]
-fn go2_recovers_0_8_of_the_bound_in_eight_directions() {
+fn go2_and_anymal_c_recover_0_8_of_the_bound_in_eight_directions() {
     recovers_in_eight_directions(&zoo_robot("go2"), 0.8, 0);
-}
-
-#[test]
-fn anymal_c_recovers_0_8_of_the_bound_in_eight_directions() {
     recovers_in_eight_directions(&zoo_robot("anymal_c"), 0.8, 0);
 }
 
-/// G1's light feet (47 g of effective mass under four sole points): 0.40 sideways before the
-/// observer.
+/// G1's light feet (47 g of effective mass under four sole points) recovered 0.40 sideways before
+/// the observer (pushed at the pelvis origin, 12 % above the CoM).
 #[test]
-fn g1_recovers_0_8_of_the_bound_in_eight_directions() {
-    recovers_in_eight_directions(&zoo_robot("g1"), 0.8, 0);
+fn g1_recovers_0_9_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&zoo_robot("g1"), 0.9, 0);
+}
+
+#[test]
+fn romeo_recovers_0_9_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&zoo_robot("romeo"), 0.9, 0);
 }
 
 /// Talos (built-in; μ = 0.3).
 #[test]
-fn talos_recovers_0_8_of_the_bound_in_eight_directions() {
-    recovers_in_eight_directions(&Robot::builtin("talos").unwrap(), 0.8, 0);
+fn talos_recovers_0_9_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&Robot::builtin("talos").unwrap(), 0.9, 0);
 }
 
 #[test]
@@ -136,9 +137,8 @@ fn solo12_recovers_0_75_of_the_bound_in_eight_directions() {
     recovers_in_eight_directions(&Robot::builtin("solo12").unwrap(), 0.75, 0);
 }
 
-/// HyQ's and Romeo's weakest directions (HyQ's diagonals, Romeo's back-diagonals) are the zoo's.
+/// HyQ's diagonals are the zoo's weakest directions.
 #[test]
-fn hyq_and_romeo_recover_0_65_of_the_bound_in_eight_directions() {
-    recovers_in_eight_directions(&zoo_robot("hyq"), 0.65, 0);
-    recovers_in_eight_directions(&zoo_robot("romeo"), 0.65, 0);
+fn hyq_recovers_0_7_of_the_bound_in_eight_directions() {
+    recovers_in_eight_directions(&zoo_robot("hyq"), 0.7, 0);
 }

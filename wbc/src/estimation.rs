@@ -15,12 +15,17 @@
 //! estimate from joint torques is its static case: `F̂ = (Jᵀ)⁺ r` for a force at a known frame
 //! ([`dynamics::statics::estimate_contact_wrench`]).
 //!
-//! The controller takes `r` as the external generalised force of its dynamics rows
-//! ([`crate::Controller::set_external_force`]): `M q̈ + h − r = Sᵀτ + J_cᵀF`, so a push is
-//! countered by the contact forces as soon as it is seen, not after the CoM has moved.
+//! The controller takes the estimate as the external generalised force of its dynamics rows
+//! ([`crate::Controller::set_external_force`]): `M q̈ + h − τ_ext = Sᵀτ + J_cᵀF`, so a push is
+//! countered by the contact forces as soon as it is seen, not after the CoM has moved. Not `r`
+//! itself: [`BodyWrench`] explains it as one wrench on the body where pushes land (the torso),
+//! `F̂ = (J Jᵀ)⁻¹ J r`, `τ_ext = Jᵀ F̂`. What `r` holds besides — the joints' unmodelled inertia
+//! and friction — is left to feedback: fed forward with the filter's lag, 0.05 kg·m² of
+//! unmodelled armature made the biped's sideways recoveries fall (2 of 8 directions recovered at
+//! 0.75 of the bound, against 8 of 8 with the projection).
 
-use dynamics::Data;
-use nalgebra::DVector;
+use dynamics::{Data, Model, ReferenceFrame};
+use nalgebra::{DVector, Matrix6, Matrix6xX, Vector6};
 
 /// The default observer gain `K` (1/s): a time constant of 10 ms, ten control periods at 1 kHz.
 pub const DEFAULT_OBSERVER_GAIN: f64 = 100.0;
@@ -133,5 +138,63 @@ impl MomentumObserver {
         }
         self.v_prev.as_mut_slice().copy_from_slice(v);
         Ok(&self.estimate)
+    }
+}
+
+/// The generalised force of one wrench on a frame that best explains a residual: `F̂ = (J Jᵀ)⁻¹ J r`
+/// (least squares of `Jᵀ F = r`, the course notes' wrench from joint torques), `τ = Jᵀ F̂`, with `J`
+/// the frame's LOCAL_WORLD_ALIGNED Jacobian, so `F̂` is the force at the frame's origin and the
+/// moment about it, in world axes. Allocates at construction only.
+#[derive(Clone, Debug)]
+pub struct BodyWrench {
+    frame: usize,
+    jacobian: Matrix6xX<f64>,
+    wrench: Vector6<f64>,
+    projected: DVector<f64>,
+}
+
+impl BodyWrench {
+    /// The projection onto wrenches on `frame` (an index of `model`'s frames) of a model with
+    /// `nv` velocity coordinates.
+    pub fn new(model: &Model, frame: usize) -> Self {
+        BodyWrench {
+            frame,
+            jacobian: Matrix6xX::zeros(model.nv),
+            wrench: Vector6::zeros(),
+            projected: DVector::zeros(model.nv),
+        }
+    }
+
+    /// The last wrench `F̂ = [f; m]` (world axes, at the frame's origin).
+    pub fn wrench(&self) -> &Vector6<f64> {
+        &self.wrench
+    }
+
+    /// Projects `r` (nv) with the Jacobian of `data` (needs `data.j`, e.g. after
+    /// [`dynamics::compute_all_terms`]); returns `Jᵀ F̂`. When `J Jᵀ` is singular (a frame fixed
+    /// to the world) the wrench is zero.
+    pub fn project(&mut self, model: &Model, data: &Data, r: &DVector<f64>) -> &DVector<f64> {
+        dynamics::frame_jacobian(
+            model,
+            data,
+            self.frame,
+            ReferenceFrame::LocalWorldAligned,
+            &mut self.jacobian,
+        );
+        let j = &self.jacobian;
+        let mut jjt = Matrix6::zeros();
+        let mut jr = Vector6::zeros();
+        for c in 0..j.ncols() {
+            let col = j.column(c);
+            if col.iter().all(|x| *x == 0.0) {
+                continue;
+            }
+            jjt += col * col.transpose();
+            jr += col * r[c];
+        }
+        self.wrench = jjt.cholesky().map_or(Vector6::zeros(), |ch| ch.solve(&jr));
+        self.projected
+            .gemv_tr(1.0, &self.jacobian, &self.wrench, 0.0);
+        &self.projected
     }
 }

@@ -34,10 +34,50 @@ pub fn parse_file(path: impl AsRef<std::path::Path>, options: BuildOptions) -> R
 
 /// Parses URDF text into a model and its diagnostics.
 pub fn parse(text: &str, options: BuildOptions) -> Result<ParsedUrdf> {
-    let robot = std::panic::catch_unwind(|| urdf_rs::read_from_string(text))
+    build(&read(text)?, options)
+}
+
+/// Reads URDF text with `urdf-rs`, the one place every crate does: a `<texture>` without a
+/// `filename` (which urdfdom, and so Pinocchio, accepts: iCub's URDF has 56) is dropped first,
+/// since urdf-rs rejects it and a texture is nothing to dynamics or to the recorder's colours; a
+/// panic of the XML parser is an error.
+pub fn read(text: &str) -> Result<urdf_rs::Robot> {
+    let text = without_empty_textures(text);
+    std::panic::catch_unwind(|| urdf_rs::read_from_string(&text))
         .map_err(|_| Error::Parse("the XML parser panicked".into()))?
-        .map_err(|e| Error::Parse(e.to_string()))?;
-    build(&robot, options)
+        .map_err(|e| Error::Parse(e.to_string()))
+}
+
+/// `text` without its `<texture …/>` (or `<texture …>…</texture>`) elements that name no
+/// `filename`.
+fn without_empty_textures(text: &str) -> std::borrow::Cow<'_, str> {
+    if !text.contains("<texture") {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find("<texture") {
+        out.push_str(&rest[..start]);
+        let after = &rest[start..];
+        let Some(close) = after.find('>') else {
+            out.push_str(after);
+            return std::borrow::Cow::Owned(out);
+        };
+        let tag = &after[..=close];
+        let end = if tag.ends_with("/>") {
+            close + 1
+        } else {
+            after
+                .find("</texture>")
+                .map_or(close + 1, |e| e + "</texture>".len())
+        };
+        if tag.contains("filename") {
+            out.push_str(&after[..end]);
+        }
+        rest = &after[end..];
+    }
+    out.push_str(rest);
+    std::borrow::Cow::Owned(out)
 }
 
 fn vec3(v: &urdf_rs::Vec3) -> Vector3<f64> {
@@ -71,8 +111,12 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia> {
             reason: "non-finite value",
         });
     }
+    // Negative eigenvalues are rejected beyond rounding: 1e-9 of the tensor's scale, and at least
+    // of the link's mass at a millimetre (`m · 10⁻⁶ m²`), so that a point mass written with a
+    // rounding-level product of inertia (iCub's ankles: all zeros but ixz = 1.4e-20) is a point
+    // mass.
     let eig = rot.symmetric_eigenvalues();
-    let scale = eig.amax().max(1e-300);
+    let scale = eig.amax().max(mass * 1e-6).max(1e-300);
     if eig.min() < -1e-9 * scale {
         return Err(Error::InvalidInertia {
             link: link.name.clone(),

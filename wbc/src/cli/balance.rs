@@ -1,7 +1,7 @@
 //! `wbc balance`: one push-recovery trial with a recording and a summary.
 
 use super::{CliError, RobotArgs};
-use crate::lab::trial::{run_trial, TickObserver, TrialOptions, TrialSummary};
+use crate::lab::trial::{run_trial, PushPoint, TickObserver, TrialOptions, TrialSummary};
 use crate::record::{MeshSearch, Recorder};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -23,6 +23,11 @@ pub struct BalanceArgs {
     /// Frame the push acts on (default: the config's torso_frame).
     #[arg(long)]
     push_link: Option<String>,
+    /// Where on the pushed frame's body the push acts: through the standing CoM (the experiment
+    /// of the 0-step bounds) or at the frame's origin (above the CoM: a moment the bounds do not
+    /// count).
+    #[arg(long, value_enum, default_value_t = PushPoint::Com)]
+    push_point: PushPoint,
     /// Length of the run (s); recovery is judged when it ends at least 3 s after the push.
     #[arg(long, default_value_t = 4.5)]
     duration: f64,
@@ -95,6 +100,7 @@ impl BalanceArgs {
             push_start: self.push_start,
             push_duration: self.push_duration,
             push_link: self.push_link.clone(),
+            push_point: self.push_point,
             duration: self.duration,
             friction: self.friction,
             seed: self.seed,
@@ -196,12 +202,14 @@ pub fn describe(s: &TrialSummary) -> String {
         )
     });
     format!(
-        "{robot}: {outcome}{mismatch}\n  push {:.1} N for {:.3} s at {:.2} s = {:.2} N·s; 0-step bounds: finite-push {:.2} N·s (ratio {:.2}), impulsive {:.2} N·s\n  \
+        "{robot}: {outcome}{mismatch}\n  push {:.1} N on {} {} for {:.3} s at {:.2} s = {:.2} N·s; 0-step bounds: finite-push {:.2} N·s (ratio {:.2}), impulsive {:.2} N·s\n  \
          at the end: CoM speed {:.3} m/s, capture-point margin {:.4} m; max stance slip {:.4} m; max joint-limit excess {:.2e} rad\n  \
          peak CoM excursion {:.4} m, peak capture-point excursion {:.4} m, min capture-point margin {:.4} m\n  \
          tick {:.0} µs mean ({:.0} assembly + {:.0} solve), {:.0} µs median, {:.0} µs p99, {:.0} µs max; {} ticks over the {:.0} ms period; {:.2} % settled by the active set, {:.1} clarabel iterations per tick; {} QP failures ({} over budget), {} relaxed, over {} ticks\n  \
          plant vs prediction (after {:.1} s, no push, {} ticks): q̈ relative RMS median {:.3}, worst {:.3} ({}); per foot: {}{}",
         (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt(),
+        s.push.frame,
+        s.push.point.name(),
         s.push.duration_s,
         s.push.start_s,
         s.push.impulse_ns,

@@ -5,7 +5,7 @@ use super::{CliError, RobotArgs};
 use crate::lab::sweep::{
     direction_trial, run_sweep, write_outputs, Progress, SweepOptions, SweepResult,
 };
-use crate::lab::trial::run_trial;
+use crate::lab::trial::{run_trial, PushPoint};
 use crate::record::Recorder;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -41,6 +41,10 @@ pub struct SweepArgs {
     /// Ground friction coefficient (default: the config's per contact).
     #[arg(long)]
     friction: Option<f64>,
+    /// Where on the torso's body the pushes act: through the standing CoM (the experiment of the
+    /// 0-step bounds) or at the torso frame's origin.
+    #[arg(long, value_enum, default_value_t = PushPoint::Com)]
+    push_point: PushPoint,
     /// Turn the controller's disturbance observer off (it estimates the push from the
     /// generalised momentum and the feet's contact forces).
     #[arg(long)]
@@ -98,6 +102,7 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
         trial_duration: a.trial_duration,
         plant: super::plant_config(&robot, a.plant.as_deref(), false, 0)?,
         friction: a.friction,
+        push_point: a.push_point,
         observer_gain: (!a.no_observer).then_some(crate::estimation::DEFAULT_OBSERVER_GAIN),
     };
     let t = std::time::Instant::now();

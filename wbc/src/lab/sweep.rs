@@ -6,7 +6,7 @@
 
 use super::bounds::standing_bounds_of;
 use super::plant::PlantConfig;
-use super::trial::{run_trial, TrialOptions};
+use super::trial::{run_trial, PushPoint, TrialOptions};
 use super::LabError;
 use nalgebra::{Vector2, Vector3};
 use rayon::prelude::*;
@@ -32,6 +32,9 @@ pub struct SweepOptions {
     pub plant: PlantConfig,
     /// Ground friction override.
     pub friction: Option<f64>,
+    /// Where on the torso's body the pushes act (default: through the standing CoM, the bounds'
+    /// experiment).
+    pub push_point: PushPoint,
     /// The controller's disturbance-observer gain (1/s; `None`: off; see
     /// [`TrialOptions::observer_gain`]).
     pub observer_gain: Option<f64>,
@@ -48,6 +51,7 @@ impl Default for SweepOptions {
             plant: PlantConfig::ideal(),
             friction: None,
             observer_gain: TrialOptions::default().observer_gain,
+            push_point: PushPoint::Com,
         }
     }
 }
@@ -114,6 +118,7 @@ pub fn direction_trial(angle_deg: f64, impulse: f64, opts: &SweepOptions) -> Tri
         plant: opts.plant.clone(),
         friction: opts.friction,
         observer_gain: opts.observer_gain,
+        push_point: opts.push_point,
         ..TrialOptions::default()
     }
 }

@@ -7,7 +7,7 @@ use super::metrics::{PredictionError, TickTimes, TrialMetrics};
 use super::plant::PlantConfig;
 use super::recovery::{Recovery, RecoveryCriteria, RecoveryWatch};
 use super::{scenario, LabError};
-use crate::estimation::MomentumObserver;
+use crate::estimation::{BodyWrench, MomentumObserver};
 use crate::Controller;
 use nalgebra::{DVector, Vector2, Vector3};
 use robots::Robot;
@@ -24,8 +24,10 @@ pub struct TrialOptions {
     pub push_start: f64,
     /// Push duration (s).
     pub push_duration: f64,
-    /// Pushed frame (default: the config's torso frame).
+    /// Pushed frame (default: the config's torso frame): the push acts on its body.
     pub push_link: Option<String>,
+    /// Where on that body the push acts (default: at the standing CoM).
+    pub push_point: PushPoint,
     /// Trial length (s); recovery is judged only when it leaves the settle window after the push.
     pub duration: f64,
     /// Ground friction override (plant and contacts' μ alike).
@@ -58,6 +60,7 @@ impl Default for TrialOptions {
             push_start: 1.0,
             push_duration: 0.1,
             push_link: None,
+            push_point: PushPoint::Com,
             duration: 4.5,
             friction: None,
             seed: 0,
@@ -68,6 +71,34 @@ impl Default for TrialOptions {
             clarabel_only: false,
             tick_budget: None,
             observer_gain: Some(crate::estimation::DEFAULT_OBSERVER_GAIN),
+        }
+    }
+}
+
+/// Where on the pushed body a push acts.
+///
+/// The 0-step bounds of [`super::bounds`] are those of the linear inverted pendulum, a point mass
+/// pushed through its centre of mass. A push at height `h_p` above the ground also applies a moment
+/// about the CoM; with the robot's angular momentum held constant it is the pendulum's push scaled
+/// by `h_p / z` (moments about the CoP: `m ẍ = m ω² (x − p) + F h_p / z`), 1.06–1.27 for the
+/// torso frames of the zoo. So the yardstick's own experiment pushes through the CoM, and a push at
+/// the frame origin is measured against a bound that does not fit it (the summary says which).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "snake_case")]
+pub enum PushPoint {
+    /// The point of the pushed body at the standing CoM of the plant (the bounds' experiment).
+    Com,
+    /// The pushed frame's origin.
+    Frame,
+}
+
+impl PushPoint {
+    /// The name in summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            PushPoint::Com => "through the CoM",
+            PushPoint::Frame => "at the frame origin",
         }
     }
 }
@@ -83,6 +114,10 @@ pub struct PushSummary {
     pub duration_s: f64,
     /// Impulse magnitude (N·s).
     pub impulse_ns: f64,
+    /// The pushed frame.
+    pub frame: String,
+    /// Where on its body the push acts.
+    pub point: PushPoint,
 }
 
 /// The result of a trial (`wbc balance --json`; keys of DESIGN.md).
@@ -220,7 +255,10 @@ fn plant(robot: &Robot, q0: &[f64], opts: &TrialOptions, dt: f64) -> Result<Simu
         .push_link
         .as_deref()
         .unwrap_or(&robot.config.torso_frame);
-    let (body, point) = scenario::push_target(robot, frame)?;
+    let (body, mut point) = scenario::push_target(robot, frame)?;
+    if opts.push_point == PushPoint::Com {
+        point = standing_com_in_body(plant.model(), q0, body)?;
+    }
     plant.add_push(Push {
         body,
         point,
@@ -229,6 +267,17 @@ fn plant(robot: &Robot, q0: &[f64], opts: &TrialOptions, dt: f64) -> Result<Simu
         duration: opts.push_duration,
     });
     Ok(plant)
+}
+
+/// The standing CoM of `model` at `q0` in the frame of `body`.
+fn standing_com_in_body(
+    model: &dynamics::Model,
+    q0: &[f64],
+    body: usize,
+) -> Result<Vector3<f64>, LabError> {
+    let mut d = dynamics::Data::new(model);
+    dynamics::compute_all_terms(model, &mut d, q0, &vec![0.0; model.nv])?;
+    Ok(d.o_m_i[body].act_inv_point(&d.com))
 }
 
 /// Runs one trial. `observer` sees every `log_every`-th tick after the controller returned.
@@ -245,7 +294,7 @@ pub fn run_trial(
     let mut plant = plant(robot, q0.as_slice(), opts, dt)?;
     let mut disturbance = opts
         .observer_gain
-        .map(|k| PlantObserver::new(&ctrl, k))
+        .map(|k| PlantObserver::new(&ctrl, k, &robot.config.torso_frame))
         .transpose()?;
     let ticks = (opts.duration / dt).round() as usize;
     let mut metrics = TrialMetrics::new(&ctrl, ticks, PREDICTION_SETTLE_S.min(opts.push_start));
@@ -341,10 +390,11 @@ pub struct SensedTick {
 /// The controller's disturbance observer in the closed loop: a [`MomentumObserver`] whose known
 /// forces are the last command's torques and the plant's contact point forces (the robot's foot
 /// force sensing), mapped to the controller's contact points by name (`{contact}_{k}`); its
-/// estimate is the controller's external generalised force. Allocates only when the controller's
-/// contacts change.
+/// estimate, explained as one wrench on the torso frame ([`BodyWrench`]), is the controller's
+/// external generalised force. Allocates only when the controller's contacts change.
 pub struct PlantObserver {
     observer: MomentumObserver,
+    torso: BodyWrench,
     /// The controller's contacts the map was built for (name, number of points).
     contacts: Vec<(String, usize)>,
     /// Plant contact point of each controller point.
@@ -354,8 +404,10 @@ pub struct PlantObserver {
 }
 
 impl PlantObserver {
-    /// An observer of gain `gain` (1/s) for `ctrl`'s robot.
-    pub fn new(ctrl: &Controller, gain: f64) -> Result<Self, LabError> {
+    /// An observer of gain `gain` (1/s) for `ctrl`'s robot, explaining what it sees as a wrench
+    /// on `torso_frame`.
+    pub fn new(ctrl: &Controller, gain: f64, torso_frame: &str) -> Result<Self, LabError> {
+        let torso = BodyWrench::new(ctrl.model(), ctrl.model().frame_id(torso_frame)?);
         let nv = ctrl.model().nv;
         let observer = MomentumObserver::new(nv, gain).map_err(|e| LabError::Option {
             option: "observer gain",
@@ -363,6 +415,7 @@ impl PlantObserver {
         })?;
         Ok(PlantObserver {
             observer,
+            torso,
             contacts: Vec::new(),
             map: Vec::new(),
             forces: Vec::new(),
@@ -370,9 +423,14 @@ impl PlantObserver {
         })
     }
 
-    /// The estimate of the external generalised force (nv).
-    pub fn estimate(&self) -> &DVector<f64> {
+    /// The observer's residual `r` (nv), before the projection.
+    pub fn residual(&self) -> &DVector<f64> {
         self.observer.estimate()
+    }
+
+    /// The estimated wrench on the torso frame (`[f; m]`, world axes, at its origin).
+    pub fn torso_wrench(&self) -> &nalgebra::Vector6<f64> {
+        self.torso.wrench()
     }
 
     fn same_contacts(&self, ctrl: &Controller) -> bool {
@@ -425,7 +483,9 @@ impl PlantObserver {
                 option: "observer",
                 reason: e.to_string(),
             })?;
-        ctrl.set_external_force(estimate.as_slice())?;
+        let model = ctrl.model();
+        let tau_ext = self.torso.project(model, ctrl.data(), estimate);
+        ctrl.set_external_force(tau_ext.as_slice())?;
         Ok(())
     }
 }
@@ -518,6 +578,11 @@ fn summarise(
             start_s: opts.push_start,
             duration_s: opts.push_duration,
             impulse_ns: impulse,
+            frame: opts
+                .push_link
+                .clone()
+                .unwrap_or_else(|| robot.config.torso_frame.clone()),
+            point: opts.push_point,
         },
         bounds_ns: bounds,
         capture_point_bound_ns: bounds.finite_push,

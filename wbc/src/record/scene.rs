@@ -40,7 +40,7 @@ pub fn log_static_scene(
     meshes: &MeshSearch,
 ) -> Result<StaticScene, RecordError> {
     let robot =
-        urdf_rs::read_from_string(urdf_text).map_err(|e| RecordError::Urdf(e.to_string()))?;
+        dynamics::parsers::urdf::read(urdf_text).map_err(|e| RecordError::Urdf(e.to_string()))?;
     let log = |r: Result<(), rerun::RecordingStreamError>| r.map_err(|e| rerun_error(path, e));
     log(rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP()))?;
     log(send_default_layout(rec, None))?;
