@@ -255,7 +255,8 @@ fn a_point_mass_with_a_rounding_level_product_of_inertia_is_accepted() {
         )
     };
     let m = Model::from_urdf_str(&urdf("1.35525e-20"), BuildOptions::default()).unwrap();
-    assert!((m.total_mass() - 1.2675).abs() < 1e-12);
+    // The root link is fixed to the world; the moving body is the point mass.
+    assert!((m.total_mass() - 0.2675).abs() < 1e-12);
     let err = Model::from_urdf_str(&urdf("1e-3"), BuildOptions::default()).unwrap_err();
     assert!(
         err.to_string().contains("not positive semi-definite"),
