@@ -46,6 +46,9 @@ pub enum LabError {
     /// The robot config.
     #[error(transparent)]
     Config(#[from] robots::ConfigError),
+    /// The disturbance observer's gain or input.
+    #[error(transparent)]
+    Observer(#[from] crate::estimation::ObserverError),
     /// An option that does not fit the robot (names the option and the value).
     #[error("{option}: {reason}")]
     Option {

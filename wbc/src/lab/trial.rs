@@ -409,10 +409,7 @@ impl PlantObserver {
     pub fn new(ctrl: &Controller, gain: f64, torso_frame: &str) -> Result<Self, LabError> {
         let torso = BodyWrench::new(ctrl.model(), ctrl.model().frame_id(torso_frame)?);
         let nv = ctrl.model().nv;
-        let observer = MomentumObserver::new(nv, gain).map_err(|e| LabError::Option {
-            option: "observer gain",
-            reason: e.to_string(),
-        })?;
+        let observer = MomentumObserver::new(nv, gain)?;
         Ok(PlantObserver {
             observer,
             torso,
@@ -421,16 +418,6 @@ impl PlantObserver {
             forces: Vec::new(),
             known: DVector::zeros(nv),
         })
-    }
-
-    /// The observer's residual `r` (nv), before the projection.
-    pub fn residual(&self) -> &DVector<f64> {
-        self.observer.estimate()
-    }
-
-    /// The estimated wrench on the torso frame (`[f; m]`, world axes, at its origin).
-    pub fn torso_wrench(&self) -> &nalgebra::Vector6<f64> {
-        self.torso.wrench()
     }
 
     fn same_contacts(&self, ctrl: &Controller) -> bool {
@@ -478,11 +465,7 @@ impl PlantObserver {
         let dt = plant.config.control_period;
         let estimate = self
             .observer
-            .update(ctrl.data(), v, self.known.as_slice(), dt)
-            .map_err(|e| LabError::Option {
-                option: "observer",
-                reason: e.to_string(),
-            })?;
+            .update(ctrl.data(), v, self.known.as_slice(), dt)?;
         let model = ctrl.model();
         let tau_ext = self.torso.project(model, ctrl.data(), estimate);
         ctrl.set_external_force(tau_ext.as_slice())?;
