@@ -12,6 +12,7 @@ use thiserror::Error;
 
 pub mod contact_geometry;
 pub mod gains;
+pub mod meshes;
 pub mod starter;
 
 pub use gains::{Gains, GainsConfig, StandingScale};

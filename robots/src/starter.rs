@@ -4,6 +4,7 @@
 //! as commented TOML that [`crate::parse_config`] reads back.
 
 use crate::contact_geometry::BOTTOM_TOLERANCE;
+use crate::meshes::{mesh_vertices, MeshSearch};
 use crate::ConfigError;
 use dynamics::{BuildOptions, Model};
 use nalgebra::{Rotation3, Vector3};
@@ -24,7 +25,14 @@ pub struct StarterOptions {
     /// Force a floating (true) or fixed (false) base; default: floating unless the URDF has a
     /// link named `world`.
     pub floating_base: Option<bool>,
+    /// Where the URDF's mesh files are: a foot without primitive collision geometry gets its sole
+    /// from its collision (else visual) mesh.
+    pub meshes: MeshSearch,
 }
+
+/// A mesh-only foot whose bottom face is smaller than this in either direction is a point foot
+/// (a quadruped's rounded foot), at its lowest vertex (m).
+pub const MIN_SOLE: f64 = 0.03;
 
 /// One foot found in the URDF.
 #[derive(Clone, Debug)]
@@ -34,6 +42,24 @@ struct Foot {
     points: usize,
     /// The lowest point in the link frame.
     lowest: Vector3<f64>,
+    /// A mesh-only foot's sole, when its mesh could be read.
+    sole: Option<MeshSole>,
+    /// Why a mesh-only foot's mesh could not be read.
+    mesh_note: Option<String>,
+    /// The mesh file a mesh-only foot's lowest point comes from.
+    mesh_file: Option<String>,
+}
+
+/// The sole of a foot with only mesh geometry: the bounding rectangle, along the foot's heading,
+/// of the mesh's vertices within [`BOTTOM_TOLERANCE`] of its lowest, at the lowest height.
+#[derive(Clone, Debug)]
+struct MeshSole {
+    /// Its corners in the link frame (front-left, front-right, back-left, back-right).
+    corners: [Vector3<f64>; 4],
+    /// Length (along the heading) and width (m).
+    size: [f64; 2],
+    /// The mesh file's name.
+    file: String,
 }
 
 /// The joint values of the SRDF's `group_state` named `state` (`<joint name=… value=…/>`). A
@@ -118,9 +144,118 @@ fn primitive_points(link: &urdf_rs::Link, up: &Vector3<f64>) -> Vec<Vector3<f64>
     pts
 }
 
+/// A link's mesh vertices (link frame) and the first mesh file's name.
+type LinkMesh = (Vec<Vector3<f64>>, String);
+
+/// The mesh vertices of a link in its frame: its collision meshes, else its visual meshes (each
+/// scaled and placed by its `origin`), with the first mesh file's name; `Err` says why a mesh
+/// named by the link could not be read; `Ok(None)` when the link names no mesh.
+fn link_mesh_vertices(
+    link: &urdf_rs::Link,
+    meshes: &MeshSearch,
+) -> Result<Option<LinkMesh>, String> {
+    let collision: Vec<_> = link
+        .collision
+        .iter()
+        .map(|c| (&c.origin, &c.geometry))
+        .collect();
+    let visual: Vec<_> = link
+        .visual
+        .iter()
+        .map(|v| (&v.origin, &v.geometry))
+        .collect();
+    let is_mesh = |g: &urdf_rs::Geometry| matches!(g, urdf_rs::Geometry::Mesh { .. });
+    let chosen = if collision.iter().any(|(_, g)| is_mesh(g)) {
+        collision
+    } else {
+        visual
+    };
+    let mut out = Vec::new();
+    let mut first = None;
+    for (origin, geometry) in chosen {
+        let urdf_rs::Geometry::Mesh { filename, scale } = geometry else {
+            continue;
+        };
+        let path = meshes
+            .resolve(filename)
+            .ok_or_else(|| format!("mesh {filename} not found (give --package-path)"))?;
+        let vertices = mesh_vertices(&path).map_err(|e| e.to_string())?;
+        let scale = scale
+            .map(|s| Vector3::from(*s))
+            .unwrap_or(Vector3::repeat(1.0));
+        let r = Rotation3::from_euler_angles(origin.rpy[0], origin.rpy[1], origin.rpy[2]);
+        let at = Vector3::from(*origin.xyz);
+        out.extend(vertices.iter().map(|v| at + r * v.component_mul(&scale)));
+        first.get_or_insert_with(|| {
+            path.file_name()
+                .map(|n| n.to_string_lossy().to_string())
+                .unwrap_or_default()
+        });
+    }
+    Ok(first.map(|f| (out, f)))
+}
+
+/// The sole of a mesh-only foot placed at `m` (link in world) from its vertices (link frame):
+/// the bounding rectangle, along the link's heading (its x axis projected on the ground), of the
+/// vertices within [`BOTTOM_TOLERANCE`] of the lowest, at the lowest height; `None` when it is
+/// smaller than [`MIN_SOLE`] either way.
+fn mesh_sole(m: &dynamics::Se3, vertices: &[Vector3<f64>], file: &str) -> Option<MeshSole> {
+    let world: Vec<Vector3<f64>> = vertices.iter().map(|v| m.act_point(v)).collect();
+    let z = world.iter().map(|w| w.z).fold(f64::INFINITY, f64::min);
+    let x = m.rotation * Vector3::x();
+    let heading = Vector3::new(x.x, x.y, 0.0)
+        .try_normalize(1e-6)
+        .unwrap_or(Vector3::x());
+    let side = Vector3::z().cross(&heading);
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for w in world.iter().filter(|w| w.z <= z + BOTTOM_TOLERANCE) {
+        for (k, axis) in [heading, side].iter().enumerate() {
+            let s = w.dot(axis);
+            lo[k] = lo[k].min(s);
+            hi[k] = hi[k].max(s);
+        }
+    }
+    let size = [hi[0] - lo[0], hi[1] - lo[1]];
+    if !(size[0] >= MIN_SOLE && size[1] >= MIN_SOLE) {
+        return None;
+    }
+    let to_link = m.inverse();
+    let corner = |s: f64, t: f64| to_link.act_point(&(heading * s + side * t + Vector3::z() * z));
+    Some(MeshSole {
+        corners: [
+            corner(hi[0], hi[1]),
+            corner(hi[0], lo[1]),
+            corner(lo[0], hi[1]),
+            corner(lo[0], lo[1]),
+        ],
+        size,
+        file: file.to_string(),
+    })
+}
+
+/// Whether body `a` is an ancestor of body `b` (through the joints' parents).
+fn is_ancestor(model: &Model, a: usize, b: usize) -> bool {
+    let mut at = model.joints[b].parent;
+    while let Some(p) = at {
+        if p == a {
+            return true;
+        }
+        at = model.joints[p].parent;
+    }
+    false
+}
+
 /// The feet: per moving body, the link that reaches lowest, among those within
-/// [`FOOT_TOLERANCE`] of the lowest link.
-fn find_feet(model: &Model, robot: &urdf_rs::Robot, q: &[f64]) -> Result<Vec<Foot>, ConfigError> {
+/// [`FOOT_TOLERANCE`] of the lowest link; a link's lowest point is that of its primitive
+/// collision geometry, else of its mesh, else its origin. A link with no geometry and no mass
+/// (a sensor or marker frame) is no foot, and neither is a body with a foot below it in its
+/// chain (the distal link is the foot).
+fn find_feet(
+    model: &Model,
+    robot: &urdf_rs::Robot,
+    q: &[f64],
+    meshes: &MeshSearch,
+) -> Result<Vec<Foot>, ConfigError> {
     let mut data = dynamics::Data::new(model);
     dynamics::update_placements(model, &mut data, q).map_err(|source| ConfigError::Model {
         path: "URDF".into(),
@@ -137,11 +272,22 @@ fn find_feet(model: &Model, robot: &urdf_rs::Robot, q: &[f64]) -> Result<Vec<Foo
         let m = dynamics::kinematics::frame_placement_of(model, &data, f);
         let up = m.rotation.transpose() * Vector3::z();
         let prim = primitive_points(link, &up);
-        let local = if prim.is_empty() {
-            vec![Vector3::zeros()]
-        } else {
-            prim.clone()
-        };
+        let (mut sole, mut mesh_note, mut mesh_file, mut local) = (None, None, None, prim.clone());
+        if prim.is_empty() {
+            match link_mesh_vertices(link, meshes) {
+                Ok(Some((vertices, file))) if !vertices.is_empty() => {
+                    sole = mesh_sole(&m, &vertices, &file);
+                    local = vertices;
+                    mesh_file = Some(file);
+                }
+                Ok(_) if link.inertial.mass.value <= 0.0 => continue,
+                Ok(_) => {}
+                Err(note) => mesh_note = Some(note),
+            }
+        }
+        if local.is_empty() {
+            local.push(Vector3::zeros());
+        }
         let (z, lowest) = local.iter().map(|p| (m.act_point(p).z, *p)).fold(
             (f64::INFINITY, Vector3::zeros()),
             |a, b| {
@@ -163,6 +309,9 @@ fn find_feet(model: &Model, robot: &urdf_rs::Robot, q: &[f64]) -> Result<Vec<Foo
                 link: link.name.clone(),
                 points: near,
                 lowest,
+                sole,
+                mesh_note,
+                mesh_file,
             },
         ));
     }
@@ -179,6 +328,8 @@ fn find_feet(model: &Model, robot: &urdf_rs::Robot, q: &[f64]) -> Result<Vec<Foo
             feet.insert(body, (z, foot));
         }
     }
+    let bodies: Vec<usize> = feet.keys().copied().collect();
+    feet.retain(|&a, _| !bodies.iter().any(|&b| is_ancestor(model, a, b)));
     Ok(feet.into_values().map(|(_, f)| f).collect())
 }
 
@@ -189,13 +340,33 @@ fn write_foot(s: &mut String, foot: &Foot, n_feet: usize) {
         "\n[[contacts]]\nname = \"{}\"\nframe = \"{}\"",
         foot.link, foot.link
     );
-    if foot.points == 0 && n_feet <= 2 {
+    if let Some(sole) = &foot.sole {
+        let corners: Vec<String> = sole
+            .corners
+            .iter()
+            .map(|c| format!("[{:.4}, {:.4}, {:.4}]", c.x, c.y, c.z))
+            .collect();
+        let _ = writeln!(
+            s,
+            "kind = \"surface\"\npoints = [{}]   # the bottom of {}: its vertices within {} mm of its lowest, their bounding rectangle along the foot's heading ({:.3} × {:.3} m)",
+            corners.join(", "),
+            sole.file,
+            BOTTOM_TOLERANCE * 1e3,
+            sole.size[0],
+            sole.size[1]
+        );
+    } else if foot.points == 0 && n_feet <= 2 {
         // One or two feet without primitive geometry (a humanoid's mesh feet): a point
         // foot cannot balance; a placeholder sole to measure.
         let _ = writeln!(
             s,
-            "kind = \"surface\"\nsize = [{:.2}, {:.2}]   # no sphere or box collision geometry: a placeholder sole centred on the link origin; measure yours (and use `offset`, `rpy`)",
-            PLACEHOLDER_SOLE[0], PLACEHOLDER_SOLE[1]
+            "kind = \"surface\"\nsize = [{:.2}, {:.2}]   # no sphere or box collision geometry{}: a placeholder sole centred on the link origin; measure yours (and use `offset`, `rpy`)",
+            PLACEHOLDER_SOLE[0],
+            PLACEHOLDER_SOLE[1],
+            foot.mesh_note
+                .as_ref()
+                .map(|n| format!(" and {n}"))
+                .unwrap_or_default()
         );
     } else if foot.points >= 3 {
         let _ = writeln!(
@@ -205,17 +376,15 @@ fn write_foot(s: &mut String, foot: &Foot, n_feet: usize) {
         );
     } else {
         let l = foot.lowest;
+        let what = match (&foot.mesh_file, foot.points) {
+            (_, 1..) => "collision point".to_string(),
+            (Some(file), _) => format!("vertex of {file}"),
+            (None, _) => "point: its origin (no sphere or box collision geometry)".to_string(),
+        };
         let _ = writeln!(
             s,
-            "kind = \"point\"\noffset = [{:.6}, {:.6}, {:.6}]   # the link's lowest {} (link frame)",
-            l.x,
-            l.y,
-            l.z,
-            if foot.points > 0 {
-                "collision point"
-            } else {
-                "point: its origin (no sphere or box collision geometry)"
-            }
+            "kind = \"point\"\noffset = [{:.6}, {:.6}, {:.6}]   # the link's lowest {what} (link frame)",
+            l.x, l.y, l.z
         );
     }
     let _ = writeln!(
@@ -258,7 +427,7 @@ pub fn starter_config(
             q[model.joints[j].idx_q] = *v;
         }
     }
-    let feet = find_feet(&model, &robot, q.as_slice())?;
+    let feet = find_feet(&model, &robot, q.as_slice(), &opts.meshes)?;
     let torso = model
         .joints
         .first()

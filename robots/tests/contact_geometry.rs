@@ -173,7 +173,7 @@ fn a_starter_config_finds_the_feet_and_reads_back() {
         </group_state></robot>"#;
     let opts = StarterOptions {
         srdf_state: Some((srdf.to_string(), "crouch".into())),
-        floating_base: None,
+        ..Default::default()
     };
     let text = starter_config(&urdf, "biped.urdf", &opts).unwrap();
     let cfg = parse_config(&text, "starter").unwrap();
@@ -199,12 +199,92 @@ fn a_starter_config_finds_the_feet_and_reads_back() {
     // An unknown SRDF state is an error naming it.
     let bad = StarterOptions {
         srdf_state: Some((srdf.to_string(), "nope".into())),
-        floating_base: None,
+        ..Default::default()
     };
     let err = starter_config(&urdf, "biped.urdf", &bad)
         .unwrap_err()
         .to_string();
     assert!(err.contains("nope"), "{err}");
+}
+
+/// A leg of the synthetic biped below: hip pitch → shank → ankle pitch (a massive link at the
+/// ankle, no geometry) → ankle roll → foot (mesh `foot.obj` only) with a massless IMU link 3 cm
+/// below the ankle.
+fn mesh_leg(side: &str, y: f64) -> String {
+    format!(
+        r#"<link name="{side}_shank"><inertial><mass value="2"/><inertia ixx="0.02" iyy="0.02" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="{side}_ankle"><inertial><mass value="0.5"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="{side}_foot"><inertial><mass value="1"/><inertia ixx="0.002" iyy="0.004" izz="0.004" ixy="0" ixz="0" iyz="0"/></inertial>
+    <visual><origin xyz="0.05 0 -0.04" rpy="0 0 0"/><geometry><mesh filename="package://meshbot/meshes/foot.obj" scale="0.2 0.05 0.04"/></geometry></visual></link>
+  <link name="{side}_foot_imu"><inertial><mass value="0"/><inertia ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="{side}_hip" type="revolute"><parent link="pelvis"/><child link="{side}_shank"/><origin xyz="0 {y} -0.1"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="100" velocity="10"/></joint>
+  <joint name="{side}_ankle_pitch" type="revolute"><parent link="{side}_shank"/><child link="{side}_ankle"/><origin xyz="0 0 -0.6"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="100" velocity="10"/></joint>
+  <joint name="{side}_ankle_roll" type="revolute"><parent link="{side}_ankle"/><child link="{side}_foot"/><origin xyz="0 0 0"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="100" velocity="10"/></joint>
+  <joint name="{side}_imu" type="fixed"><parent link="{side}_foot"/><child link="{side}_foot_imu"/><origin xyz="-0.02 0 -0.03"/></joint>"#
+    )
+}
+
+/// `wbc init` on feet with only a mesh (a unit cube scaled to 0.2 × 0.1 × 0.04 m, 5 cm ahead of
+/// the ankle, its bottom 6 cm below): the sole is the mesh's bottom face; the massless IMU link
+/// below the ankle and the massive ankle link above the foot in the chain are no feet. Without
+/// the meshes, the foot link gets the placeholder sole and the comment says why.
+#[test]
+fn a_starter_config_takes_a_mesh_only_foot_sole_from_its_mesh() {
+    use robots::meshes::MeshSearch;
+    use robots::starter::{starter_config, StarterOptions};
+    let dir = std::env::temp_dir().join(format!("wbc-meshbot-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("meshbot/meshes")).unwrap();
+    let mut cube = String::new();
+    for k in 0..8 {
+        let s = |b: usize| if k & b == 0 { -0.5 } else { 0.5 };
+        cube += &format!("v {} {} {}\n", s(1), s(2), s(4));
+    }
+    cube += "f 1 2 4 3\nf 5 6 8 7\nf 1 2 6 5\nf 3 4 8 7\nf 1 3 7 5\nf 2 4 8 6\n";
+    std::fs::write(dir.join("meshbot/meshes/foot.obj"), cube).unwrap();
+    let urdf = format!(
+        r#"<robot name="meshbot"><link name="pelvis"><inertial><mass value="10"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  {}
+  {}</robot>"#,
+        mesh_leg("l", 0.1),
+        mesh_leg("r", -0.1)
+    );
+    let opts = StarterOptions {
+        meshes: MeshSearch::new(None, vec![dir.clone()]),
+        ..Default::default()
+    };
+    let text = starter_config(&urdf, "meshbot.urdf", &opts).unwrap();
+    let cfg = parse_config(&text, "starter").unwrap();
+    let feet: Vec<&str> = cfg.contacts.iter().map(|c| c.frame.as_str()).collect();
+    assert_eq!(feet, ["l_foot", "r_foot"], "{text}");
+    for c in &cfg.contacts {
+        assert_eq!(c.kind, robots::ContactKind::Surface);
+        let pts = c.points();
+        assert_eq!(pts.len(), 4, "{text}");
+        let (lo, hi) = pts.iter().fold(
+            (
+                Vector3::repeat(f64::INFINITY),
+                Vector3::repeat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+        );
+        // Printed to 0.1 mm.
+        assert!(
+            (lo - Vector3::new(-0.05, -0.025, -0.06)).amax() < 1e-4,
+            "{lo}"
+        );
+        assert!(
+            (hi - Vector3::new(0.15, 0.025, -0.06)).amax() < 1e-4,
+            "{hi}"
+        );
+    }
+    assert!(text.contains("0.200 × 0.050 m"), "{text}");
+    // Meshes not found: the foot links with a placeholder sole, and the reason.
+    let text = starter_config(&urdf, "meshbot.urdf", &StarterOptions::default()).unwrap();
+    let cfg = parse_config(&text, "starter").unwrap();
+    let feet: Vec<&str> = cfg.contacts.iter().map(|c| c.frame.as_str()).collect();
+    assert_eq!(feet, ["l_foot", "r_foot"], "{text}");
+    assert!(cfg.contacts.iter().all(|c| c.size.is_some()));
+    assert!(text.contains("foot.obj not found"), "{text}");
 }
 
 /// The README's example: Talos's feet stated on its ankle links with the sole's offset stand

@@ -9,8 +9,11 @@
 //!   `ā` it is assumed to have, `v' ≤ √(2 ā (q_max − q'))`. With `x = v'` this is the quadratic
 //!   `x² + ā dt x − ā (2 (q_max − q) − dt v) ≤ 0`, so
 //!   `a ≤ (x⁺ − v)/dt`, `x⁺ = ½ (−ā dt + √(ā² dt² + 4 ā (2 (q_max − q) − dt v)))`;
-//!   a state already past viability (negative discriminant), or past the limit, gets the full
-//!   deceleration `−ā`;
+//!   a state already past viability (`v² > 2 ā (q_max − q)`) gets instead the constant
+//!   deceleration that stops exactly at the limit, `a ≤ −v² / (2 (q_max − q))` (more than `ā`,
+//!   but not the thousands of rad/s² of regaining viability within one period, which no
+//!   torque-limited joint can give: a foot that rolls spins its ankle past viability), and a
+//!   state past the limit gets `−ā`;
 //! - **velocity**: `|v'| ≤ v_max`, `a ∈ [(−v_max − v)/dt, (v_max − v)/dt]`.
 //!
 //! `ā` is an assumption for braking only: it bounds the braking distance, not the joint's
@@ -80,13 +83,19 @@ impl JointBounds {
         }
         let position = 2.0 * (gap - dt * v) / (dt * dt);
         let disc = a * a * dt * dt + 4.0 * a * (2.0 * gap - dt * v);
-        let viability = if disc >= 0.0 {
+        let regain = if disc >= 0.0 {
             let x = 0.5 * (-a * dt + disc.sqrt());
             (x - v) / dt
         } else {
             -a
         };
-        position.min(viability)
+        // Within the viable set `regain ≥ −v²/(2 gap)`, so this changes only states past it.
+        let stop = if v > 0.0 {
+            -v * v / (2.0 * gap)
+        } else {
+            f64::NEG_INFINITY
+        };
+        position.min(regain.max(stop))
     }
 
     /// The bounds of one joint at `(q, v)` with limits `[lower, upper]` and velocity limit

@@ -146,6 +146,13 @@ fn joint_bounds_admit_rest_and_brake_a_joint_towards_its_limit() {
     v[model.actuated_offset() + i] = 1.0;
     bounds.fill(model, q.as_slice(), &v, &mut lo, &mut hi);
     assert!(hi[i] < -20.0, "upper bound {} must brake", hi[i]);
+    // Past viability the bound is the constant deceleration that stops at the limit,
+    // v²/(2 gap) = 50 rad/s², not a return to viability within one period (~1000 rad/s²).
+    assert!((hi[i] + 50.0).abs() < 1e-9, "upper bound {}", hi[i]);
+    // A rolling foot's ankle (Alexander's, 0.43 rad from its limit at 4.86 rad/s):
+    // 27.5 rad/s², against 740 for regaining viability in 1 ms.
+    let (_, h, _) = bounds.joint(0.006, 4.86, -0.436, 0.436, 9.0);
+    assert!((h + 4.86f64.powi(2) / (2.0 * 0.43)).abs() < 1e-9, "{h}");
 }
 
 /// One joint as the discrete-time double integrator the bounds assume, driven by the worst

@@ -2,24 +2,47 @@
 //! example-robot-data, `tests/data/zoo/`) and a config of at most 12 lines written by `wbc init`.
 //! What every one of them must do with the default gains: stand 10 s at rest with zero QP
 //! failures and no slip, recover pushes (through the CoM) of a share of the finite-push 0-step
-//! bound in each of 8 directions with zero QP failures (0.9 for Romeo and Talos, 0.8 for Go2 and
-//! ANYmal C, 0.75 for G1 and Solo-12, 0.7 for HyQ), and end pushes of 3 × the bound in a clean
-//! fall, never a blown-up state. What they do not yet do — 0.9 × the bound in every direction for
-//! every robot (the quadrupeds' diagonals, G1's back diagonals) — is measured in the README, not
-//! asserted.
+//! bound in each of 8 directions with zero QP failures (0.9 for Alexander, Romeo and Talos, 0.8
+//! for Go2 and ANYmal C, 0.75 for G1 and Solo-12, 0.7 for HyQ), and end pushes of 3 × the bound
+//! in a clean fall, never a blown-up state. What they do not yet do — 0.9 × the bound in every
+//! direction for every robot (the quadrupeds' diagonals, G1's back diagonals, Talos's
+//! diagonals) — is measured in the README, not asserted.
 
 use robots::Robot;
 use std::path::PathBuf;
 use wbc::lab::faults::campaign_trial;
 use wbc::lab::trial::{run_trial, TrialOptions};
 
-/// Go2, ANYmal C and HyQ (quadrupeds); Romeo and G1 (humanoids).
-const ZOO: [&str; 5] = ["go2", "anymal_c", "hyq", "romeo", "g1"];
+/// Go2, ANYmal C and HyQ (quadrupeds); Romeo, G1 and Alexander (humanoids).
+const ZOO: [&str; 6] = ["go2", "anymal_c", "hyq", "romeo", "g1", "alexander"];
 
 fn zoo_robot(name: &str) -> Robot {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/zoo");
     Robot::from_files(&dir.join(format!("{name}.toml")), None)
         .unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// Alexander's feet have no collision geometry, only a visual mesh: `wbc init` takes each sole
+/// from the bottom of the vendor's `Foot.obj` (copied into the test data), and the zoo config's
+/// points are exactly what it writes.
+#[test]
+fn alexanders_soles_are_what_wbc_init_reads_from_its_foot_mesh() {
+    use robots::starter::{starter_config, StarterOptions};
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/zoo");
+    let urdf = std::fs::read_to_string(dir.join("alexander_v1.lowerBodyOnly.urdf")).unwrap();
+    let opts = StarterOptions {
+        meshes: robots::meshes::MeshSearch::new(None, vec![dir.join("meshes")]),
+        ..Default::default()
+    };
+    let text = starter_config(&urdf, "alexander_v1.lowerBodyOnly.urdf", &opts).unwrap();
+    let started = robots::parse_config(&text, "starter").unwrap();
+    let zoo = zoo_robot("alexander");
+    let feet: Vec<&str> = started.contacts.iter().map(|c| c.frame.as_str()).collect();
+    assert_eq!(feet, ["LEFT_FOOT", "RIGHT_FOOT"], "{text}");
+    for (a, b) in started.contacts.iter().zip(&zoo.config.contacts) {
+        assert_eq!(a.points, b.points, "{text}");
+    }
+    assert!(text.contains("0.200 × 0.089 m"), "{text}");
 }
 
 #[test]
@@ -125,7 +148,7 @@ fn recovers_up_to_with_failed_ticks(
 // The floors below sit under each robot's worst direction in the README's 8-direction sweep
 // (`wbc push-sweep --directions 8 --steps 6`, resolution 0.023 of the bound; pushes through the
 // CoM, the disturbance observer on): Go2 0.84–0.96, ANYmal C 0.84–0.94, HyQ 0.73–0.96, Romeo
-// 0.91–1.01, G1 0.94–0.96, Talos 1.01–1.03, Solo-12 0.80–0.91. The bisection assumes that a robot
+// 0.91–1.01, G1 0.94–0.96, Alexander 0.94–0.98, Talos 1.01–1.03, Solo-12 0.80–0.91. The bisection assumes that a robot
 // that recovers from a push recovers from every smaller one; a 0.05 grid from 0.6 to 0.95 finds
 // that G1's back diagonals break it (README, "The zoo").
 
@@ -142,6 +165,14 @@ fn go2_and_anymal_c_recover_0_8_of_the_bound_in_eight_directions() {
 #[test]
 fn g1_recovers_0_75_of_the_bound_in_eight_directions() {
     recovers_up_to(&zoo_robot("g1"), &EIGHT, 0.75);
+}
+
+/// Alexander, whose soles `wbc init` took from its foot mesh. Before the viable joint bounds
+/// stopped asking a rolling foot's ankle to regain viability within one period (740 rad/s²),
+/// its front diagonals had two infeasible ticks from 0.6 of the bound.
+#[test]
+fn alexander_recovers_0_9_of_the_bound_in_eight_directions() {
+    recovers_up_to(&zoo_robot("alexander"), &EIGHT, 0.9);
 }
 
 /// Not yet with zero QP failures: on its front diagonals (45°, 315°) at 0.6 and 0.7 of the bound

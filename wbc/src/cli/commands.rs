@@ -136,6 +136,11 @@ pub struct InitArgs {
     /// Overwrite an existing file.
     #[arg(long)]
     force: bool,
+    /// A folder holding the packages that `package://` mesh paths name (repeatable; also
+    /// `ROS_PACKAGE_PATH`, and the URDF's folder and its ancestors): a foot without primitive
+    /// collision geometry gets its sole from its mesh.
+    #[arg(long, value_name = "DIR")]
+    package_path: Vec<std::path::PathBuf>,
 }
 
 /// `wbc init`: writes the starter config and says where; refuses to overwrite without `--force`.
@@ -163,6 +168,10 @@ pub fn init(a: &InitArgs) -> Result<ExitCode, CliError> {
             (_, true) => Some(true),
             _ => None,
         },
+        meshes: robots::meshes::MeshSearch::new(
+            a.urdf.parent().map(Path::to_path_buf),
+            a.package_path.clone(),
+        ),
     };
     let key = urdf_key(&a.urdf, &out);
     let text = robots::starter::starter_config(&urdf, &key, &opts)?;

@@ -29,14 +29,13 @@
 pub mod ellipsoids;
 mod layout;
 pub use layout::Eye;
-pub mod meshes;
 pub mod readback;
 mod scene;
 mod tick;
 #[cfg(feature = "lab")]
 mod trial;
 
-pub use meshes::MeshSearch;
+pub use robots::meshes::MeshSearch;
 pub use tick::{PlantFrame, TickFrame};
 
 use dynamics::Model;

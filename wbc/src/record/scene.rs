@@ -4,10 +4,10 @@
 //! its collision primitives instead.
 
 use super::layout::{send_default_layout, series_names};
-use super::meshes::MeshSearch;
 use super::{rerun_error, RecordError};
 use dynamics::Model;
 use nalgebra::Vector3;
+use robots::meshes::MeshSearch;
 
 /// A rotation matrix as a Rerun quaternion.
 pub fn quat(r: &nalgebra::Matrix3<f64>) -> rerun::Quaternion {
