@@ -75,6 +75,8 @@ fn a_short_sweep_writes_json_csv_and_png() {
             "ratio",
             "bound_impulsive_ns",
             "ratio_impulsive",
+            "bound_torque_limited_ns",
+            "ratio_torque_limited",
             "steps",
         ] {
             assert!(d[key].is_number(), "{key}");
@@ -83,13 +85,16 @@ fn a_short_sweep_writes_json_csv_and_png() {
         assert!(d["bound_one_step_ns"].is_null() && d["ratio_one_step"].is_null());
         // The finite-push bound is above the impulsive one.
         assert!(d["bound_ns"].as_f64().unwrap() > d["bound_impulsive_ns"].as_f64().unwrap());
+        // The torque-limited bound is positive and never above the pendulum's.
+        let tl = d["bound_torque_limited_ns"].as_f64().unwrap();
+        assert!(tl > 0.0 && tl <= d["bound_ns"].as_f64().unwrap());
     }
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(
         lines[0],
         "angle_deg,survived_ns,fell_ns,bound_ns,ratio,bound_impulsive_ns,ratio_impulsive,\
-         bound_one_step_ns,ratio_one_step,steps"
+         bound_torque_limited_ns,ratio_torque_limited,bound_one_step_ns,ratio_one_step,steps"
     );
     assert_eq!(lines.len(), 5);
     for l in &lines[1..] {

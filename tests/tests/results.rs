@@ -5,6 +5,7 @@
 use dynamics::{Data, Model};
 use nalgebra::{DVector, Vector3};
 use robots::Robot;
+use std::path::PathBuf;
 use tasks::{PostureTask, Task, TaskContext, TaskRows};
 use wbc::lab::faults::{reference_mismatch, run_faults};
 use wbc::lab::sweep::{direction_trial, run_sweep, SweepOptions};
@@ -364,5 +365,60 @@ fn hard_pushes_end_in_clean_falls() {
                 );
             }
         }
+    }
+}
+
+/// The CoM height and the polygon distance `d` along `u` at `model`'s standing start, from the
+/// pendulum's impulsive bound `m ω d`.
+fn polygon_distance(robot: &Robot, model: &Model, u: &nalgebra::Vector2<f64>) -> (f64, f64) {
+    let mut data = Data::new(model);
+    let q0 = robot.standing_configuration();
+    dynamics::compute_all_terms(model, &mut data, q0.as_slice(), &vec![0.0; model.nv]).unwrap();
+    let z = data.com.z;
+    let omega = (9.81f64 / z).sqrt();
+    let b = wbc::lab::bounds::standing_bounds_of(robot, model, u, 0.0);
+    (z, b.impulsive / (model.total_mass() * omega))
+}
+
+/// The torque-limited reach (`wbc::lab::actuated_reach`): where the biped's torques do not bind,
+/// the program's CoP reach is the support polygon's distance (its base rows put the CoP at
+/// `c + d u`); on ice it is the pendulum's friction limit `μ z` (the decelerating force
+/// `m ω² d ≤ μ m g`); Go2's legs cannot carry the CoP of its front diagonals, whose reach is
+/// shorter than the polygon's, and ten times the torque limits give the polygon's back.
+#[test]
+fn the_torque_limited_reach_is_the_polygon_the_friction_limit_or_what_the_legs_carry() {
+    use wbc::lab::actuated_reach::actuated_reach;
+    let biped = biped();
+    let mut ice = biped.clone();
+    for c in &mut ice.config.contacts {
+        c.friction = 0.05;
+    }
+    for k in 0..8 {
+        let a = std::f64::consts::FRAC_PI_4 * k as f64;
+        let u = nalgebra::Vector2::new(a.cos(), a.sin());
+        let (z, d) = polygon_distance(&biped, &biped.model, &u);
+        let reach = actuated_reach(&biped, &biped.model, &u).unwrap();
+        assert!((reach - d).abs() < 1e-6 * d.max(1.0), "{k}: {reach} vs {d}");
+        let slippery = actuated_reach(&ice, &ice.model, &u).unwrap();
+        assert!(0.05 * z < d);
+        assert!(
+            (slippery - 0.05 * z).abs() < 1e-6,
+            "{k}: {slippery} vs {}",
+            0.05 * z
+        );
+    }
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/zoo/go2.toml");
+    let go2 = Robot::from_files(&dir, None).unwrap();
+    let mut strong = go2.model.clone();
+    for j in &mut strong.joints {
+        j.effort_limit *= 10.0;
+    }
+    for deg in [45.0f64, 315.0] {
+        let u = nalgebra::Vector2::new(deg.to_radians().cos(), deg.to_radians().sin());
+        let (_, d) = polygon_distance(&go2, &go2.model, &u);
+        let reach = actuated_reach(&go2, &go2.model, &u).unwrap();
+        assert!(reach < 0.95 * d, "{deg}°: {reach} of {d}");
+        let reach = actuated_reach(&go2, &strong, &u).unwrap();
+        assert!((reach - d).abs() < 1e-6, "{deg}°: {reach} vs {d}");
     }
 }

@@ -119,6 +119,33 @@ fn recovers_up_to_with_failed_ticks(
     share: f64,
     failed_ticks: usize,
 ) {
+    recovers_against(
+        robot,
+        directions,
+        share,
+        failed_ticks,
+        Yardstick::FinitePush,
+    );
+}
+
+/// The bound a share is of.
+#[derive(Clone, Copy)]
+enum Yardstick {
+    /// The pendulum's finite-push 0-step bound (every CoP in the polygon reachable).
+    FinitePush,
+    /// The same over the CoPs the torque limits and friction allow
+    /// (`wbc::lab::actuated_reach`).
+    TorqueLimited,
+}
+
+/// [`recovers_up_to`] against `yardstick`, with at most `failed_ticks` QP failures per trial.
+fn recovers_against(
+    robot: &Robot,
+    directions: &[f64],
+    share: f64,
+    failed_ticks: usize,
+    yardstick: Yardstick,
+) {
     let base = TrialOptions::default();
     let grid = [0.6, 0.7, 0.8, 0.9]
         .into_iter()
@@ -126,7 +153,13 @@ fn recovers_up_to_with_failed_ticks(
     for level in grid.chain([share]) {
         for deg in directions {
             let angle = deg.to_radians();
-            let opts = campaign_trial(robot, &base, angle, level, 0).unwrap();
+            let u = nalgebra::Vector2::new(angle.cos(), angle.sin());
+            let b = wbc::lab::bounds::standing_bounds(robot, &u, 0.1);
+            let fraction = match yardstick {
+                Yardstick::FinitePush => level,
+                Yardstick::TorqueLimited => level * b.torque_limited / b.finite_push,
+            };
+            let opts = campaign_trial(robot, &base, angle, fraction, 0).unwrap();
             let s = run_trial(robot, &opts, None).unwrap();
             assert_eq!(
                 s.recovered,
@@ -201,8 +234,23 @@ fn solo12_recovers_0_75_of_the_bound_in_eight_directions() {
     recovers_up_to(&Robot::builtin("solo12").unwrap(), &EIGHT, 0.75);
 }
 
-/// HyQ's diagonals are the zoo's weakest directions.
+/// HyQ's diagonals are the zoo's weakest directions against the pendulum's bound.
 #[test]
 fn hyq_recovers_0_7_of_the_bound_in_eight_directions() {
     recovers_up_to(&zoo_robot("hyq"), &EIGHT, 0.7);
+}
+
+/// Against the bound that fits a robot whose legs cannot carry every CoP of the polygon — the
+/// torque-limited finite-push bound — ANYmal C, HyQ and Solo-12 recover 0.9 in every direction
+/// (their sweeps: 0.91–0.95, 0.92–0.96 and 0.91–1.04); their diagonals' shortfall against the
+/// pendulum's bound is what their legs can carry, not the controller.
+#[test]
+fn anymal_c_hyq_and_solo12_recover_0_9_of_the_torque_limited_bound_in_eight_directions() {
+    for robot in [
+        zoo_robot("anymal_c"),
+        zoo_robot("hyq"),
+        Robot::builtin("solo12").unwrap(),
+    ] {
+        recovers_against(&robot, &EIGHT, 0.9, 0, Yardstick::TorqueLimited);
+    }
 }

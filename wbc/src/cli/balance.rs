@@ -202,7 +202,7 @@ pub fn describe(s: &TrialSummary) -> String {
         )
     });
     format!(
-        "{robot}: {outcome}{mismatch}\n  push {:.1} N on {} {} for {:.3} s at {:.2} s = {:.2} N·s; 0-step bounds: finite-push {:.2} N·s (ratio {:.2}), impulsive {:.2} N·s\n  \
+        "{robot}: {outcome}{mismatch}\n  push {:.1} N on {} {} for {:.3} s at {:.2} s = {:.2} N·s; 0-step bounds: finite-push {:.2} N·s (ratio {:.2}), torque-limited {:.2} N·s, impulsive {:.2} N·s\n  \
          at the end: CoM speed {:.3} m/s, capture-point margin {:.4} m; max stance slip {:.4} m; max joint-limit excess {:.2e} rad\n  \
          peak CoM excursion {:.4} m, peak capture-point excursion {:.4} m, min capture-point margin {:.4} m\n  \
          tick {:.0} µs mean ({:.0} assembly + {:.0} solve), {:.0} µs median, {:.0} µs p99, {:.0} µs max; {} ticks over the {:.0} ms period; {:.2} % settled by the active set, {:.1} clarabel iterations per tick; {} QP failures ({} over budget), {} relaxed, over {} ticks\n  \
@@ -215,6 +215,7 @@ pub fn describe(s: &TrialSummary) -> String {
         s.push.impulse_ns,
         s.bounds_ns.finite_push,
         s.impulse_to_bound,
+        s.bounds_ns.torque_limited,
         s.bounds_ns.impulsive,
         r.com_speed_mps,
         r.capture_point_margin_m,

@@ -154,18 +154,27 @@ fn record_worst(
 
 fn print_table(result: &SweepResult) {
     println!(
-        "{:>9} {:>13} {:>17} {:>7} {:>15} {:>7}",
-        "angle", "recovered", "finite-push bound", "ratio", "impulsive bound", "ratio"
+        "{:>9} {:>13} {:>17} {:>7} {:>15} {:>7} {:>14} {:>7}",
+        "angle",
+        "recovered",
+        "finite-push bound",
+        "ratio",
+        "impulsive bound",
+        "ratio",
+        "torque-limited",
+        "ratio"
     );
     for d in &result.directions {
         println!(
-            "{:>8.1}° {:>9.2} N·s {:>13.2} N·s {:>7.2} {:>11.2} N·s {:>7.2}",
+            "{:>8.1}° {:>9.2} N·s {:>13.2} N·s {:>7.2} {:>11.2} N·s {:>7.2} {:>10.2} N·s {:>7.2}",
             d.angle_deg,
             d.survived_ns,
             d.bound_ns,
             d.ratio,
             d.bound_impulsive_ns,
-            d.ratio_impulsive
+            d.ratio_impulsive,
+            d.bound_torque_limited_ns,
+            d.ratio_torque_limited
         );
     }
     let worst = result
@@ -173,5 +182,12 @@ fn print_table(result: &SweepResult) {
         .iter()
         .map(|d| d.ratio)
         .fold(f64::INFINITY, f64::min);
-    println!("worst ratio to the finite-push bound {worst:.2}");
+    let worst_torque = result
+        .directions
+        .iter()
+        .map(|d| d.ratio_torque_limited)
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "worst ratio to the finite-push bound {worst:.2}, to the torque-limited bound {worst_torque:.2}"
+    );
 }

@@ -15,6 +15,10 @@
 //!   `J_T = F T ≤ m ω d · ωT e^{ωT}/(e^{ωT} − 1)`. The factor tends to 1 as T → 0 and is 1.19 for
 //!   the biped's ω = 3.59 s⁻¹ and T = 0.1 s: a finite push is easier to stop than an impulse,
 //!   because the CoP works against it while it lasts.
+//! - **Torque-limited finite-push bound**: the same with d replaced by the CoP's reach along the
+//!   push direction that the torque limits and friction allow at the standing start
+//!   ([`super::actuated_reach`]); the pendulum counts every CoP in the polygon as reachable, a
+//!   robot only those its legs can carry (at most the finite-push bound).
 //! - **Stepping bounds** (1-step, N-step) join the family with the reactive-stepping issue; they
 //!   are `None` for a robot without a `[stepping]` table.
 
@@ -149,6 +153,10 @@ pub struct Bounds {
     pub impulsive: f64,
     /// `J_T = J_imp · ωT e^{ωT}/(e^{ωT} − 1)`, the yardstick of a push of duration T.
     pub finite_push: f64,
+    /// `J_T` over the CoP reach the torque limits and friction allow,
+    /// `m ω d_τ · ωT e^{ωT}/(e^{ωT} − 1)` ([`super::actuated_reach`]); 0 when that program does
+    /// not solve.
+    pub torque_limited: f64,
     /// The 1-step capture bound (with stepping).
     pub one_step: Option<f64>,
     /// The N-step capture bound (with stepping).
@@ -178,9 +186,19 @@ pub fn standing_bounds_of(
     let xi = Vector2::new(com.x, com.y);
     let impulsive = impulse_bound(model.total_mass(), g, com.z, &hull, &xi, direction);
     let omega = if com.z > 0.0 { (g / com.z).sqrt() } else { 0.0 };
+    let factor = finite_push_factor(omega, duration);
+    let n = direction.norm();
+    let reach = if n > 0.0 {
+        super::actuated_reach::actuated_reach(robot, model, &(direction / n)).unwrap_or(0.0)
+    } else {
+        0.0
+    };
+    // The program's reach never exceeds the polygon's but by its tolerance.
+    let torque_limited = (model.total_mass() * omega * reach * factor).min(impulsive * factor);
     Bounds {
         impulsive,
-        finite_push: impulsive * finite_push_factor(omega, duration),
+        finite_push: impulsive * factor,
+        torque_limited,
         one_step: None,
         n_step: None,
     }

@@ -15,6 +15,7 @@
 //! # }
 //! ```
 
+pub mod actuated_reach;
 pub mod bench;
 pub mod bounds;
 pub mod faults;

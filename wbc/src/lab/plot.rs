@@ -66,6 +66,11 @@ fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Err
         .draw_series(LineSeries::new(curve(&|d| d.bound_ns), RED.stroke_width(2)))?
         .label("finite-push 0-step bound (LIP, CoP at the edge during the push)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    let torque_limited = curve(&|d| d.bound_torque_limited_ns);
+    chart
+        .draw_series(LineSeries::new(torque_limited, MAGENTA.stroke_width(2)))?
+        .label("torque-limited finite-push bound (the CoPs the legs can carry)")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], MAGENTA));
     let impulsive = curve(&|d| d.bound_impulsive_ns);
     chart
         .draw_series(LineSeries::new(impulsive, ORANGE.stroke_width(1)))?

@@ -84,6 +84,10 @@ pub struct DirectionResult {
     pub bound_impulsive_ns: f64,
     /// survived / impulsive bound.
     pub ratio_impulsive: f64,
+    /// Torque-limited finite-push bound (N·s): the CoP's reach limited by what the legs carry.
+    pub bound_torque_limited_ns: f64,
+    /// survived / torque-limited bound.
+    pub ratio_torque_limited: f64,
     /// 1-step capture bound (with stepping; `None` for the ankle strategy).
     pub bound_one_step_ns: Option<f64>,
     /// survived / 1-step bound.
@@ -180,6 +184,8 @@ fn bisect(
         ratio: ratio(bound),
         bound_impulsive_ns: bounds.impulsive,
         ratio_impulsive: ratio(bounds.impulsive),
+        bound_torque_limited_ns: bounds.torque_limited,
+        ratio_torque_limited: ratio(bounds.torque_limited),
         bound_one_step_ns: bounds.one_step,
         ratio_one_step: bounds.one_step.map(ratio),
         steps: 0,
@@ -224,12 +230,12 @@ pub fn write_outputs(result: &SweepResult, dir: &Path) -> Result<(), LabError> {
     std::fs::write(&path, json).map_err(|e| LabError::io(&path, e))?;
     let mut csv = String::from(
         "angle_deg,survived_ns,fell_ns,bound_ns,ratio,bound_impulsive_ns,ratio_impulsive,\
-         bound_one_step_ns,ratio_one_step,steps\n",
+         bound_torque_limited_ns,ratio_torque_limited,bound_one_step_ns,ratio_one_step,steps\n",
     );
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
     for d in &result.directions {
         csv.push_str(&format!(
-            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{}\n",
+            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{}\n",
             d.angle_deg,
             d.survived_ns,
             d.fell_ns,
@@ -237,6 +243,8 @@ pub fn write_outputs(result: &SweepResult, dir: &Path) -> Result<(), LabError> {
             d.ratio,
             d.bound_impulsive_ns,
             d.ratio_impulsive,
+            d.bound_torque_limited_ns,
+            d.ratio_torque_limited,
             opt(d.bound_one_step_ns),
             opt(d.ratio_one_step),
             d.steps
