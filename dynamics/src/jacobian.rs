@@ -8,7 +8,7 @@ use crate::data::Data;
 use crate::kinematics::{frame_acceleration_local, frame_placement_of, frame_velocity_local};
 use crate::model::Model;
 use crate::spatial::Motion;
-use nalgebra::{Matrix6xX, Vector3, Vector6};
+use nalgebra::{DMatrix, Matrix6xX, Vector3, Vector6};
 
 /// In which frame a Jacobian or a frame velocity/acceleration is expressed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,6 +53,25 @@ pub fn frame_jacobian(
         let dst = &mut o[6 * d..6 * d + 6];
         dst[..3].copy_from_slice(l.as_slice());
         dst[3..].copy_from_slice(a.as_slice());
+    }
+}
+
+/// The 3 × nv Jacobian of a point rigidly attached to a frame, from the frame's
+/// [`ReferenceFrame::LocalWorldAligned`] Jacobian `frame` and the point's offset `arm` from the
+/// frame origin in world axes: the point moves at `ṗ + ω × arm`, so `J_p = J_lin − [arm]× J_ang`.
+/// Writes `out` (3 × nv) in place, without allocating.
+pub fn point_jacobian_from_frame(
+    frame: &Matrix6xX<f64>,
+    arm: &Vector3<f64>,
+    out: &mut DMatrix<f64>,
+) {
+    for col in 0..frame.ncols() {
+        let lin = Vector3::new(frame[(0, col)], frame[(1, col)], frame[(2, col)]);
+        let ang = Vector3::new(frame[(3, col)], frame[(4, col)], frame[(5, col)]);
+        let v = lin - arm.cross(&ang);
+        out[(0, col)] = v.x;
+        out[(1, col)] = v.y;
+        out[(2, col)] = v.z;
     }
 }
 

@@ -10,6 +10,12 @@ use thiserror::Error;
 /// Why a mesh's vertices could not be read.
 #[derive(Debug, Error)]
 pub enum MeshError {
+    /// A URDF mesh filename that no search folder holds.
+    #[error("mesh {filename} not found (give --package-path)")]
+    NotFound {
+        /// The filename as the URDF states it.
+        filename: String,
+    },
     /// The file is missing or is not a valid mesh of its format.
     #[error("cannot read mesh {path}: {reason}")]
     Read {

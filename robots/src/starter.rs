@@ -4,7 +4,7 @@
 //! as commented TOML that [`crate::parse_config`] reads back.
 
 use crate::contact_geometry::BOTTOM_TOLERANCE;
-use crate::meshes::{mesh_vertices, MeshSearch};
+use crate::meshes::{mesh_vertices, MeshError, MeshSearch};
 use crate::ConfigError;
 use dynamics::{BuildOptions, Model};
 use nalgebra::{Rotation3, Vector3};
@@ -148,12 +148,12 @@ fn primitive_points(link: &urdf_rs::Link, up: &Vector3<f64>) -> Vec<Vector3<f64>
 type LinkMesh = (Vec<Vector3<f64>>, String);
 
 /// The mesh vertices of a link in its frame: its collision meshes, else its visual meshes (each
-/// scaled and placed by its `origin`), with the first mesh file's name; `Err` says why a mesh
-/// named by the link could not be read; `Ok(None)` when the link names no mesh.
+/// scaled and placed by its `origin`), with the first mesh file's name; `Err` when a mesh
+/// named by the link cannot be found or read; `Ok(None)` when the link names no mesh.
 fn link_mesh_vertices(
     link: &urdf_rs::Link,
     meshes: &MeshSearch,
-) -> Result<Option<LinkMesh>, String> {
+) -> Result<Option<LinkMesh>, MeshError> {
     let collision: Vec<_> = link
         .collision
         .iter()
@@ -178,8 +178,10 @@ fn link_mesh_vertices(
         };
         let path = meshes
             .resolve(filename)
-            .ok_or_else(|| format!("mesh {filename} not found (give --package-path)"))?;
-        let vertices = mesh_vertices(&path).map_err(|e| e.to_string())?;
+            .ok_or_else(|| MeshError::NotFound {
+                filename: filename.clone(),
+            })?;
+        let vertices = mesh_vertices(&path)?;
         let scale = scale
             .map(|s| Vector3::from(*s))
             .unwrap_or(Vector3::repeat(1.0));
@@ -245,11 +247,56 @@ fn is_ancestor(model: &Model, a: usize, b: usize) -> bool {
     false
 }
 
-/// The feet: per moving body, the link that reaches lowest, among those within
-/// [`FOOT_TOLERANCE`] of the lowest link; a link's lowest point is that of its primitive
-/// collision geometry, else of its mesh, else its origin. A link with no geometry and no mass
-/// (a sensor or marker frame) is no foot, and neither is a body with a foot below it in its
-/// chain (the distal link is the foot).
+/// A link placed at `m` as a foot, with the height of its lowest point: that of its primitive
+/// collision geometry, else of its mesh, else its origin; `None` for a link with neither geometry
+/// nor mass (a sensor or marker frame).
+fn foot_candidate(
+    link: &urdf_rs::Link,
+    m: &dynamics::Se3,
+    meshes: &MeshSearch,
+) -> Option<(f64, Foot)> {
+    let up = m.rotation.transpose() * Vector3::z();
+    let prim = primitive_points(link, &up);
+    let (mut sole, mut mesh_note, mut mesh_file, mut local) = (None, None, None, prim.clone());
+    if prim.is_empty() {
+        match link_mesh_vertices(link, meshes) {
+            Ok(Some((vertices, file))) if !vertices.is_empty() => {
+                sole = mesh_sole(m, &vertices, &file);
+                local = vertices;
+                mesh_file = Some(file);
+            }
+            Ok(_) if link.inertial.mass.value <= 0.0 => return None,
+            Ok(_) => {}
+            Err(e) => mesh_note = Some(e.to_string()),
+        }
+    }
+    if local.is_empty() {
+        local.push(Vector3::zeros());
+    }
+    let (z, lowest) = local
+        .iter()
+        .map(|p| (m.act_point(p).z, *p))
+        .min_by(|a, b| a.0.total_cmp(&b.0))?;
+    let points = prim
+        .iter()
+        .filter(|p| m.act_point(p).z <= z + BOTTOM_TOLERANCE)
+        .count();
+    Some((
+        z,
+        Foot {
+            link: link.name.clone(),
+            points,
+            lowest,
+            sole,
+            mesh_note,
+            mesh_file,
+        },
+    ))
+}
+
+/// The feet: per moving body, the link that reaches lowest ([`foot_candidate`]), among those
+/// within [`FOOT_TOLERANCE`] of the lowest link; a body with a foot below it in its chain is no
+/// foot (the distal link is).
 fn find_feet(
     model: &Model,
     robot: &urdf_rs::Robot,
@@ -270,50 +317,9 @@ fn find_feet(
             continue;
         };
         let m = dynamics::kinematics::frame_placement_of(model, &data, f);
-        let up = m.rotation.transpose() * Vector3::z();
-        let prim = primitive_points(link, &up);
-        let (mut sole, mut mesh_note, mut mesh_file, mut local) = (None, None, None, prim.clone());
-        if prim.is_empty() {
-            match link_mesh_vertices(link, meshes) {
-                Ok(Some((vertices, file))) if !vertices.is_empty() => {
-                    sole = mesh_sole(&m, &vertices, &file);
-                    local = vertices;
-                    mesh_file = Some(file);
-                }
-                Ok(_) if link.inertial.mass.value <= 0.0 => continue,
-                Ok(_) => {}
-                Err(note) => mesh_note = Some(note),
-            }
+        if let Some((z, foot)) = foot_candidate(link, &m, meshes) {
+            found.push((body, z, foot));
         }
-        if local.is_empty() {
-            local.push(Vector3::zeros());
-        }
-        let (z, lowest) = local.iter().map(|p| (m.act_point(p).z, *p)).fold(
-            (f64::INFINITY, Vector3::zeros()),
-            |a, b| {
-                if b.0 < a.0 {
-                    b
-                } else {
-                    a
-                }
-            },
-        );
-        let near = prim
-            .iter()
-            .filter(|p| m.act_point(p).z <= z + BOTTOM_TOLERANCE)
-            .count();
-        found.push((
-            body,
-            z,
-            Foot {
-                link: link.name.clone(),
-                points: near,
-                lowest,
-                sole,
-                mesh_note,
-                mesh_file,
-            },
-        ));
     }
     let ground = found.iter().map(|f| f.1).fold(f64::INFINITY, f64::min);
     let mut feet: BTreeMap<usize, (f64, Foot)> = BTreeMap::new();

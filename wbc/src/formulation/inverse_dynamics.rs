@@ -394,15 +394,7 @@ fn fill_contacts(st: &mut StackedProblem, model: &Model, data: &Data, contacts: 
         let (n, t1, t2) = c.normal_and_tangents(model, data);
         for (k, local) in c.local_points().iter().enumerate() {
             let arm = rotation * local;
-            let jp = &mut st.point_jacobians[p];
-            for col in 0..nv {
-                let lin = Vector3::new(jf[(0, col)], jf[(1, col)], jf[(2, col)]);
-                let ang = Vector3::new(jf[(3, col)], jf[(4, col)], jf[(5, col)]);
-                let v = lin - arm.cross(&ang);
-                jp[(0, col)] = v.x;
-                jp[(1, col)] = v.y;
-                jp[(2, col)] = v.z;
-            }
+            dynamics::jacobian::point_jacobian_from_frame(jf, &arm, &mut st.point_jacobians[p]);
             st.point_body[p] = body;
             st.point_frames[p] = [n, t1, t2];
             st.mu[p] = c.mu;

@@ -22,7 +22,7 @@
 //! deceleration is largest: a posture that changes during the recovery, and the arms' and
 //! trunk's angular momentum, are not counted (as they are not in the pendulum bound).
 
-use clarabel::algebra::CscMatrix;
+use crate::solvers::conic::dense_to_csc;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
@@ -64,14 +64,9 @@ pub fn actuated_reach(robot: &Robot, model: &dynamics::Model, u: &Vector2<f64>) 
         );
         let placement = dynamics::kinematics::frame_placement_of(model, &data, f);
         for p in cc.points() {
-            let arm = placement.rotation * p;
             let mut jp = DMatrix::zeros(3, model.nv);
-            for c in 0..model.nv {
-                let lin = Vector3::new(jf[(0, c)], jf[(1, c)], jf[(2, c)]);
-                let ang = Vector3::new(jf[(3, c)], jf[(4, c)], jf[(5, c)]);
-                let v = lin - arm.cross(&ang);
-                jp.set_column(c, &v);
-            }
+            let arm = placement.rotation * p;
+            dynamics::jacobian::point_jacobian_from_frame(&jf, &arm, &mut jp);
             jacobians.push(jp);
             mu.push(cc.friction);
         }
@@ -92,61 +87,59 @@ pub fn actuated_reach(robot: &Robot, model: &dynamics::Model, u: &Vector2<f64>) 
     let m_qdd: Vec<f64> = (0..model.nv)
         .map(|i| (0..3).map(|k| data.mass_matrix[(i, k)] * a_local[k]).sum())
         .collect();
-    // Decision x = [f_0 … f_{np−1} | d]; rows in clarabel's form A x + s = b.
+    // Decision x = [f_0 … f_{np−1} | d]; rows in clarabel's form A x + s = b. Row i of the
+    // generalised force `τ_i(f, d) = m_qdd_i d + g_i − Σ_p J_p,iᵀ f_p` has the coefficients
+    // `[−J_p,iᵀ … | m_qdd_i]` on x.
     let n = 3 * np + 1;
-    let mut rows: Vec<(Vec<(usize, f64)>, f64)> = Vec::new();
-    // Generalised force row i of the torque `τ_i(f, d) = m_qdd_i d + g_i − Σ J_p,iᵀ f_p`: its
-    // coefficients on x, and g_i.
-    let tau_row = |i: usize| -> Vec<(usize, f64)> {
-        let mut r: Vec<(usize, f64)> = Vec::new();
+    let limited: Vec<usize> = (0..model.n_actuated())
+        .filter(|&a| model.actuated_joint(a).effort_limit.is_finite())
+        .collect();
+    let (n_zero, n_nonneg) = (6, 2 * limited.len() + 1);
+    let mut a = DMatrix::zeros(n_zero + n_nonneg + 3 * np, n);
+    let mut b = vec![0.0; a.nrows()];
+    let tau_row = |a: &mut DMatrix<f64>, r: usize, i: usize, sign: f64| {
         for (p, jp) in jacobians.iter().enumerate() {
             for k in 0..3 {
-                r.push((3 * p + k, -jp[(k, i)]));
+                a[(r, 3 * p + k)] = -sign * jp[(k, i)];
             }
         }
-        r.push((3 * np, m_qdd[i]));
-        r
+        a[(r, 3 * np)] = sign * m_qdd[i];
     };
-    // Zero cone (A x = b): the base rows τ_i(f, d) = 0, i.e. −Σ J_p,iᵀ f_p + m_qdd_i d = −g_i.
-    for i in 0..6 {
-        rows.push((tau_row(i), -data.nle[i]));
+    // Zero cone (A x = b): the base rows τ_i(f, d) = 0.
+    for (i, b_i) in b.iter_mut().enumerate().take(n_zero) {
+        tau_row(&mut a, i, i, 1.0);
+        *b_i = -data.nle[i];
     }
-    let n_zero = rows.len();
-    // Nonnegative: ±τ_i ≤ τ_max,i, and d ≥ 0.
-    for a in 0..model.n_actuated() {
-        let limit = model.actuated_joint(a).effort_limit;
-        if !limit.is_finite() {
-            continue;
+    // Nonnegative (A x ≤ b): ±τ_i ≤ τ_max,i, and d ≥ 0.
+    let mut r = n_zero;
+    for &j in &limited {
+        let (i, limit) = (off + j, model.actuated_joint(j).effort_limit);
+        for sign in [1.0, -1.0] {
+            tau_row(&mut a, r, i, sign);
+            b[r] = limit - sign * data.nle[i];
+            r += 1;
         }
-        let i = off + a;
-        let r = tau_row(i);
-        rows.push((r.clone(), limit - data.nle[i]));
-        rows.push((
-            r.into_iter().map(|(c, v)| (c, -v)).collect(),
-            limit + data.nle[i],
-        ));
     }
-    rows.push((vec![(3 * np, -1.0)], 0.0));
-    let n_nonneg = rows.len() - n_zero;
+    a[(r, 3 * np)] = -1.0;
+    r += 1;
     // Friction cones: (μ f_z, f_x, f_y) ∈ SOC(3), i.e. A = −[μ e_z; e_x; e_y], b = 0.
     for (p, m) in mu.iter().enumerate() {
-        rows.push((vec![(3 * p + 2, -m)], 0.0));
-        rows.push((vec![(3 * p, -1.0)], 0.0));
-        rows.push((vec![(3 * p + 1, -1.0)], 0.0));
+        a[(r, 3 * p + 2)] = -m;
+        a[(r + 1, 3 * p)] = -1.0;
+        a[(r + 2, 3 * p + 1)] = -1.0;
+        r += 3;
     }
     let mut cones = vec![
         SupportedConeT::ZeroConeT(n_zero),
         SupportedConeT::NonnegativeConeT(n_nonneg),
     ];
     cones.extend((0..np).map(|_| SupportedConeT::SecondOrderConeT(3)));
-    let a = csc(rows.len(), n, rows.iter().map(|(r, _)| r.as_slice()));
-    let b: Vec<f64> = rows.iter().map(|(_, b)| *b).collect();
     // Maximise d, with a tiny force regulariser so that the optimum is unique (units: N⁻² against
     // metres; 1e-9 moves d by far less than a micrometre).
-    let regulariser: Vec<Vec<(usize, f64)>> = (0..n)
-        .map(|c| if c < 3 * np { vec![(c, 1e-9)] } else { vec![] })
-        .collect();
-    let p = csc(n, n, regulariser.iter().map(Vec::as_slice));
+    let mut p = DMatrix::zeros(n, n);
+    for c in 0..3 * np {
+        p[(c, c)] = 1e-9;
+    }
     let mut q = vec![0.0; n];
     q[3 * np] = -1.0;
     let settings = DefaultSettingsBuilder::default()
@@ -154,40 +147,19 @@ pub fn actuated_reach(robot: &Robot, model: &dynamics::Model, u: &Vector2<f64>) 
         .max_iter(100)
         .build()
         .ok()?;
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
+    let mut solver = DefaultSolver::new(
+        &dense_to_csc(&p),
+        &q,
+        &dense_to_csc(&a),
+        &b,
+        &cones,
+        settings,
+    )
+    .ok()?;
     solver.solve();
     let sol = &solver.solution;
     match sol.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => Some(sol.x[3 * np].max(0.0)),
         _ => None,
     }
-}
-
-/// A `rows × cols` CSC matrix from its rows (column index, value), for `P` (upper triangle as
-/// given) or `A`.
-fn csc<'a>(
-    nrows: usize,
-    ncols: usize,
-    rows: impl Iterator<Item = &'a [(usize, f64)]>,
-) -> CscMatrix<f64> {
-    let mut columns: Vec<Vec<(usize, f64)>> = vec![Vec::new(); ncols];
-    for (r, row) in rows.enumerate() {
-        for &(c, v) in row {
-            if v != 0.0 {
-                columns[c].push((r, v));
-            }
-        }
-    }
-    let mut colptr = Vec::with_capacity(ncols + 1);
-    let (mut rowval, mut nzval) = (Vec::new(), Vec::new());
-    colptr.push(0);
-    for col in &mut columns {
-        col.sort_by_key(|e| e.0);
-        for &(r, v) in col.iter() {
-            rowval.push(r);
-            nzval.push(v);
-        }
-        colptr.push(rowval.len());
-    }
-    CscMatrix::new(nrows, ncols, colptr, rowval, nzval)
 }

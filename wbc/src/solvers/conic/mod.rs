@@ -4,6 +4,8 @@
 //! problem shape, cached; its pattern and values come from one writer ([`rows`]).
 
 mod program;
+#[cfg(feature = "lab")]
+pub(crate) use program::dense_to_csc;
 pub mod rows;
 
 pub use program::ConicProgram;

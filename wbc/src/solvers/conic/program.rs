@@ -61,6 +61,16 @@ impl Pattern {
     }
 }
 
+/// A dense matrix as CSC, its nonzero entries the pattern (for one-off programs built outside the
+/// controller's fixed-pattern writer, such as [`crate::lab::actuated_reach`]).
+#[cfg(feature = "lab")]
+pub(crate) fn dense_to_csc(dense: &DMatrix<f64>) -> CscMatrix<f64> {
+    let pattern = Pattern::from_mask(&dense.map(|v| v != 0.0));
+    let mut values = vec![0.0; pattern.rowval.len()];
+    pattern.gather(dense, &mut values);
+    pattern.to_csc(&values)
+}
+
 /// Marks the positions the writer touches.
 struct PatternSink {
     a: DMatrix<bool>,
