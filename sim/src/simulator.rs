@@ -663,25 +663,51 @@ impl Simulator {
     /// The elastic energy stored in the contact law at the current state (J,
     /// [`crate::contact::contact_potential`]); with [`Simulator::energy`] the total energy of the
     /// plant.
+    ///
+    /// The law keeps its anchors lazily: the first evaluation at a state drags a sliding point's
+    /// anchor to the stretch the Coulomb cap leaves it, and touches a point down. The potential is
+    /// taken after that bookkeeping at this state (on a copy; the plant's states are untouched):
+    /// a foot that slid 0.26 mm within the last substep stores `μ f_n / k_t` of stretch, not the
+    /// 0.26 mm the next evaluation dissipates.
     pub fn contact_energy(&mut self) -> f64 {
-        if dynamics::update_placements(&self.model, &mut self.data, self.q.as_slice()).is_err() {
+        let zero = DVector::zeros(self.model.nv);
+        if dynamics::forward_kinematics(
+            &self.model,
+            &mut self.data,
+            self.q.as_slice(),
+            self.v.as_slice(),
+            zero.as_slice(),
+        )
+        .is_err()
+        {
             return f64::NAN;
         }
-        self.points
-            .iter()
-            .zip(&self.states)
-            .zip(&self.limits)
-            .map(|((p, s), lim)| {
-                let pw = self.data.o_m_i[p.body].act_point(&p.point);
-                crate::contact::contact_potential(
-                    &self.config.ground,
-                    &self.config.contact,
-                    lim,
-                    &pw,
-                    s,
-                )
-            })
-            .sum()
+        let mut total = 0.0;
+        for ((p, s), lim) in self.points.iter().zip(&self.states).zip(&self.limits) {
+            let o = &self.data.o_m_i[p.body];
+            let vb = &self.data.v[p.body];
+            let pw = o.act_point(&p.point);
+            let vw = o.rotation * (vb.linear + vb.angular.cross(&p.point));
+            let mu = p.friction.unwrap_or(self.config.ground.friction);
+            let mut now = *s;
+            contact_force(
+                &self.config.ground,
+                &self.config.contact,
+                lim,
+                mu,
+                &pw,
+                &vw,
+                &mut now,
+            );
+            total += crate::contact::contact_potential(
+                &self.config.ground,
+                &self.config.contact,
+                lim,
+                &pw,
+                &now,
+            );
+        }
+        total
     }
 
     /// Total spatial momentum `Σ oX*_i I_i v_i` (world axes, about the world origin).

@@ -367,14 +367,15 @@ proptest! {
     /// The contact law never creates energy: a passive Solo-12 (links of tens of grams, a 1 kg
     /// base) dropped onto its feet from up to 10 cm with random joint and base velocities bounces,
     /// slides and settles with its total energy (kinetic + gravity + the springs of the contact
-    /// law) never more than 10⁻³ of the energy in play above where it was one control period
-    /// before. The step resolves the contacts (20 substeps, 50 µs): what is left is the
-    /// integrator's error (worst 5·10⁻⁴ over these cases; 4·10⁻⁵ on frictionless ground). At the
-    /// default 1 ms step a 0.5 m/s foot impact is resolved by two or three steps and can gain
-    /// up to 0.2 of the energy in play (README, "The plant").
+    /// law) never more than 10⁻⁶ of the energy in play above where it was one control period
+    /// before, at the plant's default step (1 ms, the contact substeps the feet ask for). What is
+    /// left is the integrator's error: worst 3·10⁻¹¹ of it over 16 seeds (10⁻¹⁵, rounding, at 20
+    /// substeps). The anchors are counted as the law keeps them ([`Simulator::contact_energy`]):
+    /// counted stale, a foot sliding at 5 m/s when it touched down mid-period showed a spurious
+    /// 1.1·10⁻³ rise (seed 8452605731215772961).
     #[test]
     fn the_contact_law_never_creates_energy(seed: u64) {
-        let mut sim = solo12_on_its_feet(SimConfig { substeps: 20, ..SimConfig::default() });
+        let mut sim = solo12_on_its_feet(SimConfig::default());
         let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
         let mut q = dynamics::neutral(sim.model());
         for k in 7..19 {
@@ -406,7 +407,7 @@ proptest! {
         }
         prop_assert!(touched, "the feet never reached the ground");
         prop_assert!(
-            worst_rise <= 1e-3 * scale,
+            worst_rise <= 1e-6 * scale,
             "energy rose by {worst_rise:.3e} J in a period (energy in play {scale:.3} J)"
         );
     }
