@@ -6,6 +6,7 @@
 //! which a light foot that unloads in the plant cannot give (G1's unloaded foot slid 4 cm under a
 //! sideways push of 0.45 of the bound with the cone at zero, 1.4 cm with it at `f_min`).
 
+use crate::support::{update_lifted, Support, DEFAULT_LIFT_HEIGHT, LIFT_LOOKAHEAD};
 use dynamics::{frame_drift, frame_jacobian, Data, Model, ReferenceFrame};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
@@ -33,6 +34,11 @@ pub struct Ramp {
 /// (8-direction sweep, ratio to the finite-push bound): sideways 0.45 without it, 0.52 at 30,
 /// 0.80 at 100 and 300.
 pub const CONTACT_KP: f64 = 100.0;
+
+/// The default weight of a rolling contact's flattening cost ([`Contact::roll_weight`]): the
+/// torso task's (its rows are angular accelerations too), so that a foot rolled onto an edge is
+/// brought flat as firmly as the torso is held upright, and yields to the CoM.
+pub const ROLL_WEIGHT: f64 = 0.5;
 
 /// A contact between a robot frame and the environment.
 #[derive(Clone, Debug)]
@@ -69,7 +75,21 @@ pub struct Contact {
     /// A surface's contact normal and tangents in its frame, `[n, t₁, t₂]` (orthonormal;
     /// default the frame's z, x, y axes; see [`Contact::with_normal`]).
     pub local_axes: [Vector3<f64>; 3],
+    /// A surface point that rises more than this above its place at contact has lifted (m,
+    /// default [`DEFAULT_LIFT_HEIGHT`], infinite: never; [`crate::support::LIFT_HEIGHT`] turns the
+    /// rolling support on): its force bounds become zero and the motion rows hold what the
+    /// bearing points can ([`crate::support`]).
+    pub lift_height: f64,
+    /// Weight of the cost that brings a rolling foot flat again (default [`ROLL_WEIGHT`]): the
+    /// free rotations' rows of the flat contact, `a_kᵀ J_ang q̈ = a_kᵀ(k_p e − J̇v − k_d ω)` for each
+    /// free axis `a_k`, as a least-squares cost instead of a constraint.
+    pub roll_weight: f64,
+    lifted: u64,
+    free_axes: [Option<Vector3<f64>>; 2],
+    free_targets: [f64; 2],
+    support: Support,
     jac: Matrix6xX<f64>,
+    motion: Matrix6xX<f64>,
 }
 
 impl Contact {
@@ -99,7 +119,14 @@ impl Contact {
             },
             ramp_from: Vec::new(),
             local_axes: [Vector3::z(), Vector3::x(), Vector3::y()],
+            lift_height: DEFAULT_LIFT_HEIGHT,
+            roll_weight: ROLL_WEIGHT,
+            lifted: 0,
+            free_axes: [None, None],
+            free_targets: [0.0; 2],
+            support: Support::Flat,
             jac: Matrix6xX::zeros(model.nv),
+            motion: Matrix6xX::zeros(model.nv),
         }
     }
 
@@ -142,9 +169,15 @@ impl Contact {
         }
     }
 
-    /// Writes this tick's frame Jacobian (LOCAL_WORLD_ALIGNED) into the contact's buffer and returns
-    /// the motion rows' right-hand side `−J̇ v − k_d J v + k_p e` (6 entries; the first 3 for a
-    /// point), taking the [`Contact::reference`] placement at the first call.
+    /// Writes this tick's frame Jacobian (LOCAL_WORLD_ALIGNED) and motion rows into the contact's
+    /// buffers and returns the rows' right-hand side (6 entries; the first 3 for a point), taking
+    /// the [`Contact::reference`] placement at the first call.
+    ///
+    /// Flat ([`Support::Flat`]), the rows are the frame's, `J q̈ = −J̇ v − k_d J v + k_p e`. A
+    /// surface whose bearing points are an edge or a corner ([`crate::support`]) holds that
+    /// pivot instead, at world arm `r = R p_pivot`: linear rows `J_lin − [r]× J_ang` with the
+    /// pivot's drift `a_lin + α × r + ω × (ω × r)`, velocity `v + ω × r` and error from its
+    /// place at contact, and the angular rows in a basis whose free axes' rows are zero.
     pub fn update(&mut self, model: &Model, data: &Data) -> [f64; 6] {
         frame_jacobian(
             model,
@@ -159,11 +192,84 @@ impl Contact {
             dynamics::frame_velocity(model, data, self.frame, ReferenceFrame::LocalWorldAligned)
                 .to_vector();
         let m = dynamics::kinematics::frame_placement_of(model, data, self.frame);
-        let (p0, r0) = *self.reference.get_or_insert((m.translation, m.rotation));
+        let (p0, r0) = match self.reference {
+            Some(r) => r,
+            None => {
+                self.lifted = 0;
+                *self.reference.insert((m.translation, m.rotation))
+            }
+        };
         let err = crate::frame::placement_error(&m, &p0, &r0);
         let mut rhs = [0.0; 6];
         for k in 0..6 {
             rhs[k] = self.kp * err[k] - drift[k] - self.kd * vel[k];
+        }
+        self.support = Support::Flat;
+        self.free_axes = [None, None];
+        if let ContactShape::Surface(points) = &self.shape {
+            let n0 = r0 * self.local_axes[0];
+            let (v_o, w_o) = (
+                Vector3::new(vel[0], vel[1], vel[2]),
+                Vector3::new(vel[3], vel[4], vel[5]),
+            );
+            let heights = points.iter().map(|p| {
+                let arm = m.rotation * p;
+                let rise = n0.dot(&(m.translation + arm - p0 - r0 * p));
+                rise + LIFT_LOOKAHEAD * n0.dot(&(v_o + w_o.cross(&arm))).abs()
+            });
+            self.lifted = update_lifted(self.lifted, heights, self.lift_height);
+            self.support = Support::of(points, self.lifted);
+        }
+        self.motion.copy_from(&self.jac);
+        let (pivot, free) = match self.support {
+            Support::Flat => return rhs,
+            Support::Edge { pivot, axis } => (pivot, [Some(m.rotation * axis), None]),
+            Support::Corner { pivot } => {
+                let [_, t1, t2] = self.local_axes;
+                (pivot, [Some(m.rotation * t1), Some(m.rotation * t2)])
+            }
+        };
+        let v3 = |x: &[f64; 6], o: usize| Vector3::new(x[o], x[o + 1], x[o + 2]);
+        let (v, w) = (
+            Vector3::new(vel[0], vel[1], vel[2]),
+            Vector3::new(vel[3], vel[4], vel[5]),
+        );
+        let (a_lin, alpha) = (
+            Vector3::new(drift[0], drift[1], drift[2]),
+            Vector3::new(drift[3], drift[4], drift[5]),
+        );
+        let arm = m.rotation * pivot;
+        let e_lin = p0 + r0 * pivot - (m.translation + arm);
+        let lin = self.kp * e_lin
+            - (a_lin + alpha.cross(&arm) + w.cross(&w.cross(&arm)))
+            - self.kd * (v + w.cross(&arm));
+        let ang = v3(&rhs, 3);
+        self.free_axes = free;
+        for (t, a) in self.free_targets.iter_mut().zip(free) {
+            *t = a.map_or(0.0, |a| a.dot(&ang));
+        }
+        // The angular rows in the basis [free axes…, held axes…].
+        let basis = rotation_basis(free);
+        for col in 0..self.jac.ncols() {
+            let jl = Vector3::new(self.jac[(0, col)], self.jac[(1, col)], self.jac[(2, col)]);
+            let ja = Vector3::new(self.jac[(3, col)], self.jac[(4, col)], self.jac[(5, col)]);
+            let jp = jl - arm.cross(&ja);
+            for k in 0..3 {
+                self.motion[(k, col)] = jp[k];
+                self.motion[(3 + k, col)] = if k < basis.1 {
+                    0.0
+                } else {
+                    basis.0[k].dot(&ja)
+                };
+            }
+        }
+        for k in 0..3 {
+            rhs[k] = lin[k];
+            rhs[3 + k] = if k < basis.1 {
+                0.0
+            } else {
+                basis.0[k].dot(&ang)
+            };
         }
         rhs
     }
@@ -171,6 +277,44 @@ impl Contact {
     /// The frame Jacobian of the last [`Contact::update`] (6 × nv, LOCAL_WORLD_ALIGNED).
     pub fn frame_jacobian(&self) -> &Matrix6xX<f64> {
         &self.jac
+    }
+
+    /// The motion rows of the last [`Contact::update`] (6 × nv; the first 3 for a point): the
+    /// frame Jacobian while flat, else the pivot's (see [`Contact::update`]).
+    pub fn motion_jacobian(&self) -> &Matrix6xX<f64> {
+        &self.motion
+    }
+
+    /// Adds the flattening cost of a rolling contact to a level's cost `½ xᵀH x + gᵀx` (q̈ block):
+    /// for each free axis `a` of the last [`Contact::update`], `½ w (aᵀJ_ang q̈ − b_a)²` with `b_a`
+    /// the flat contact's demand on that axis ([`Contact::roll_weight`]). Nothing while flat.
+    pub fn add_roll_cost(&self, h: &mut nalgebra::DMatrix<f64>, g: &mut nalgebra::DVector<f64>) {
+        let w = self.roll_weight;
+        for (a, b) in self.free_axes.iter().zip(self.free_targets) {
+            let Some(a) = a else { continue };
+            let row =
+                |c: usize| a.x * self.jac[(3, c)] + a.y * self.jac[(4, c)] + a.z * self.jac[(5, c)];
+            for i in 0..self.jac.ncols() {
+                let ai = w * row(i);
+                if ai == 0.0 {
+                    continue;
+                }
+                g[i] -= ai * b;
+                for j in 0..self.jac.ncols() {
+                    h[(i, j)] += ai * row(j);
+                }
+            }
+        }
+    }
+
+    /// What the bearing points held at the last [`Contact::update`].
+    pub fn support(&self) -> Support {
+        self.support
+    }
+
+    /// Whether point k had lifted at the last [`Contact::update`] (its force bounds are zero).
+    pub fn is_lifted(&self, k: usize) -> bool {
+        k < crate::support::MAX_TRACKED_POINTS && self.lifted & (1 << k) != 0
     }
 
     /// Upper bound of point k's normal force now: `scale · f_from,k` (`f_from` the force at the start
@@ -208,3 +352,21 @@ impl Contact {
 }
 
 static ORIGIN: Vector3<f64> = Vector3::new(0.0, 0.0, 0.0);
+
+/// An orthonormal basis of world axes whose first entries are the free axes given (one or two,
+/// orthonormal), and how many are free.
+fn rotation_basis(free: [Option<Vector3<f64>>; 2]) -> ([Vector3<f64>; 3], usize) {
+    match free {
+        [Some(a), Some(b)] => ([a, b, a.cross(&b)], 2),
+        [Some(a), None] | [None, Some(a)] => {
+            let seed = if a.x.abs() < 0.9 {
+                Vector3::x()
+            } else {
+                Vector3::y()
+            };
+            let b = (seed - a * a.dot(&seed)).normalize();
+            ([a, b, a.cross(&b)], 1)
+        }
+        [None, None] => ([Vector3::x(), Vector3::y(), Vector3::z()], 0),
+    }
+}

@@ -14,6 +14,7 @@ pub mod frame;
 pub mod joint_bounds;
 pub mod posture;
 pub mod reference;
+pub mod support;
 pub mod task;
 
 pub use actuation_bounds::{ActuationBounds, BoundsError};
@@ -24,4 +25,5 @@ pub use frame::{placement_error, FrameTask};
 pub use joint_bounds::{JointBounds, JointBoundsReport};
 pub use posture::PostureTask;
 pub use reference::{MinJerk, VectorReference};
+pub use support::Support;
 pub use task::{Task, TaskContext, TaskRows};

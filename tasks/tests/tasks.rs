@@ -258,3 +258,192 @@ fn contact_rows_pull_a_crept_foot_back_to_where_the_contact_was_made() {
     }
     assert!(ep.norm() > 5e-4, "the foot crept: {ep}");
 }
+
+/// The biped turned by `angle` about the line through its left sole's front corners (world
+/// axes), with velocity `v`: the sole rolls onto its front edge.
+fn rolled_on_front_edge(robot: &Robot, angle: f64) -> (DVector<f64>, Vector3<f64>, Vector3<f64>) {
+    let model = &robot.model;
+    let q0 = robot.standing_configuration();
+    let frame = model.frame_id(&robot.config.contacts[0].frame).unwrap();
+    let mut data = Data::new(model);
+    dynamics::update_placements(model, &mut data, q0.as_slice()).unwrap();
+    let m = dynamics::kinematics::frame_placement_of(model, &data, frame);
+    let pts = robot.config.contacts[0].points();
+    let (front_l, front_r) = (m.act_point(&pts[0]), m.act_point(&pts[1]));
+    let axis = (front_l - front_r).normalize();
+    let rot = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
+    let base_p = Vector3::new(q0[0], q0[1], q0[2]);
+    let base_r = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        q0[6], q0[3], q0[4], q0[5],
+    ));
+    let p = front_l + rot * (base_p - front_l);
+    let r = nalgebra::UnitQuaternion::from_rotation_matrix(&rot) * base_r;
+    let mut q = q0.clone();
+    q[0] = p.x;
+    q[1] = p.y;
+    q[2] = p.z;
+    let c = r.quaternion().coords;
+    q[3] = c[0];
+    q[4] = c[1];
+    q[5] = c[2];
+    q[6] = c[3];
+    (q, (front_l + front_r) / 2.0, axis)
+}
+
+/// A sole rolled onto its front edge (its back corners 5.6 mm up, past the 1 mm lift height),
+/// moving slowly:
+/// its back corners lift, the support is the front edge, and the motion rows hold the edge's
+/// midpoint — linear rows its Jacobian and drift `J̇_p v` (both checked by central differences
+/// along a random velocity, O(ε²) = 10⁻⁸) — and the two rotations orthogonal to the edge; the
+/// rotation about the edge has a zero row and is left to the flattening cost, `½ w (a·ω̇ − b)²`.
+#[test]
+fn a_sole_rolled_onto_its_front_edge_is_held_at_the_edge_and_free_to_roll_about_it() {
+    use tasks::Support;
+    let robot = biped();
+    let model = &robot.model;
+    let frame = model.frame_id(&robot.config.contacts[0].frame).unwrap();
+    let pts = robot.config.contacts[0].points();
+    let mut contact = tasks::Contact::new(
+        model,
+        "left",
+        frame,
+        tasks::ContactShape::Surface(pts.clone()),
+        0.8,
+        1.0,
+        1000.0,
+    );
+    contact.kp = 0.0;
+    contact.kd = 0.0;
+    assert_eq!(contact.lift_height, f64::INFINITY, "off by default");
+    contact.lift_height = tasks::support::LIFT_HEIGHT;
+    let mut data = Data::new(model);
+    let zero = vec![0.0; model.nv];
+    let q0 = robot.standing_configuration();
+    dynamics::compute_all_terms(model, &mut data, q0.as_slice(), &zero).unwrap();
+    contact.update(model, &data);
+    assert_eq!(contact.support(), Support::Flat);
+    let length = (pts[0] - pts[2]).norm();
+    let angle = 0.0056 / length;
+    let (q, pivot_world, axis_world) = rolled_on_front_edge(&robot, angle);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+    // Slow enough that the front corners' look-ahead, `T |ḣ|`, stays under the lift height.
+    let v = DVector::from_fn(model.nv, |_, _| rng.random_range(-0.05..0.05));
+    dynamics::compute_all_terms(model, &mut data, q.as_slice(), v.as_slice()).unwrap();
+    let rhs = contact.update(model, &data);
+    let Support::Edge { pivot, axis } = contact.support() else {
+        panic!("support {:?}", contact.support());
+    };
+    assert!(
+        (pivot - (pts[0] + pts[1]) / 2.0).norm() < 1e-12,
+        "pivot {pivot}"
+    );
+    assert!(axis.cross(&(pts[0] - pts[1])).norm() < 1e-9, "axis {axis}");
+    assert!(!contact.is_lifted(0) && !contact.is_lifted(1));
+    assert!(contact.is_lifted(2) && contact.is_lifted(3));
+    // The pivot's position and velocity at q ⊕ t v, by the frame's placement and twist.
+    let pivot_at = |t: f64, data: &mut Data| {
+        let mut qt = q.clone();
+        let dq = &v * t;
+        dynamics::integrate(model, q.as_slice(), dq.as_slice(), qt.as_mut_slice()).unwrap();
+        dynamics::compute_all_terms(model, data, qt.as_slice(), v.as_slice()).unwrap();
+        let m = dynamics::kinematics::frame_placement_of(model, data, frame);
+        let tw = dynamics::frame_velocity(
+            model,
+            data,
+            frame,
+            dynamics::ReferenceFrame::LocalWorldAligned,
+        );
+        let arm = m.rotation * pivot;
+        (
+            m.translation + arm,
+            tw.linear + tw.angular.cross(&arm),
+            tw.angular,
+        )
+    };
+    let eps = 1e-5;
+    let mut scratch = Data::new(model);
+    let (p_plus, v_plus, _) = pivot_at(eps, &mut scratch);
+    let (p_minus, v_minus, _) = pivot_at(-eps, &mut scratch);
+    let (p_now, _, omega) = pivot_at(0.0, &mut scratch);
+    assert!(
+        (p_now - pivot_world).norm() < 1e-12,
+        "pivot at {p_now} vs {pivot_world}"
+    );
+    let velocity = (p_plus - p_minus) / (2.0 * eps);
+    let drift = (v_plus - v_minus) / (2.0 * eps);
+    let rows = contact.motion_jacobian();
+    let jv = rows * &v;
+    for k in 0..3 {
+        assert!(
+            (jv[k] - velocity[k]).abs() < 1e-8,
+            "row {k}: {} vs {}",
+            jv[k],
+            velocity[k]
+        );
+        assert!(
+            (rhs[k] + drift[k]).abs() < 1e-6,
+            "rhs {k}: {} vs {}",
+            rhs[k],
+            -drift[k]
+        );
+    }
+    // Angular rows: the free axis's is zero; the other two are ω's components across the edge.
+    assert!(rows.row(3).iter().all(|x| *x == 0.0) && rhs[3] == 0.0);
+    let a = axis_world.normalize();
+    let across = omega - a * a.dot(&omega);
+    assert!(((jv[4].powi(2) + jv[5].powi(2)).sqrt() - across.norm()).abs() < 1e-9);
+    // The flattening cost is the free rotation's: vᵀHv = w (a·ω)².
+    let mut h = nalgebra::DMatrix::zeros(model.nv, model.nv);
+    let mut g = DVector::zeros(model.nv);
+    contact.add_roll_cost(&mut h, &mut g);
+    let quad = v.dot(&(&h * &v));
+    let expected = contact.roll_weight * a.dot(&omega).powi(2);
+    assert!(
+        (quad - expected).abs() < 1e-9 * expected.max(1.0),
+        "{quad} vs {expected}"
+    );
+    // Back on the ground (below half the lift height), the sole is flat again.
+    let (q_back, _, _) = rolled_on_front_edge(&robot, 0.0004 / length);
+    dynamics::compute_all_terms(model, &mut data, q_back.as_slice(), &zero).unwrap();
+    contact.update(model, &data);
+    assert_eq!(contact.support(), Support::Flat);
+    assert!(!contact.is_lifted(2) && !contact.is_lifted(3));
+}
+
+/// The support of a rectangle's corners (front-left, front-right, back-left, back-right) by
+/// which have lifted: one corner lifted leaves three — flat; two adjacent, an edge; two
+/// diagonal, the other diagonal; three, a corner; all four (a foot in the air) is held as made.
+#[test]
+fn a_soles_support_follows_its_bearing_corners() {
+    use tasks::Support;
+    let c = [
+        Vector3::new(0.1, 0.05, 0.0),
+        Vector3::new(0.1, -0.05, 0.0),
+        Vector3::new(-0.1, 0.05, 0.0),
+        Vector3::new(-0.1, -0.05, 0.0),
+    ];
+    assert_eq!(Support::of(&c, 0), Support::Flat);
+    assert_eq!(Support::of(&c, 0b0001), Support::Flat);
+    assert_eq!(Support::of(&c, 0b1111), Support::Flat);
+    let Support::Edge { pivot, axis } = Support::of(&c, 0b1100) else {
+        panic!()
+    };
+    assert!((pivot - Vector3::new(0.1, 0.0, 0.0)).norm() < 1e-15 && axis.x.abs() < 1e-15);
+    let Support::Edge { pivot, axis } = Support::of(&c, 0b0110) else {
+        panic!()
+    };
+    assert!(pivot.norm() < 1e-15 && axis.cross(&(c[0] - c[3])).norm() < 1e-15);
+    assert_eq!(Support::of(&c, 0b1110), Support::Corner { pivot: c[0] });
+    // Hysteresis: a point lifts above h_l and bears again below h_l / 2.
+    let h = tasks::support::LIFT_HEIGHT;
+    let up = tasks::support::update_lifted(0, [1.1 * h, 0.9 * h].into_iter(), h);
+    assert_eq!(up, 0b01);
+    assert_eq!(
+        tasks::support::update_lifted(up, [0.6 * h, 0.6 * h].into_iter(), h),
+        0b01
+    );
+    assert_eq!(
+        tasks::support::update_lifted(up, [0.4 * h, 0.6 * h].into_iter(), h),
+        0b00
+    );
+}

@@ -83,15 +83,16 @@ impl StackedProblem {
         }
         // Contact motion: J_c q̈ − s_c = r_c (s_c only in the relaxed problem).
         let motion_slack = &x[l.motion_slack()];
+        // Scaled by the row's terms, max(1, |r_c|, |s_c|): a relaxed row carrying a slack of
+        // 90 m/s² is met to clarabel's tolerance relative to that, not to |r_c|.
         for r in 0..if soft_rows { l.n_motion } else { 0 } {
-            let mut res = -self.motion_rhs[r] - motion_slack.get(r).copied().unwrap_or(0.0);
+            let slack = motion_slack.get(r).copied().unwrap_or(0.0);
+            let mut res = -self.motion_rhs[r] - slack;
             for (c, a) in qdd.iter().enumerate() {
                 res += self.motion_jacobian[(r, c)] * a;
             }
-            worst.note(
-                res.abs() / self.motion_rhs[r].abs().max(1.0),
-                "contact motion",
-            );
+            let scale = self.motion_rhs[r].abs().max(slack.abs()).max(1.0);
+            worst.note(res.abs() / scale, "contact motion");
         }
         for p in 0..l.np {
             let f = force(p);

@@ -271,6 +271,11 @@ impl InverseDynamics {
                 .task
                 .add_to_cost(entry.weight, &mut st.hessian, &mut st.gradient);
         }
+        if level == 0 {
+            for c in &self.contacts {
+                c.add_roll_cost(&mut st.hessian, &mut st.gradient);
+            }
+        }
         for i in 0..st.layout.nv {
             st.hessian[(i, i)] += qdd_regularization;
         }
@@ -380,10 +385,10 @@ fn fill_contacts(st: &mut StackedProblem, model: &Model, data: &Data, contacts: 
     for c in contacts.iter_mut() {
         let rhs = c.update(model, data);
         let body = model.frames[c.frame].parent.unwrap_or(0);
-        let jf = c.frame_jacobian();
+        let jm = c.motion_jacobian();
         for k in 0..c.n_motion_rows() {
             for col in 0..nv {
-                st.motion_jacobian[(r + k, col)] = jf[(k, col)];
+                st.motion_jacobian[(r + k, col)] = jm[(k, col)];
             }
             st.motion_rhs[r + k] = rhs[k];
             st.motion_body[r + k] = body;
@@ -392,14 +397,17 @@ fn fill_contacts(st: &mut StackedProblem, model: &Model, data: &Data, contacts: 
         // The frame's placement once per contact: each point's lever arm is R p_local.
         let rotation = dynamics::kinematics::frame_placement_of(model, data, c.frame).rotation;
         let (n, t1, t2) = c.normal_and_tangents(model, data);
+        let jf = c.frame_jacobian();
         for (k, local) in c.local_points().iter().enumerate() {
             let arm = rotation * local;
             dynamics::jacobian::point_jacobian_from_frame(jf, &arm, &mut st.point_jacobians[p]);
             st.point_body[p] = body;
             st.point_frames[p] = [n, t1, t2];
             st.mu[p] = c.mu;
-            st.fmin[p] = c.fmin * c.ramp.scale;
-            st.fmax[p] = c.max_normal_force(k);
+            // A lifted point carries nothing ([`tasks::support`]).
+            let bears = if c.is_lifted(k) { 0.0 } else { 1.0 };
+            st.fmin[p] = bears * c.fmin * c.ramp.scale;
+            st.fmax[p] = bears * c.max_normal_force(k);
             p += 1;
         }
     }

@@ -49,6 +49,14 @@ impl ActiveSet {
                 self.s[i * m + j] = xx + dot(ei, zj);
             }
         }
+        // A zero row (the free rotation of a rolling contact, `tasks::support`) constrains
+        // nothing: `S_ii = ‖L⁻¹e_i‖² + e_iᵀH_F⁻¹e_i` is zero exactly for it, and a unit pivot
+        // gives its multiplier the value zero (its right-hand side is zero).
+        for i in 0..m {
+            if self.s[i * m + i] == 0.0 {
+                self.s[i * m + i] = 1.0;
+            }
+        }
         cholesky(&mut self.s[..m * m], m)
     }
 

@@ -226,7 +226,9 @@ impl HqpSolver for ConicSolver {
         let i = self.program(model, problem);
         self.last = None;
         let info = self.cache[i].1.solve(model, problem, &self.deadline)?;
-        // Solved or AlmostSolved: accepted only when every row holds at the solution.
+        // Solved or AlmostSolved: accepted only when every row holds at the solution, its torques
+        // clamped to their limits as the command's will be.
+        self.cache[i].1.clamp_torques(problem);
         let violation = problem.violation(self.cache[i].1.solution());
         if !violation.acceptable() {
             return Err(SolveError::Violated {

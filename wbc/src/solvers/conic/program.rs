@@ -124,6 +124,7 @@ pub struct ConicProgram {
     cones: Vec<SupportedConeT<f64>>,
     solver: Option<DefaultSolver<f64>>,
     options: SolverOptions,
+    relaxed: bool,
 }
 
 impl ConicProgram {
@@ -161,6 +162,7 @@ impl ConicProgram {
             cones,
             solver: None,
             options,
+            relaxed: l.relaxed,
         }
     }
 
@@ -201,7 +203,7 @@ impl ConicProgram {
                     &self.a_pattern.to_csc(&self.a_vals),
                     &self.b,
                     &self.cones,
-                    super::clarabel_settings(&self.options),
+                    self.settings(),
                 )
                 .map_err(|e| SolveError::Clarabel {
                     stage: "setup",
@@ -235,6 +237,38 @@ impl ConicProgram {
             Ok(info)
         } else {
             Err(SolveError::Unsolved { info })
+        }
+    }
+
+    /// Clarabel's settings for this program ([`super::clarabel_settings`]). The relaxed problem
+    /// is feasible and bounded by construction ([`crate::formulation::Relaxation`]): a
+    /// certificate of infeasibility for it is an artefact of its scaling (slack penalties 10⁴
+    /// beside force weights 10⁻⁷; Romeo's rolled foot drew "primal infeasible" on tick after
+    /// tick), so its infeasibility tests are off (relative tolerances 0: the test
+    /// `‖Aᵀz‖ < −ε bᵀz` never holds) and it runs to a solution or its iteration limit.
+    fn settings(&self) -> clarabel::solver::DefaultSettings<f64> {
+        let mut s = super::clarabel_settings(&self.options);
+        if self.relaxed {
+            s.tol_infeas_rel = 0.0;
+            s.reduced_tol_infeas_rel = 0.0;
+        }
+        s
+    }
+
+    /// Projects the last solution's torques onto their box `|τ_i| ≤ τ_max,i` (the box of
+    /// `st`'s layout). An interior-point solution meets its rows to clarabel's tolerance relative
+    /// to the whole problem's scale, so a torque can sit a few 10⁻⁶ of its limit outside it; the
+    /// controller clamps every command it accepts, and this makes the constraint check judge the
+    /// torques that will be sent (the dynamics rows then carry the clamp, checked in their own
+    /// scale).
+    pub fn clamp_torques(&mut self, st: &StackedProblem) {
+        if let Some(s) = self.solver.as_mut() {
+            let range = st.layout.tau();
+            if let Some(tau) = s.solution.x.get_mut(range) {
+                for (t, m) in tau.iter_mut().zip(st.tau_max.iter()) {
+                    *t = t.clamp(-m, *m);
+                }
+            }
         }
     }
 
