@@ -8,7 +8,7 @@ use crate::data::Data;
 use crate::kinematics::{frame_acceleration_local, frame_placement_of, frame_velocity_local};
 use crate::model::Model;
 use crate::spatial::Motion;
-use nalgebra::{DMatrix, Matrix6xX, Vector3, Vector6};
+use nalgebra::{Dim, Dyn, Matrix, Matrix6xX, StorageMut, Vector3, Vector6};
 
 /// In which frame a Jacobian or a frame velocity/acceleration is expressed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -59,11 +59,12 @@ pub fn frame_jacobian(
 /// The 3 × nv Jacobian of a point rigidly attached to a frame, from the frame's
 /// [`ReferenceFrame::LocalWorldAligned`] Jacobian `frame` and the point's offset `arm` from the
 /// frame origin in world axes: the point moves at `ṗ + ω × arm`, so `J_p = J_lin − [arm]× J_ang`.
-/// Writes `out` (3 × nv) in place, without allocating.
-pub fn point_jacobian_from_frame(
+/// Writes the first three rows of `out` (3 × nv, or a view of three rows of a larger matrix) in
+/// place, without allocating.
+pub fn point_jacobian_from_frame<R: Dim, S: StorageMut<f64, R, Dyn>>(
     frame: &Matrix6xX<f64>,
     arm: &Vector3<f64>,
-    out: &mut DMatrix<f64>,
+    out: &mut Matrix<f64, R, Dyn, S>,
 ) {
     for col in 0..frame.ncols() {
         let lin = Vector3::new(frame[(0, col)], frame[(1, col)], frame[(2, col)]);

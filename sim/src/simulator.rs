@@ -45,6 +45,33 @@ impl ContactPoint {
             friction: None,
         })
     }
+
+    /// The point's world position and velocity, from the placements and body twists of
+    /// forward kinematics in `data`: `p = oMᵢ p_i`, `ṗ = R (vᵢ + ωᵢ × p_i)`.
+    fn world_state(&self, data: &Data) -> (Vector3<f64>, Vector3<f64>) {
+        let o = &data.o_m_i[self.body];
+        let vb = &data.v[self.body];
+        (
+            o.act_point(&self.point),
+            o.rotation * (vb.linear + vb.angular.cross(&self.point)),
+        )
+    }
+}
+
+/// The contact law at point `p` of a plant configured by `config` ([`contact_force`] with the
+/// point's friction, else the ground's), from forward kinematics in `data`; updates `state` and
+/// returns the force on the robot (world) and the point's world position.
+fn point_law(
+    config: &SimConfig,
+    p: &ContactPoint,
+    limits: &StabilityLimits,
+    data: &Data,
+    state: &mut ContactState,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let (pw, vw) = p.world_state(data);
+    let mu = p.friction.unwrap_or(config.ground.friction);
+    let f = contact_force(&config.ground, &config.contact, limits, mu, &pw, &vw, state);
+    (f, pw)
 }
 
 /// Simulator configuration.
@@ -584,23 +611,10 @@ impl Simulator {
             .zip(forces.iter_mut())
             .zip(&self.limits)
         {
-            let o = &data.o_m_i[p.body];
-            let vb = &data.v[p.body];
-            let pw = o.act_point(&p.point);
-            let vw = o.rotation * (vb.linear + vb.angular.cross(&p.point));
-            let mu = p.friction.unwrap_or(self.config.ground.friction);
-            let f = contact_force(
-                &self.config.ground,
-                &self.config.contact,
-                lim,
-                mu,
-                &pw,
-                &vw,
-                s,
-            );
+            let (f, _) = point_law(&self.config, p, lim, data, s);
             *out = f;
             if s.active {
-                let fl = o.rotation.tr_mul(&f);
+                let fl = data.o_m_i[p.body].rotation.tr_mul(&f);
                 self.fext[p.body] += Force::new(fl, p.point.cross(&fl));
             }
         }
@@ -684,21 +698,8 @@ impl Simulator {
         }
         let mut total = 0.0;
         for ((p, s), lim) in self.points.iter().zip(&self.states).zip(&self.limits) {
-            let o = &self.data.o_m_i[p.body];
-            let vb = &self.data.v[p.body];
-            let pw = o.act_point(&p.point);
-            let vw = o.rotation * (vb.linear + vb.angular.cross(&p.point));
-            let mu = p.friction.unwrap_or(self.config.ground.friction);
             let mut now = *s;
-            contact_force(
-                &self.config.ground,
-                &self.config.contact,
-                lim,
-                mu,
-                &pw,
-                &vw,
-                &mut now,
-            );
+            let (_, pw) = point_law(&self.config, p, lim, &self.data, &mut now);
             total += crate::contact::contact_potential(
                 &self.config.ground,
                 &self.config.contact,

@@ -186,11 +186,9 @@ impl Contact {
             ReferenceFrame::LocalWorldAligned,
             &mut self.jac,
         );
-        let drift =
-            frame_drift(model, data, self.frame, ReferenceFrame::LocalWorldAligned).to_vector();
+        let drift = frame_drift(model, data, self.frame, ReferenceFrame::LocalWorldAligned);
         let vel =
-            dynamics::frame_velocity(model, data, self.frame, ReferenceFrame::LocalWorldAligned)
-                .to_vector();
+            dynamics::frame_velocity(model, data, self.frame, ReferenceFrame::LocalWorldAligned);
         let m = dynamics::kinematics::frame_placement_of(model, data, self.frame);
         let (p0, r0) = match self.reference {
             Some(r) => r,
@@ -200,78 +198,79 @@ impl Contact {
             }
         };
         let err = crate::frame::placement_error(&m, &p0, &r0);
+        let (drift_v, vel_v) = (drift.to_vector(), vel.to_vector());
         let mut rhs = [0.0; 6];
         for k in 0..6 {
-            rhs[k] = self.kp * err[k] - drift[k] - self.kd * vel[k];
+            rhs[k] = self.kp * err[k] - drift_v[k] - self.kd * vel_v[k];
         }
-        self.support = Support::Flat;
-        self.free_axes = [None, None];
-        if let ContactShape::Surface(points) = &self.shape {
-            let n0 = r0 * self.local_axes[0];
-            let (v_o, w_o) = (
-                Vector3::new(vel[0], vel[1], vel[2]),
-                Vector3::new(vel[3], vel[4], vel[5]),
-            );
-            let heights = points.iter().map(|p| {
-                let arm = m.rotation * p;
-                let rise = n0.dot(&(m.translation + arm - p0 - r0 * p));
-                rise + LIFT_LOOKAHEAD * n0.dot(&(v_o + w_o.cross(&arm))).abs()
-            });
-            self.lifted = update_lifted(self.lifted, heights, self.lift_height);
-            self.support = Support::of(points, self.lifted);
-        }
-        self.motion.copy_from(&self.jac);
+        self.update_support(&m, &p0, &r0, &vel);
         let (pivot, free) = match self.support {
-            Support::Flat => return rhs,
+            Support::Flat => {
+                self.free_axes = [None, None];
+                return rhs;
+            }
             Support::Edge { pivot, axis } => (pivot, [Some(m.rotation * axis), None]),
             Support::Corner { pivot } => {
                 let [_, t1, t2] = self.local_axes;
                 (pivot, [Some(m.rotation * t1), Some(m.rotation * t2)])
             }
         };
-        let v3 = |x: &[f64; 6], o: usize| Vector3::new(x[o], x[o + 1], x[o + 2]);
-        let (v, w) = (
-            Vector3::new(vel[0], vel[1], vel[2]),
-            Vector3::new(vel[3], vel[4], vel[5]),
-        );
-        let (a_lin, alpha) = (
-            Vector3::new(drift[0], drift[1], drift[2]),
-            Vector3::new(drift[3], drift[4], drift[5]),
-        );
+        // The pivot's linear rows: its Jacobian, drift, velocity and error from its place at
+        // contact.
         let arm = m.rotation * pivot;
+        let w = vel.angular;
+        dynamics::jacobian::point_jacobian_from_frame(
+            &self.jac,
+            &arm,
+            &mut self.motion.fixed_rows_mut::<3>(0),
+        );
         let e_lin = p0 + r0 * pivot - (m.translation + arm);
         let lin = self.kp * e_lin
-            - (a_lin + alpha.cross(&arm) + w.cross(&w.cross(&arm)))
-            - self.kd * (v + w.cross(&arm));
-        let ang = v3(&rhs, 3);
+            - (drift.linear + drift.angular.cross(&arm) + w.cross(&w.cross(&arm)))
+            - self.kd * (vel.linear + w.cross(&arm));
+        // The angular rows in the basis [free axes…, held axes…]; the free ones are zero, their
+        // demand kept for the flattening cost.
+        let ang = Vector3::new(rhs[3], rhs[4], rhs[5]);
         self.free_axes = free;
         for (t, a) in self.free_targets.iter_mut().zip(free) {
             *t = a.map_or(0.0, |a| a.dot(&ang));
         }
-        // The angular rows in the basis [free axes…, held axes…].
-        let basis = rotation_basis(free);
+        let (basis, n_free) = rotation_basis(free);
         for col in 0..self.jac.ncols() {
-            let jl = Vector3::new(self.jac[(0, col)], self.jac[(1, col)], self.jac[(2, col)]);
             let ja = Vector3::new(self.jac[(3, col)], self.jac[(4, col)], self.jac[(5, col)]);
-            let jp = jl - arm.cross(&ja);
-            for k in 0..3 {
-                self.motion[(k, col)] = jp[k];
-                self.motion[(3 + k, col)] = if k < basis.1 {
-                    0.0
-                } else {
-                    basis.0[k].dot(&ja)
-                };
+            for (k, b) in basis.iter().enumerate() {
+                self.motion[(3 + k, col)] = if k < n_free { 0.0 } else { b.dot(&ja) };
             }
         }
-        for k in 0..3 {
+        for (k, b) in basis.iter().enumerate() {
             rhs[k] = lin[k];
-            rhs[3 + k] = if k < basis.1 {
-                0.0
-            } else {
-                basis.0[k].dot(&ang)
-            };
+            rhs[3 + k] = if k < n_free { 0.0 } else { b.dot(&ang) };
         }
         rhs
+    }
+
+    /// Which of a surface's points have lifted, from the frame's placement `m` and twist `vel`
+    /// (LOCAL_WORLD_ALIGNED) against its placement at contact `(p0, r0)`, and the support they
+    /// leave ([`crate::support`]); a point contact is always flat.
+    fn update_support(
+        &mut self,
+        m: &dynamics::spatial::Se3,
+        p0: &Vector3<f64>,
+        r0: &Matrix3<f64>,
+        vel: &dynamics::spatial::Motion,
+    ) {
+        let ContactShape::Surface(points) = &self.shape else {
+            self.support = Support::Flat;
+            return;
+        };
+        let n0 = r0 * self.local_axes[0];
+        let heights = points.iter().map(|p| {
+            let arm = m.rotation * p;
+            let rise = n0.dot(&(m.translation + arm - p0 - r0 * p));
+            rise + LIFT_LOOKAHEAD * n0.dot(&(vel.linear + vel.angular.cross(&arm))).abs()
+        });
+        self.lifted = update_lifted(self.lifted, heights, self.lift_height);
+        self.support = Support::of(points, self.lifted);
     }
 
     /// The frame Jacobian of the last [`Contact::update`] (6 × nv, LOCAL_WORLD_ALIGNED).
@@ -282,7 +281,10 @@ impl Contact {
     /// The motion rows of the last [`Contact::update`] (6 × nv; the first 3 for a point): the
     /// frame Jacobian while flat, else the pivot's (see [`Contact::update`]).
     pub fn motion_jacobian(&self) -> &Matrix6xX<f64> {
-        &self.motion
+        match self.support {
+            Support::Flat => &self.jac,
+            _ => &self.motion,
+        }
     }
 
     /// Adds the flattening cost of a rolling contact to a level's cost `½ xᵀH x + gᵀx` (q̈ block):
