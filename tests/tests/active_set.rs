@@ -77,9 +77,11 @@ fn difference(fast: &Controller, b: &Command, eps: f64) -> Difference {
 /// to ~1e-13 absolute in the dynamics rows, whose multipliers (the rows' prices, ~10) make that
 /// worth ~1e-12 of objective, as much as ε|J| itself. The active set's objective may not exceed
 /// clarabel's by more than 10 units (`OBJECTIVE_BOUND`, the same 10× allowance for clarabel's
-/// infeasibility as the metric's; measured: 0.03 with no minimum normal force, 3.1 on the biped
-/// with every corner's 1 % minimum load active, where clarabel's point is feasible to 3e-16
-/// relative and the two objectives differ by 4e-12 absolute). By strong convexity a feasible point's distance from the
+/// infeasibility as the metric's; measured with every corner's 1 % minimum load: 0.25 on the
+/// biped's closed loop, 0.002 on Talos's). It is the bound that caught an accepted boundary cone
+/// whose Newton curvature still pulled its force (10.6 units on Talos, clarabel's point feasible
+/// to 2e-15; see `ActiveSet::curvature_vanishes`). By strong convexity a feasible point's
+/// distance from the
 /// optimum in the cost's metric, `½‖y − y*‖²_H`, is at most its objective excess, so clarabel's point
 /// lies within a few ε|J| of the active set's (`METRIC_BOUND`, 10× for its residual
 /// infeasibility). In that metric the force split between the corners of one sole weighs only

@@ -2,7 +2,7 @@
 //! against every KKT condition of the conic program, and corrected (violated constraints added,
 //! wrong-sign multipliers dropped, boundary directions re-aimed) until it holds.
 
-use super::{ActiveSet, Bound, ConeState, Row, DUAL_TOL, ENTRY_CURVATURE, PRIMAL_TOL};
+use super::{ActiveSet, Bound, ConeState, Row, DUAL_TOL, ENTRY_CURVATURE, KKT_TOL, PRIMAL_TOL};
 use crate::formulation::{DecisionLayout, StackedProblem};
 use nalgebra::Vector3;
 
@@ -75,10 +75,32 @@ impl ActiveSet {
     /// Checks every KKT condition of the full problem at the current solution; returns true when
     /// all hold, else corrects the guess and returns false.
     pub(super) fn update_guess(&mut self, d: DecisionLayout, stack: &StackedProblem) -> bool {
+        // Before the multipliers update the curvatures for the next round.
+        let curvature = self.curvature_vanishes(d);
         let dual = self.check_multipliers(stack);
         let bounds = self.check_joint_bounds(d, stack);
         let points = self.check_points(d, stack);
-        dual && bounds && points
+        dual && bounds && points && curvature
+    }
+
+    /// Whether the Newton curvature of every boundary cone exerts no force at the solution:
+    /// `|κ_p t⊥ᵀf_p| ≤ KKT_TOL max(1, ‖c‖∞)`. The term `κ t⊥t⊥ᵀ` is part of the KKT system's
+    /// Hessian, not of the problem's, so the system's stationarity is the problem's only where it
+    /// vanishes (at the solution f_t lies along û, t⊥ᵀf = 0). Otherwise it is a penalty: a
+    /// cone that entered the boundary with the stiff [`ENTRY_CURVATURE`] and was settled within
+    /// 1e-9 of its direction pulled its force by κ t⊥ᵀf ≈ 1e-8, which the force weight
+    /// w_F = 1e-5 turns into a millinewton shift of the force split and an objective 1e-10 above
+    /// the optimum. Another round, with the curvature from the multiplier, removes it.
+    fn curvature_vanishes(&self, d: DecisionLayout) -> bool {
+        let scale = self.c[..d.ny()].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+        (0..d.np).all(|p| match self.cone[p] {
+            ConeState::Boundary(_) => {
+                let (t, f) = (&self.perp[p], &self.y[d.force(p)]);
+                let pull = self.curvature[p] * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
+                pull.abs() <= KKT_TOL * scale
+            }
+            _ => true,
+        })
     }
 
     /// Multiplier signs of the active rows, and the dual-cone condition at an apex.

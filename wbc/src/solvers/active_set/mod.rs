@@ -23,7 +23,8 @@
 //! linearisation at the current force is the supporting half-space row `∇φᵀ f = ûᵀ f_t − μ f_n = 0`
 //! (û = f_t/‖f_t‖), and the Lagrangian's curvature `ν ∇²φ = (ν/‖f_t‖) t⊥t⊥ᵀ` (t⊥ the tangent
 //! orthogonal to û) enters the point's 3 × 3 force Hessian; rounds repeat until û agrees with the
-//! solution's direction (quadratic convergence), where the row's KKT conditions are the cone's.
+//! solution's direction (quadratic convergence) and the curvature exerts no force there
+//! (`κ t⊥ᵀf ≈ 0`), where the row's KKT conditions are the cone's.
 //! ‖f_t‖ is taken as the radius the constraint gives, μ f_n (the same at the solution), and a cone
 //! that has just reached its boundary starts with a stiff curvature ([`ENTRY_CURVATURE`]) until its
 //! multiplier is known, so that its tangential force does not swing across on the first round.
