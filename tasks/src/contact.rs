@@ -76,8 +76,8 @@ pub struct Contact {
     /// default the frame's z, x, y axes; see [`Contact::with_normal`]).
     pub local_axes: [Vector3<f64>; 3],
     /// A surface point that rises more than this above its place at contact has lifted (m,
-    /// default [`DEFAULT_LIFT_HEIGHT`], infinite: never; [`crate::support::LIFT_HEIGHT`] turns the
-    /// rolling support on): its force bounds become zero and the motion rows hold what the
+    /// default [`DEFAULT_LIFT_HEIGHT`], 1 mm; `f64::INFINITY` turns the rolling support off): its
+    /// force bounds become zero and the motion rows hold what the
     /// bearing points can ([`crate::support`]).
     pub lift_height: f64,
     /// Weight of the cost that brings a rolling foot flat again (default [`ROLL_WEIGHT`]): the

@@ -30,14 +30,13 @@ use nalgebra::Vector3;
 /// across a loaded sole, well short of a roll.
 pub const LIFT_HEIGHT: f64 = 1e-3;
 
-/// The default lift height of a contact ([`crate::Contact::lift_height`]): infinite, the rolling
-/// support off. On at [`LIFT_HEIGHT`] it takes Romeo's front diagonals to zero failed ticks up to
-/// 0.75 of the bound, G1's back-diagonal pockets away and the biped's, Alexander's and Talos's
-/// 8-direction sweeps to 0.96–1.01, but it opens a pocket on G1's front diagonal (a fall at 0.8),
-/// and Talos needs the derived 1 % corner minimum with it (at its configured 1.25 N it slides
-/// 1.8 cm backward at 0.6), which moves one tick of the active set's closed-loop check past its
-/// bound against clarabel. Until those are understood it is a setting, not the default.
-pub const DEFAULT_LIFT_HEIGHT: f64 = f64::INFINITY;
+/// The default lift height of a contact ([`crate::Contact::lift_height`]): [`LIFT_HEIGHT`], the
+/// rolling support on (`f64::INFINITY` turns it off). On, Romeo's front diagonals have zero failed
+/// ticks up to 0.75 of the finite-push bound (one at 0.8–0.9, against two from 0.6 when off),
+/// G1's back-diagonal pockets are gone, and Talos recovers 0.9 of the bound in all 8 directions
+/// (4 when off: its diagonals fell from 0.6). It leaves one pocket, on G1's front diagonals (a
+/// fall at 0.8 of the bound, recovered at 0.75 and 0.9).
+pub const DEFAULT_LIFT_HEIGHT: f64 = LIFT_HEIGHT;
 
 /// The look-ahead of a point's rise (s): a point counts as `h + T |ḣ|` up, `ḣ` its speed along
 /// the contact normal. Rising, a foot that starts to roll (Romeo under a diagonal push: far

@@ -314,8 +314,11 @@ fn a_sole_rolled_onto_its_front_edge_is_held_at_the_edge_and_free_to_roll_about_
     );
     contact.kp = 0.0;
     contact.kd = 0.0;
-    assert_eq!(contact.lift_height, f64::INFINITY, "off by default");
-    contact.lift_height = tasks::support::LIFT_HEIGHT;
+    assert_eq!(
+        contact.lift_height,
+        tasks::support::LIFT_HEIGHT,
+        "on by default"
+    );
     let mut data = Data::new(model);
     let zero = vec![0.0; model.nv];
     let q0 = robot.standing_configuration();

@@ -47,24 +47,47 @@ pub fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), 
             dynamics::ReferenceFrame::LocalWorldAligned,
         )
         .to_vector();
-        let mut acc = &jac * &cmd.qdd + drift + vel * c.kd;
-        if let Some((p0, r0)) = c.reference {
-            let ep = p0 - m.translation;
-            let er = -dynamics::spatial::log3(&(m.rotation * r0.transpose()));
-            for r in 0..3 {
-                acc[r] -= c.kp * ep[r];
-                acc[3 + r] -= c.kp * er[r];
+        let (n, t1, t2) = c.normal_and_tangents(model, &data);
+        let tol = 1e-6 * (1.0 + drift.amax());
+        let (p0, r0) = c.reference.unwrap_or((m.translation, m.rotation));
+        let ep = p0 - m.translation;
+        let er = -dynamics::spatial::log3(&(m.rotation * r0.transpose()));
+        let acc = &jac * &cmd.qdd + drift;
+        let lin = |v: &nalgebra::Vector6<f64>| Vector3::new(v[0], v[1], v[2]);
+        let ang = |v: &nalgebra::Vector6<f64>| Vector3::new(v[3], v[4], v[5]);
+        let (alpha, omega) = (ang(&acc), ang(&vel));
+        // Rotation rows: α + k_d ω − k_p e_R along the held axes (all three while flat).
+        let rot = alpha + omega * c.kd - er * c.kp;
+        let (trans, free) = match c.support() {
+            // J q̈ + J̇ v + k_d J v − k_p e = 0, e the frame's error from the placement the contact
+            // holds.
+            tasks::support::Support::Flat => (lin(&acc) + lin(&vel) * c.kd - ep * c.kp, vec![]),
+            // A rolling sole holds its pivot (world arm r): its acceleration
+            // a + α × r + ω × (ω × r), velocity v + ω × r and error from its place at contact.
+            tasks::support::Support::Edge { pivot, .. }
+            | tasks::support::Support::Corner { pivot } => {
+                let r = m.rotation * pivot;
+                let a = lin(&acc) + alpha.cross(&r) + omega.cross(&omega.cross(&r));
+                let v = lin(&vel) + omega.cross(&r);
+                let e = p0 + r0 * pivot - (m.translation + r);
+                let free = match c.support() {
+                    tasks::support::Support::Edge { axis, .. } => vec![m.rotation * axis],
+                    _ => vec![t1, t2],
+                };
+                (a + v * c.kd - e * c.kp, free)
             }
-        }
-        for r in 0..c.n_motion_rows() {
-            if acc[r].abs() > 1e-6 * (1.0 + drift.amax()) {
+        };
+        let held = free.iter().fold(rot, |h, a| h - a * a.dot(&rot));
+        let residual = [trans.x, trans.y, trans.z, held.x, held.y, held.z];
+        for (r, res) in residual.iter().enumerate().take(c.n_motion_rows()) {
+            if res.abs() > tol {
                 return Err(format!(
-                    "contact {} acceleration row {r}: {:e}",
-                    c.name, acc[r]
+                    "contact {} acceleration row {r} ({:?}): {res:e}",
+                    c.name,
+                    c.support()
                 ));
             }
         }
-        let (n, _, _) = c.normal_and_tangents(model, &data);
         for (pk, p) in c.local_points().iter().enumerate() {
             let f = cmd.forces[k];
             let r = m.rotation * p;
@@ -77,14 +100,23 @@ pub fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), 
             let ft = (f - n * fnorm).norm();
             let scale = 1.0 + f.norm();
             // The cone's apex sits at the minimum normal force: ‖f_t‖ ≤ μ (f_n − f_min).
-            let fmin = c.fmin * c.ramp.scale;
+            let fmin = if c.is_lifted(pk) {
+                0.0
+            } else {
+                c.fmin * c.ramp.scale
+            };
             if ft > c.mu * (fnorm - fmin) + 1e-7 * scale {
                 return Err(format!(
                     "{} point {pk}: friction cone violated {ft} > {} · ({fnorm} − {fmin})",
                     c.name, c.mu
                 ));
             }
-            let fmax = c.max_normal_force(pk);
+            // A lifted point of a rolling sole carries nothing.
+            let fmax = if c.is_lifted(pk) {
+                0.0
+            } else {
+                c.max_normal_force(pk)
+            };
             if fnorm > fmax + 1e-7 * scale || fnorm < fmin - 1e-7 * scale {
                 return Err(format!(
                     "{} point {pk}: normal force {fnorm} outside bounds",

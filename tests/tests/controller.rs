@@ -368,3 +368,38 @@ fn unknown_names_are_errors() {
     let dup = PostureTask::new(&robot.model, robot.standing_configuration().as_slice(), 1.0);
     assert!(ctrl.add_task(Box::new(dup), 1.0).is_err());
 }
+
+/// A foot rolled onto its toe edge (its heel 5 mm up, `tasks::support`): the heel's points may
+/// carry nothing (f_max = 0), and clarabel's interior-point answer, which meets that bound only
+/// to its tolerance, is projected onto it before the constraint check — the command's heel
+/// forces are exactly zero, the toe carries, and every constraint holds.
+#[test]
+fn a_rolled_foot_s_lifted_points_carry_exactly_nothing_under_clarabel() {
+    let robot = biped();
+    let (mut ctrl, q0) = controller(&robot);
+    ctrl.settings.active_set = false;
+    let v = DVector::zeros(robot.model.nv);
+    ctrl.step(q0.as_slice(), v.as_slice()).unwrap();
+    // Ankle pitch: the sole rotates about the ankle, toe down into the ground, heel up.
+    let j = &robot.model.joints[robot.model.joint_id("l_ankle_pitch").unwrap()];
+    let mut q = q0.clone();
+    let heel = ctrl.contacts()[0].local_points()[2].x.abs();
+    q[j.idx_q] += 0.005 / heel;
+    let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap().clone();
+    assert!(cmd.status.is_solved(), "{:?}", cmd.status);
+    let c = &ctrl.contacts()[0];
+    let lifted: Vec<usize> = (0..4).filter(|&k| c.is_lifted(k)).collect();
+    assert!(!lifted.is_empty(), "the heel has lifted: {:?}", c.support());
+    for k in 0..4 {
+        if lifted.contains(&k) {
+            assert_eq!(cmd.forces[k], Vector3::zeros(), "lifted point {k}");
+        } else {
+            assert!(
+                cmd.forces[k].z > 1.0,
+                "bearing point {k}: {}",
+                cmd.forces[k].z
+            );
+        }
+    }
+    check_constraints(&ctrl, q.as_slice(), v.as_slice()).unwrap();
+}

@@ -5,8 +5,8 @@
 //! bound in each of 8 directions with zero QP failures (0.9 for Alexander, Romeo and Talos, 0.8
 //! for Go2 and ANYmal C, 0.75 for G1 and Solo-12, 0.7 for HyQ), and end pushes of 3 × the bound
 //! in a clean fall, never a blown-up state. What they do not yet do — 0.9 × the bound in every
-//! direction for every robot (the quadrupeds' diagonals, G1's back diagonals, Talos's
-//! diagonals) — is measured in the README, not asserted.
+//! direction for every robot (the quadrupeds' diagonals, a pocket on G1's front diagonals) — is
+//! measured in the README, not asserted.
 
 use robots::Robot;
 use std::path::PathBuf;
@@ -180,10 +180,10 @@ fn recovers_against(
 
 // The floors below sit under each robot's worst direction in the README's 8-direction sweep
 // (`wbc push-sweep --directions 8 --steps 6`, resolution 0.023 of the bound; pushes through the
-// CoM, the disturbance observer on): Go2 0.84–0.96, ANYmal C 0.84–0.94, HyQ 0.73–0.96, Romeo
-// 0.91–1.01, G1 0.94–0.96, Alexander 0.94–0.98, Talos 1.01–1.03, Solo-12 0.80–0.91. The bisection assumes that a robot
-// that recovers from a push recovers from every smaller one; a 0.05 grid from 0.6 to 0.95 finds
-// that G1's back diagonals break it (README, "The zoo").
+// CoM, the disturbance observer on, the rolling support on): Go2 0.84–0.96, ANYmal C 0.84–0.94,
+// HyQ 0.73–0.96, Romeo 0.91–1.01, G1 0.94–0.96, Alexander 0.94–1.01, Talos 0.96–1.01, Solo-12
+// 0.80–0.91. The bisection assumes that a robot that recovers from a push recovers from every
+// smaller one; the grid finds that G1's front diagonals break it (README, "The zoo").
 
 #[test]
 fn go2_and_anymal_c_recover_0_8_of_the_bound_in_eight_directions() {
@@ -192,9 +192,11 @@ fn go2_and_anymal_c_recover_0_8_of_the_bound_in_eight_directions() {
 }
 
 /// G1's light feet (47 g of effective mass under four sole points) recovered 0.40 sideways before
-/// the observer (pushed at the pelvis origin, 12 % above the CoM). Its back diagonals are not
-/// monotonic: on a 0.05 grid at 135° it recovers 0.6–0.75, 0.85 and 0.95, slides 2.5 cm at 0.8
-/// and falls at 0.9 (225°: falls at 0.9 only), so it is held at 0.75, below the first pocket.
+/// the observer (pushed at the pelvis origin, 12 % above the CoM). Its front diagonals are not
+/// monotonic: at 45° and 315° it recovers 0.6, 0.7 and 0.9 but falls at 0.8 (one sole rolls onto
+/// its heel, the other onto its toe, and the CoM tips over the diagonal line between them while
+/// the soles flatten too slowly), so it is held at 0.75, below the pocket. (With the rolling
+/// support off the pockets were on its back diagonals, at 0.8 and 0.9.)
 #[test]
 fn g1_recovers_0_75_of_the_bound_in_eight_directions() {
     recovers_up_to(&zoo_robot("g1"), &EIGHT, 0.75);
@@ -208,25 +210,22 @@ fn alexander_recovers_0_9_of_the_bound_in_eight_directions() {
     recovers_up_to(&zoo_robot("alexander"), &EIGHT, 0.9);
 }
 
-/// Not yet with zero QP failures: on its front diagonals (45°, 315°) at 0.6 and 0.7 of the bound
-/// one or two ticks of 3,600 are infeasible and repeat the last command (damped), a documented
-/// ceiling of 2 (0 at 0.8 and 0.9 and in the other directions).
+/// Not yet with zero QP failures: on its front diagonals (45°, 315°) at 0.8 and 0.9 of the bound
+/// one tick of 3,600 is infeasible — a heel point the plant has lifted still counts as bearing
+/// (under the 1 mm lift height), and the relaxation needs 50 m/s² of contact slack, over its
+/// 10 m/s² cap — and repeats the last command (damped): a documented ceiling of 1 (0 at 0.6 and
+/// 0.7 and in the other directions; with the rolling support off it was 2, at 0.6 and 0.7).
 #[test]
 fn romeo_recovers_0_9_of_the_bound_in_eight_directions() {
-    recovers_up_to_with_failed_ticks(&zoo_robot("romeo"), &EIGHT, 0.9, 2);
+    recovers_up_to_with_failed_ticks(&zoo_robot("romeo"), &EIGHT, 0.9, 1);
 }
 
-/// Talos (built-in; μ = 0.3) forward, backward and sideways. Not its diagonals: at 45° it falls
-/// from 0.6 of the bound (342 of 1,038 ticks infeasible, with or without the observer; at the
-/// torso frame's origin it recovers with 11) and at 315° slides 1.0 cm at 0.7, while 0.9 and 1.0
-/// recover in both — a documented gap (README, "The zoo").
+/// Talos (built-in; μ = 0.3). Its diagonals fell from 0.6 of the bound while the controller
+/// held a sole flat that the plant had tipped onto one corner (342 of 1,038 ticks infeasible at
+/// 45°); with the rolling support they recover.
 #[test]
-fn talos_recovers_0_9_of_the_bound_forward_backward_and_sideways() {
-    recovers_up_to(
-        &Robot::builtin("talos").unwrap(),
-        &[0.0, 90.0, 180.0, 270.0],
-        0.9,
-    );
+fn talos_recovers_0_9_of_the_bound_in_eight_directions() {
+    recovers_up_to(&Robot::builtin("talos").unwrap(), &EIGHT, 0.9);
 }
 
 #[test]

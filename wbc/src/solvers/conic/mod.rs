@@ -226,9 +226,9 @@ impl HqpSolver for ConicSolver {
         let i = self.program(model, problem);
         self.last = None;
         let info = self.cache[i].1.solve(model, problem, &self.deadline)?;
-        // Solved or AlmostSolved: accepted only when every row holds at the solution, its torques
-        // clamped to their limits as the command's will be.
-        self.cache[i].1.clamp_torques(problem);
+        // Solved or AlmostSolved: accepted only when every row holds at the solution, projected
+        // onto its torque limits and unloaded points as the command will be.
+        self.cache[i].1.project_onto_bounds(problem);
         let violation = problem.violation(self.cache[i].1.solution());
         if !violation.acceptable() {
             return Err(SolveError::Violated {

@@ -255,18 +255,29 @@ impl ConicProgram {
         s
     }
 
-    /// Projects the last solution's torques onto their box `|τ_i| ≤ τ_max,i` (the box of
-    /// `st`'s layout). An interior-point solution meets its rows to clarabel's tolerance relative
-    /// to the whole problem's scale, so a torque can sit a few 10⁻⁶ of its limit outside it; the
-    /// controller clamps every command it accepts, and this makes the constraint check judge the
-    /// torques that will be sent (the dynamics rows then carry the clamp, checked in their own
-    /// scale).
-    pub fn clamp_torques(&mut self, st: &StackedProblem) {
-        if let Some(s) = self.solver.as_mut() {
-            let range = st.layout.tau();
-            if let Some(tau) = s.solution.x.get_mut(range) {
-                for (t, m) in tau.iter_mut().zip(st.tau_max.iter()) {
-                    *t = t.clamp(-m, *m);
+    /// Projects the last solution onto the bounds that an interior point meets only to its
+    /// tolerance: the torques onto their box `|τ_i| ≤ τ_max,i`, and the force of a point that may
+    /// carry nothing (`f_max = 0`: lifted, or at the end of a break ramp) to exactly zero. An
+    /// interior-point solution meets its rows to clarabel's tolerance relative to the whole
+    /// problem's scale, so a torque can sit a few 10⁻⁶ of its limit outside it and an unloaded
+    /// point carry a micronewton (measured: 1.08·10⁻⁶ N on Romeo's lifted heel, over the check's
+    /// 10⁻⁶ N for a point of force below 1 N). The controller clamps every command it accepts,
+    /// and this makes the constraint check judge the command that will be sent (the dynamics
+    /// rows then carry the projection, checked in their own scale).
+    pub fn project_onto_bounds(&mut self, st: &StackedProblem) {
+        let Some(s) = self.solver.as_mut() else {
+            return;
+        };
+        let l = st.layout;
+        if let Some(tau) = s.solution.x.get_mut(l.tau()) {
+            for (t, m) in tau.iter_mut().zip(st.tau_max.iter()) {
+                *t = t.clamp(-m, *m);
+            }
+        }
+        for p in 0..l.np {
+            if st.fmax[p] <= 0.0 {
+                if let Some(f) = s.solution.x.get_mut(l.force(p)) {
+                    f.fill(0.0);
                 }
             }
         }
