@@ -8,7 +8,8 @@
 //! limits, an infeasible tick (Romeo, Talos: ankle roll at 2–9 rad/s under a diagonal push). A
 //! point *lifts* when its rise above where it was when the contact was made (along the contact
 //! normal, at the contact's reference placement), its speed looked ahead over [`LIFT_LOOKAHEAD`],
-//! `h + T |ḣ|`, passes the lift height `h_l`, and bears again below `h_l / 2` (hysteresis). The
+//! `h + T |ḣ|`, passes the lift height `h_l`, and bears again below [`LANDING_SHARE`] of it,
+//! `h_l / 4` (hysteresis). The
 //! points that still bear decide the support ([`Support::of`]):
 //!
 //! - all, or three not on one line: **flat**, the six rows as made;
@@ -32,7 +33,7 @@ pub const LIFT_HEIGHT: f64 = 1e-3;
 
 /// The default lift height of a contact ([`crate::Contact::lift_height`]): [`LIFT_HEIGHT`], the
 /// rolling support on (`f64::INFINITY` turns it off). On, Romeo's front diagonals have zero failed
-/// ticks up to 0.75 of the finite-push bound (one at 0.8–0.9, against two from 0.6 when off),
+/// ticks up to 0.9 of the finite-push bound (two from 0.6 when off),
 /// G1's back-diagonal pockets are gone, and Talos recovers 0.9 of the bound in all 8 directions
 /// (4 when off: its diagonals fell from 0.6). It leaves one pocket, on G1's front diagonals (a
 /// fall at 0.8 of the bound, recovered at 0.75 and 0.9).
@@ -47,6 +48,14 @@ pub const DEFAULT_LIFT_HEIGHT: f64 = LIFT_HEIGHT;
 /// bound at 135°), at 0 Romeo's landing foot fails 2 ticks. A corner settling as the CoP moves
 /// (mm/s) adds hundredths of a millimetre.
 pub const LIFT_LOOKAHEAD: f64 = 0.003;
+
+/// The share of the lift height below which a lifted point bears again (hysteresis): 0.25, a
+/// point back within the ±0.3 mm by which a loaded corner of the plant settles. At 0.5 a landing
+/// point counted as bearing while it was still 0.2 mm in the air and coming down at 0.1 m/s:
+/// the QP put 118 N on it at once, the ankle's torque slapped Romeo's sole down onto it and
+/// rocked it off the opposite corner (1–2 mm/ms), and the next tick's flat rows were infeasible
+/// (one failed tick at 45° and 315°, 0.8–0.9 of the bound; none at 0.25).
+pub const LANDING_SHARE: f64 = 0.25;
 
 /// Bearing points closer than this (m) count as one point: a corner.
 pub const CORNER_SPAN: f64 = 1e-3;
@@ -124,12 +133,16 @@ impl Support {
 
 /// Updates the lifted mask of a surface's points from their rise `heights[k]` (m) above their
 /// place at contact (looked ahead, `h + T |ḣ|`): a bearing point lifts above `lift_height`, a
-/// lifted one bears again below half of it.
+/// lifted one bears again below [`LANDING_SHARE`] of it.
 pub fn update_lifted(lifted: u64, heights: impl Iterator<Item = f64>, lift_height: f64) -> u64 {
     let mut out = 0;
     for (k, h) in heights.enumerate().take(MAX_TRACKED_POINTS) {
         let was = lifted & (1 << k) != 0;
-        let threshold = if was { 0.5 * lift_height } else { lift_height };
+        let threshold = if was {
+            LANDING_SHARE * lift_height
+        } else {
+            lift_height
+        };
         if h > threshold {
             out |= 1 << k;
         }

@@ -405,8 +405,8 @@ fn a_sole_rolled_onto_its_front_edge_is_held_at_the_edge_and_free_to_roll_about_
         (quad - expected).abs() < 1e-9 * expected.max(1.0),
         "{quad} vs {expected}"
     );
-    // Back on the ground (below half the lift height), the sole is flat again.
-    let (q_back, _, _) = rolled_on_front_edge(&robot, 0.0004 / length);
+    // Back on the ground (below a quarter of the lift height), the sole is flat again.
+    let (q_back, _, _) = rolled_on_front_edge(&robot, 0.0002 / length);
     dynamics::compute_all_terms(model, &mut data, q_back.as_slice(), &zero).unwrap();
     contact.update(model, &data);
     assert_eq!(contact.support(), Support::Flat);
@@ -437,16 +437,16 @@ fn a_soles_support_follows_its_bearing_corners() {
     };
     assert!(pivot.norm() < 1e-15 && axis.cross(&(c[0] - c[3])).norm() < 1e-15);
     assert_eq!(Support::of(&c, 0b1110), Support::Corner { pivot: c[0] });
-    // Hysteresis: a point lifts above h_l and bears again below h_l / 2.
+    // Hysteresis: a point lifts above h_l and bears again below h_l / 4.
     let h = tasks::support::LIFT_HEIGHT;
     let up = tasks::support::update_lifted(0, [1.1 * h, 0.9 * h].into_iter(), h);
     assert_eq!(up, 0b01);
     assert_eq!(
-        tasks::support::update_lifted(up, [0.6 * h, 0.6 * h].into_iter(), h),
+        tasks::support::update_lifted(up, [0.3 * h, 0.3 * h].into_iter(), h),
         0b01
     );
     assert_eq!(
-        tasks::support::update_lifted(up, [0.4 * h, 0.6 * h].into_iter(), h),
+        tasks::support::update_lifted(up, [0.2 * h, 0.3 * h].into_iter(), h),
         0b00
     );
 }

@@ -109,23 +109,7 @@ const EIGHT: [f64; 8] = [0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0];
 /// `share` itself: the bisection of a sweep assumes that a robot that recovers from a push
 /// recovers from every smaller one, and the grid checks it.
 fn recovers_up_to(robot: &Robot, directions: &[f64], share: f64) {
-    recovers_up_to_with_failed_ticks(robot, directions, share, 0);
-}
-
-/// [`recovers_up_to`] with at most `failed_ticks` QP failures per trial (a documented ceiling).
-fn recovers_up_to_with_failed_ticks(
-    robot: &Robot,
-    directions: &[f64],
-    share: f64,
-    failed_ticks: usize,
-) {
-    recovers_against(
-        robot,
-        directions,
-        share,
-        failed_ticks,
-        Yardstick::FinitePush,
-    );
+    recovers_against(robot, directions, share, 0, Yardstick::FinitePush);
 }
 
 /// The bound a share is of.
@@ -210,14 +194,13 @@ fn alexander_recovers_0_9_of_the_bound_in_eight_directions() {
     recovers_up_to(&zoo_robot("alexander"), &EIGHT, 0.9);
 }
 
-/// Not yet with zero QP failures: on its front diagonals (45°, 315°) at 0.8 and 0.9 of the bound
-/// one tick of 3,600 is infeasible — a heel point the plant has lifted still counts as bearing
-/// (under the 1 mm lift height), and the relaxation needs 50 m/s² of contact slack, over its
-/// 10 m/s² cap — and repeats the last command (damped): a documented ceiling of 1 (0 at 0.6 and
-/// 0.7 and in the other directions; with the rolling support off it was 2, at 0.6 and 0.7).
+/// With zero QP failures since the rolling support: without it, one or two ticks of 3,600 on its
+/// front diagonals (45°, 315°) at 0.6–0.7 of the bound were infeasible (its sole rolled while the
+/// QP held it flat), and with it landing at half the lift height, one at 0.8–0.9 (a corner loaded
+/// while still in the air; `tasks::support::LANDING_SHARE`).
 #[test]
 fn romeo_recovers_0_9_of_the_bound_in_eight_directions() {
-    recovers_up_to_with_failed_ticks(&zoo_robot("romeo"), &EIGHT, 0.9, 1);
+    recovers_up_to(&zoo_robot("romeo"), &EIGHT, 0.9);
 }
 
 /// Talos (built-in; μ = 0.3). Its diagonals fell from 0.6 of the bound while the controller
