@@ -188,6 +188,7 @@ fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
         "/plots/qp/iterations",
         "/plots/prediction/qdd",
         "/plots/prediction/foot/left_foot",
+        "/plots/support/left_foot",
     ] {
         assert!(
             rows.contains_key(path),
@@ -205,6 +206,10 @@ fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
         rows["/plots/qp/time_us"],
         ticks + 1,
         "one solve-time value per logged tick + names"
+    );
+    assert_eq!(
+        rows["/plots/support/left_foot"], ticks,
+        "one bearing-point count per logged tick"
     );
     assert!(rows.contains_key("/plots/torque/applied") && rows.contains_key("/plots/tracking"));
 }

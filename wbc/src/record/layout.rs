@@ -8,7 +8,7 @@ pub const FORCE_SCALE: f64 = 0.002;
 pub const PUSH_SCALE: f64 = 0.005;
 
 /// The plots of the default layout: (title, origin).
-const PLOTS: [(&str, &str); 8] = [
+const PLOTS: [(&str, &str); 9] = [
     ("QP time (µs)", "/plots/qp/time_us"),
     ("QP iterations and active set", "/plots/qp/iterations"),
     (
@@ -20,6 +20,10 @@ const PLOTS: [(&str, &str); 8] = [
     ("task errors", "/plots/tracking"),
     ("plant vs prediction", "/plots/prediction"),
     ("energy (J)", "/plots/energy"),
+    (
+        "bearing points per sole (fewer: rolling on an edge or corner)",
+        "/plots/support",
+    ),
 ];
 
 /// Where the 3-D view's eye starts (world, m): an orbital eye at `position` looking at

@@ -157,14 +157,20 @@ impl Recorder {
         }
     }
 
-    /// QP force arrows at each contact point (`world/contacts/<contact>_<k>`) and the plant's
-    /// (`world/contacts_sim/...`).
+    /// QP force arrows at each contact point (`world/contacts/<contact>_<k>`, grey on a point the
+    /// rolling support counts as lifted) and the plant's (`world/contacts_sim/...`); each sole's
+    /// number of bearing points (`plots/support/<contact>`, [`tasks::support`]).
     fn log_contacts(&self, frame: &TickFrame) {
         let (rec, ctrl) = (&self.rec, frame.controller);
         let (model, d) = (ctrl.model(), ctrl.data());
         let forces = &ctrl.command().forces;
         let mut p = 0;
         for c in ctrl.contacts() {
+            let bearing = (0..c.n_points()).filter(|&k| !c.is_lifted(k)).count();
+            let _ = rec.log(
+                format!("plots/support/{}", c.name),
+                &rerun::Scalars::single(bearing as f64),
+            );
             let placement = dynamics::kinematics::frame_placement_of(model, d, c.frame);
             for (k, local) in c.local_points().iter().enumerate() {
                 let name = format!("{}_{k}", c.name);
@@ -177,7 +183,11 @@ impl Recorder {
                         format!("world/contacts/{name}"),
                         &rerun::Arrows3D::from_vectors([v3(&(f * FORCE_SCALE))])
                             .with_origins([v3(&origin)])
-                            .with_colors([rerun::Color::from_rgb(60, 120, 255)]),
+                            .with_colors([if c.is_lifted(k) {
+                                rerun::Color::from_rgb(150, 150, 150)
+                            } else {
+                                rerun::Color::from_rgb(60, 120, 255)
+                            }]),
                     );
                 }
                 if let Some(fs) = frame.plant.and_then(|pl| pl.contact_forces.get(p)) {
