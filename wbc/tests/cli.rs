@@ -517,3 +517,44 @@ fn init_writes_a_config_that_balance_runs() {
     assert_eq!(j["recovered"], true, "{}", j["recovery"]);
     assert_eq!(j["qp_failures"], 0);
 }
+
+/// `wbc bench-tick --json` reports the tick times in order (median ≤ p99 ≤ p99.9 ≤ max, all
+/// positive) and how the ticks were solved: on the closed loop the active set settles nearly
+/// every tick, clarabel alone none, and a three-level hierarchy goes to clarabel (the active set
+/// solves single levels); an unsupported level count is a usage error.
+#[test]
+fn bench_tick_reports_percentiles_and_the_active_set_share() {
+    let bench = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["bench-tick", "--robot", "biped", "--json"];
+        args.extend_from_slice(extra);
+        if !extra.contains(&"--ticks") {
+            args.extend_from_slice(&["--ticks", "300"]);
+        }
+        let out = run_ok(args);
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let f = |j: &serde_json::Value, k: &str| j[k].as_f64().unwrap();
+    let fast = bench(&[]);
+    assert_eq!(fast["ticks"], 300);
+    assert_eq!(fast["failed_ticks"], 0);
+    let order = ["median_us", "p99_us", "p999_us", "max_us"];
+    for w in order.windows(2) {
+        assert!(
+            f(&fast, w[0]) > 0.0 && f(&fast, w[0]) <= f(&fast, w[1]),
+            "{fast}"
+        );
+    }
+    assert!(f(&fast, "active_set_share") >= 0.95, "{fast}");
+    let clarabel = bench(&["--solver", "clarabel", "--states", "random"]);
+    assert_eq!(f(&clarabel, "active_set_share"), 0.0);
+    assert_eq!(clarabel["failed_ticks"], 0);
+    let levels = bench(&["--levels", "3", "--ticks", "50"]);
+    assert_eq!(f(&levels, "active_set_share"), 0.0);
+    assert_eq!(levels["failed_ticks"], 0);
+    let out = wbc()
+        .args(["bench-tick", "--levels", "2", "--ticks", "5"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--levels"));
+}

@@ -65,6 +65,64 @@ pub fn bench_dynamics(
     Ok(ExitCode::SUCCESS)
 }
 
+/// `wbc bench-tick --states`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum TickStates {
+    /// A closed-loop push trial's sensed states, in order.
+    ClosedLoop,
+    /// Independent random perturbations of the standing posture.
+    Random,
+}
+
+/// `wbc bench-tick --solver`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum TickSolver {
+    /// The exact active set, clarabel where it does not settle.
+    ActiveSet,
+    /// Clarabel alone.
+    Clarabel,
+}
+
+/// `wbc bench-tick`.
+pub fn bench_tick(
+    robot: &robots::Robot,
+    states: TickStates,
+    levels: usize,
+    solver: TickSolver,
+    ticks: usize,
+    push: Option<f64>,
+    json: bool,
+) -> Result<ExitCode, CliError> {
+    use crate::lab::tick_bench::{bench_tick, StateSet, TickBenchOptions};
+    let weight = robot.model.total_mass() * -robot.model.gravity.z;
+    let opts = TickBenchOptions {
+        states: match states {
+            TickStates::ClosedLoop => StateSet::ClosedLoop,
+            TickStates::Random => StateSet::Random,
+        },
+        ticks,
+        levels,
+        active_set: matches!(solver, TickSolver::ActiveSet),
+        push: push.unwrap_or(0.1 * weight),
+    };
+    let r = bench_tick(robot, &opts)?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        println!(
+            "{} ticks: median {:.1} µs, p99 {:.1} µs, p99.9 {:.1} µs, max {:.1} µs; active set {:.1} %, {} failed",
+            r.ticks,
+            r.median_us,
+            r.p99_us,
+            r.p999_us,
+            r.max_us,
+            100.0 * r.active_set_share,
+            r.failed_ticks
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// `wbc ellipsoids`.
 pub fn ellipsoids(save: &Path, steps: usize) -> Result<ExitCode, CliError> {
     let model =

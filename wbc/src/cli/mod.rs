@@ -119,6 +119,30 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Time the control tick over a state set: median, p99, p99.9 and max µs, and the share the
+    /// active set settled.
+    BenchTick {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// The states: a closed-loop push trial replayed in order, or independent random states.
+        #[arg(long, value_enum, default_value = "closed-loop")]
+        states: commands::TickStates,
+        /// Strict levels of the default tasks: 1, or 3 (CoM and angular momentum; torso; posture).
+        #[arg(long, default_value_t = 1)]
+        levels: usize,
+        /// The solver tried first (clarabel decides what the active set does not settle).
+        #[arg(long, value_enum, default_value = "active-set")]
+        solver: commands::TickSolver,
+        /// Ticks timed.
+        #[arg(long, default_value_t = 2000)]
+        ticks: usize,
+        /// The closed-loop trial's lateral push (N, 0.1 s from 0.3 s); default 10 % of the weight.
+        #[arg(long)]
+        push: Option<f64>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Record the 2R arm's velocity and force ellipsoids across its workspace (Rerun file).
     Ellipsoids {
         /// Recording file.
@@ -208,6 +232,15 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             states,
             json,
         } => commands::bench_dynamics(&urdf, free_flyer, states, json),
+        Command::BenchTick {
+            robot,
+            states,
+            levels,
+            solver,
+            ticks,
+            push,
+            json,
+        } => commands::bench_tick(&robot.load()?, states, levels, solver, ticks, push, json),
         Command::Ellipsoids { save, steps } => commands::ellipsoids(&save, steps),
         Command::Soak { robot, ticks, seed } => {
             install_interrupt_handler();

@@ -27,6 +27,7 @@ pub mod scenario;
 pub mod soak;
 pub mod states;
 pub mod sweep;
+pub mod tick_bench;
 pub mod trial;
 
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -1,0 +1,113 @@
+//! `wbc bench-tick`: wall-clock times of the control tick (`Controller::step`: dynamics update,
+//! assembly, solve) over a state set, for users and scripts that time ticks without writing an
+//! example (the criterion benches in `wbc/benches/tick.rs` use the same state sets).
+
+use super::metrics::TickTimes;
+use super::states::{push_trial_states, random_standing_states, States};
+use super::{scenario, LabError};
+use crate::SolvePath;
+use robots::Robot;
+use serde::Serialize;
+use std::time::Instant;
+
+/// Which states the ticks are timed on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StateSet {
+    /// The sensed states of a closed-loop trial with a lateral push, replayed in order (what a
+    /// control loop sees: the active set warm-started tick to tick).
+    ClosedLoop,
+    /// Independent random perturbations of the standing posture (a stress set: each tick's guess
+    /// is the last, unrelated state's).
+    Random,
+}
+
+/// What to time.
+#[derive(Clone, Copy, Debug)]
+pub struct TickBenchOptions {
+    /// The state set.
+    pub states: StateSet,
+    /// Number of ticks timed.
+    pub ticks: usize,
+    /// Strict priority levels of the default tasks: 1 (all weighted in one level) or 3 (CoM and
+    /// angular momentum; torso; posture — the contacts are constraints of every level).
+    pub levels: usize,
+    /// Whether the exact active set is tried first (else clarabel alone).
+    pub active_set: bool,
+    /// The closed-loop trial's push (N, along world y on the torso from 0.3 s for 0.1 s).
+    pub push: f64,
+}
+
+/// The tick times of a run (µs) and how the ticks were solved.
+#[derive(Clone, Debug, Serialize)]
+pub struct TickBench {
+    /// Median.
+    pub median_us: f64,
+    /// 99th percentile.
+    pub p99_us: f64,
+    /// 99.9th percentile.
+    pub p999_us: f64,
+    /// Slowest tick.
+    pub max_us: f64,
+    /// Share of the ticks the active set settled.
+    pub active_set_share: f64,
+    /// Ticks that did not solve (a fallback command).
+    pub failed_ticks: usize,
+    /// Ticks timed.
+    pub ticks: usize,
+}
+
+/// Splits the balance controller's default tasks into three strict levels: CoM and angular
+/// momentum (0), torso orientation (1), posture (2).
+fn split_into_three_levels(ctrl: &mut crate::Controller) {
+    for (name, level) in [("torso", 1), ("posture", 2)] {
+        if let Some(entry) = ctrl.task_mut(name) {
+            entry.level = level;
+        }
+    }
+}
+
+/// Times `opts.ticks` ticks of the default balance controller of `robot` over the state set
+/// (cycled when shorter), after one untimed tick on its first state.
+pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, LabError> {
+    if !(opts.levels == 1 || opts.levels == 3) {
+        return Err(LabError::Option {
+            option: "--levels",
+            reason: format!("1 or 3, not {}", opts.levels),
+        });
+    }
+    let ticks = opts.ticks.max(1);
+    let states: States = match opts.states {
+        StateSet::ClosedLoop => push_trial_states(robot, opts.push, ticks)?,
+        StateSet::Random => random_standing_states(robot, ticks, 2),
+    };
+    let q0 = robot.standing_configuration();
+    let mut ctrl = scenario::balance_controller(robot, q0.as_slice(), 1e-3)?;
+    ctrl.settings.active_set = opts.active_set;
+    if opts.levels == 3 {
+        split_into_three_levels(&mut ctrl);
+    }
+    ctrl.step(states[0].0.as_slice(), states[0].1.as_slice())?;
+    let mut times = Vec::with_capacity(ticks);
+    let (mut settled, mut failed) = (0, 0);
+    for k in 0..ticks {
+        let (q, v) = &states[k % states.len()];
+        let t = Instant::now();
+        let cmd = ctrl.step(q.as_slice(), v.as_slice())?;
+        times.push(t.elapsed().as_secs_f64() * 1e6);
+        settled += (cmd.stats.path == SolvePath::ActiveSet) as usize;
+        failed += (!cmd.status.is_solved()) as usize;
+    }
+    let t = TickTimes::of(&times);
+    let mut sorted = times;
+    sorted.sort_by(f64::total_cmp);
+    let p999 = sorted[((sorted.len() as f64 * 0.999) as usize).min(sorted.len() - 1)];
+    Ok(TickBench {
+        median_us: t.median,
+        p99_us: t.p99,
+        p999_us: p999,
+        max_us: t.max,
+        active_set_share: settled as f64 / ticks as f64,
+        failed_ticks: failed,
+        ticks,
+    })
+}
