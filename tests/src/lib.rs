@@ -31,63 +31,8 @@ pub fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), 
             &mut jac,
         );
         let m = dynamics::kinematics::frame_placement_of(model, &data, c.frame);
-        // Contact acceleration rows: J q̈ + J̇ v + k_d J v − k_p e = 0, e the frame's error from
-        // the placement the contact holds.
-        let drift = dynamics::frame_drift(
-            model,
-            &data,
-            c.frame,
-            dynamics::ReferenceFrame::LocalWorldAligned,
-        )
-        .to_vector();
-        let vel = dynamics::frame_velocity(
-            model,
-            &data,
-            c.frame,
-            dynamics::ReferenceFrame::LocalWorldAligned,
-        )
-        .to_vector();
-        let (n, t1, t2) = c.normal_and_tangents(model, &data);
-        let tol = 1e-6 * (1.0 + drift.amax());
-        let (p0, r0) = c.reference.unwrap_or((m.translation, m.rotation));
-        let ep = p0 - m.translation;
-        let er = -dynamics::spatial::log3(&(m.rotation * r0.transpose()));
-        let acc = &jac * &cmd.qdd + drift;
-        let lin = |v: &nalgebra::Vector6<f64>| Vector3::new(v[0], v[1], v[2]);
-        let ang = |v: &nalgebra::Vector6<f64>| Vector3::new(v[3], v[4], v[5]);
-        let (alpha, omega) = (ang(&acc), ang(&vel));
-        // Rotation rows: α + k_d ω − k_p e_R along the held axes (all three while flat).
-        let rot = alpha + omega * c.kd - er * c.kp;
-        let (trans, free) = match c.support() {
-            // J q̈ + J̇ v + k_d J v − k_p e = 0, e the frame's error from the placement the contact
-            // holds.
-            tasks::support::Support::Flat => (lin(&acc) + lin(&vel) * c.kd - ep * c.kp, vec![]),
-            // A rolling sole holds its pivot (world arm r): its acceleration
-            // a + α × r + ω × (ω × r), velocity v + ω × r and error from its place at contact.
-            tasks::support::Support::Edge { pivot, .. }
-            | tasks::support::Support::Corner { pivot } => {
-                let r = m.rotation * pivot;
-                let a = lin(&acc) + alpha.cross(&r) + omega.cross(&omega.cross(&r));
-                let v = lin(&vel) + omega.cross(&r);
-                let e = p0 + r0 * pivot - (m.translation + r);
-                let free = match c.support() {
-                    tasks::support::Support::Edge { axis, .. } => vec![m.rotation * axis],
-                    _ => vec![t1, t2],
-                };
-                (a + v * c.kd - e * c.kp, free)
-            }
-        };
-        let held = free.iter().fold(rot, |h, a| h - a * a.dot(&rot));
-        let residual = [trans.x, trans.y, trans.z, held.x, held.y, held.z];
-        for (r, res) in residual.iter().enumerate().take(c.n_motion_rows()) {
-            if res.abs() > tol {
-                return Err(format!(
-                    "contact {} acceleration row {r} ({:?}): {res:e}",
-                    c.name,
-                    c.support()
-                ));
-            }
-        }
+        check_contact_motion(c, model, &data, &jac, &cmd.qdd)?;
+        let (n, _, _) = c.normal_and_tangents(model, &data);
         for (pk, p) in c.local_points().iter().enumerate() {
             let f = cmd.forces[k];
             let r = m.rotation * p;
@@ -139,6 +84,61 @@ pub fn check_constraints(ctrl: &Controller, q: &[f64], v: &[f64]) -> Result<(), 
         }
     }
     check_joint_bounds(ctrl, q, v)
+}
+
+/// The motion rows of contact `c` at the command's q̈ (its frame Jacobian `jac`, LOCAL_WORLD_ALIGNED,
+/// in `data`'s state) to 1e-6 (1 + ‖J̇v‖∞): flat, `J q̈ + J̇ v + k_d J v − k_p e = 0` with `e` the
+/// frame's error from the placement the contact holds; rolling on an edge or a corner, the pivot's
+/// acceleration `a + α × r + ω × (ω × r)`, velocity `v + ω × r` and error from its place at contact
+/// (world arm r), and the rotation rows `α + k_d ω − k_p e_R` along the held axes only.
+fn check_contact_motion(
+    c: &tasks::Contact,
+    model: &dynamics::Model,
+    data: &Data,
+    jac: &nalgebra::Matrix6xX<f64>,
+    qdd: &nalgebra::DVector<f64>,
+) -> Result<(), String> {
+    use tasks::support::Support;
+    let lwa = dynamics::ReferenceFrame::LocalWorldAligned;
+    let m = dynamics::kinematics::frame_placement_of(model, data, c.frame);
+    let drift = dynamics::frame_drift(model, data, c.frame, lwa).to_vector();
+    let vel = dynamics::frame_velocity(model, data, c.frame, lwa).to_vector();
+    let (_, t1, t2) = c.normal_and_tangents(model, data);
+    let tol = 1e-6 * (1.0 + drift.amax());
+    let (p0, r0) = c.reference.unwrap_or((m.translation, m.rotation));
+    let ep = p0 - m.translation;
+    let er = -dynamics::spatial::log3(&(m.rotation * r0.transpose()));
+    let acc = jac * qdd + drift;
+    let lin = |v: &nalgebra::Vector6<f64>| Vector3::new(v[0], v[1], v[2]);
+    let ang = |v: &nalgebra::Vector6<f64>| Vector3::new(v[3], v[4], v[5]);
+    let (alpha, omega) = (ang(&acc), ang(&vel));
+    let rot = alpha + omega * c.kd - er * c.kp;
+    let (trans, free) = match c.support() {
+        Support::Flat => (lin(&acc) + lin(&vel) * c.kd - ep * c.kp, vec![]),
+        Support::Edge { pivot, .. } | Support::Corner { pivot } => {
+            let r = m.rotation * pivot;
+            let a = lin(&acc) + alpha.cross(&r) + omega.cross(&omega.cross(&r));
+            let v = lin(&vel) + omega.cross(&r);
+            let e = p0 + r0 * pivot - (m.translation + r);
+            let free = match c.support() {
+                Support::Edge { axis, .. } => vec![m.rotation * axis],
+                _ => vec![t1, t2],
+            };
+            (a + v * c.kd - e * c.kp, free)
+        }
+    };
+    let held = free.iter().fold(rot, |h, a| h - a * a.dot(&rot));
+    let residual = [trans.x, trans.y, trans.z, held.x, held.y, held.z];
+    for (r, res) in residual.iter().enumerate().take(c.n_motion_rows()) {
+        if res.abs() > tol {
+            return Err(format!(
+                "contact {} acceleration row {r} ({:?}): {res:e}",
+                c.name,
+                c.support()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// With joint limits on, every actuated joint's acceleration within its viable bounds to 1e-7.

@@ -28,14 +28,25 @@ impl TickTimes {
     pub fn of(times: &[f64]) -> TickTimes {
         let mut sorted = times.to_vec();
         sorted.sort_by(f64::total_cmp);
-        let at = |k: usize| sorted.get(k).copied().unwrap_or(0.0);
+        TickTimes::of_sorted(&sorted)
+    }
+
+    /// [`TickTimes::of`] times already sorted in ascending order.
+    pub fn of_sorted(sorted: &[f64]) -> TickTimes {
         TickTimes {
             mean: sorted.iter().sum::<f64>() / sorted.len().max(1) as f64,
-            median: at(sorted.len() / 2),
-            p99: at(((sorted.len() as f64) * 0.99) as usize),
+            median: percentile(sorted, 0.5),
+            p99: percentile(sorted, 0.99),
             max: sorted.last().copied().unwrap_or(0.0),
         }
     }
+}
+
+/// The `q`-quantile of ascending `sorted` values, the entry at index ⌊q n⌋ (clamped to the last);
+/// 0 when empty.
+pub fn percentile(sorted: &[f64], q: f64) -> f64 {
+    let k = ((sorted.len() as f64 * q) as usize).min(sorted.len().saturating_sub(1));
+    sorted.get(k).copied().unwrap_or(0.0)
 }
 
 /// One velocity coordinate's prediction error: the plant's mean acceleration over the period

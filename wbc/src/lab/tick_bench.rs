@@ -2,7 +2,7 @@
 //! assembly, solve) over a state set, for users and scripts that time ticks without writing an
 //! example (the criterion benches in `wbc/benches/tick.rs` use the same state sets).
 
-use super::metrics::TickTimes;
+use super::metrics::{percentile, TickTimes};
 use super::states::{push_trial_states, random_standing_states, States};
 use super::{scenario, LabError};
 use crate::SolvePath;
@@ -97,14 +97,12 @@ pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, L
         settled += (cmd.stats.path == SolvePath::ActiveSet) as usize;
         failed += (!cmd.status.is_solved()) as usize;
     }
-    let t = TickTimes::of(&times);
-    let mut sorted = times;
-    sorted.sort_by(f64::total_cmp);
-    let p999 = sorted[((sorted.len() as f64 * 0.999) as usize).min(sorted.len() - 1)];
+    times.sort_by(f64::total_cmp);
+    let t = TickTimes::of_sorted(&times);
     Ok(TickBench {
         median_us: t.median,
         p99_us: t.p99,
-        p999_us: p999,
+        p999_us: percentile(&times, 0.999),
         max_us: t.max,
         active_set_share: settled as f64 / ticks as f64,
         failed_ticks: failed,
