@@ -6,7 +6,7 @@
 //! which a light foot that unloads in the plant cannot give (G1's unloaded foot slid 4 cm under a
 //! sideways push of 0.45 of the bound with the cone at zero, 1.4 cm with it at `f_min`).
 
-use crate::support::{update_lifted, Support, DEFAULT_LIFT_HEIGHT, LIFT_LOOKAHEAD};
+use crate::support::{lift_height, update_lifted, Support, LIFT_LOOKAHEAD};
 use dynamics::{frame_drift, frame_jacobian, Data, Model, ReferenceFrame};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
@@ -75,8 +75,10 @@ pub struct Contact {
     /// A surface's contact normal and tangents in its frame, `[n, t₁, t₂]` (orthonormal;
     /// default the frame's z, x, y axes; see [`Contact::with_normal`]).
     pub local_axes: [Vector3<f64>; 3],
-    /// A surface point that rises more than this above its place at contact has lifted (m,
-    /// default [`DEFAULT_LIFT_HEIGHT`], 1 mm; `f64::INFINITY` turns the rolling support off): its
+    /// A surface point that rises more than this above its place at contact has lifted (m;
+    /// default [`lift_height`] of the points about the normal, a tilt of
+    /// [`crate::support::LIFT_TILT`] across the sole's least width, set again by
+    /// [`Contact::with_normal`]; `f64::INFINITY` turns the rolling support off): its
     /// force bounds become zero and the motion rows hold what the
     /// bearing points can ([`crate::support`]).
     pub lift_height: f64,
@@ -103,6 +105,10 @@ impl Contact {
         fmin: f64,
         fmax: f64,
     ) -> Self {
+        let lift_height = match &shape {
+            ContactShape::Surface(points) => lift_height(points, &Vector3::z()),
+            ContactShape::Point => f64::INFINITY,
+        };
         Contact {
             name: name.to_string(),
             frame,
@@ -119,7 +125,7 @@ impl Contact {
             },
             ramp_from: Vec::new(),
             local_axes: [Vector3::z(), Vector3::x(), Vector3::y()],
-            lift_height: DEFAULT_LIFT_HEIGHT,
+            lift_height,
             roll_weight: ROLL_WEIGHT,
             lifted: 0,
             free_axes: [None, None],
@@ -133,6 +139,7 @@ impl Contact {
     /// The same contact with a surface normal `n` given in its frame (normalised): the tangents
     /// are the frame's x axis made orthogonal to n (its y axis when x is nearly along n) and
     /// `n × t₁`. A vendor foot frame need not have z along the sole's normal.
+    /// A surface's [`Contact::lift_height`] is taken again across the new normal.
     pub fn with_normal(mut self, n: Vector3<f64>) -> Self {
         let n = n.try_normalize(1e-12).unwrap_or(Vector3::z());
         let seed = if n.x.abs() < 0.9 {
@@ -142,6 +149,9 @@ impl Contact {
         };
         let t1 = (seed - n * n.dot(&seed)).normalize();
         self.local_axes = [n, t1, n.cross(&t1)];
+        if let ContactShape::Surface(points) = &self.shape {
+            self.lift_height = lift_height(points, &n);
+        }
         self
     }
 

@@ -8,8 +8,9 @@
 //! limits, an infeasible tick (Romeo, Talos: ankle roll at 2–9 rad/s under a diagonal push). A
 //! point *lifts* when its rise above where it was when the contact was made (along the contact
 //! normal, at the contact's reference placement), its speed looked ahead over [`LIFT_LOOKAHEAD`],
-//! `h + T |ḣ|`, passes the lift height `h_l`, and bears again below [`LANDING_SHARE`] of it,
-//! `h_l / 4` (hysteresis). The
+//! `h + T |ḣ|`, passes the lift height `h_l` (a tilt of [`LIFT_TILT`] across the sole's least
+//! width, [`lift_height`]), and bears again below [`LANDING_SHARE`] of it, `h_l / 4`
+//! (hysteresis). The
 //! points that still bear decide the support ([`Support::of`]):
 //!
 //! - all, or three not on one line: **flat**, the six rows as made;
@@ -26,18 +27,54 @@
 
 use nalgebra::Vector3;
 
-/// The lift height `h_l` to use (m): 1 mm above the point's place at contact, 0.29° of tilt on a
-/// 20 cm sole — past the ±0.3 mm by which the plant's compliant corners settle as the CoP moves
-/// across a loaded sole, well short of a roll.
-pub const LIFT_HEIGHT: f64 = 1e-3;
+/// The tilt of a sole at which it has lifted (rad, 0.49°): a point lifts when its rise passes
+/// `h_l = θ_l w` ([`lift_height`]), the rise of a sole's far edge when the sole tilts by θ_l
+/// across its least width w. A fixed height was a different tilt on every sole: 1 mm was 1.0° of
+/// roll on G1's 6 cm soles and 0.4° on Talos's 14 cm ones. On G1 it let a sole carry the whole
+/// weight on its toe edge with its heel off the plant's ground (by less than 1 mm) while the QP
+/// held it flat; the QP's split between the two toe corners then swung by 200 N tick to tick,
+/// the foot rocked onto its heel and the robot fell at 0.8 of the finite-push bound on its
+/// diagonals. Measured over the humanoids' grid (0.6–0.9 of the bound, 8 directions; the biped,
+/// Talos, Romeo, G1, Alexander): every cell recovers with zero failed ticks for θ_l from 7.5 to
+/// 9.1 mrad; G1 falls on two diagonals at 6.5 and on one at 11.2 (1 mm on Alexander's soles).
+/// 8.5 mrad is the band's middle: 1.2 mm on Talos, 1.0 on the biped, 0.85 on Romeo, 0.75 on
+/// Alexander, 0.49 on G1 — all above the ±0.3 mm by which the plant's loaded corners settle as
+/// the CoP moves.
+pub const LIFT_TILT: f64 = 0.0085;
 
-/// The default lift height of a contact ([`crate::Contact::lift_height`]): [`LIFT_HEIGHT`], the
-/// rolling support on (`f64::INFINITY` turns it off). On, Romeo's front diagonals have zero failed
-/// ticks up to 0.9 of the finite-push bound (two from 0.6 when off),
-/// G1's back-diagonal pockets are gone, and Talos recovers 0.9 of the bound in all 8 directions
-/// (4 when off: its diagonals fell from 0.6). It leaves one pocket, on G1's front diagonals (a
-/// fall at 0.8 of the bound, recovered at 0.75 and 0.9).
-pub const DEFAULT_LIFT_HEIGHT: f64 = LIFT_HEIGHT;
+/// The lift height of a sole (m): [`LIFT_TILT`] times its least width across `normal` — the least
+/// distance between two parallel lines enclosing the points' projection onto the plane normal to
+/// `normal`, taken over the lines through two of the points (a hull edge attains it). A sole
+/// whose points lie on one line uses its length; its width is at least [`CORNER_SPAN`].
+pub fn lift_height(points: &[Vector3<f64>], normal: &Vector3<f64>) -> f64 {
+    let n = normal.try_normalize(1e-12).unwrap_or(Vector3::z());
+    let flat: Vec<Vector3<f64>> = points.iter().map(|p| p - n * n.dot(p)).collect();
+    let extent_across = |d: &Vector3<f64>| {
+        let (lo, hi) = flat
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                let x = d.dot(p);
+                (lo.min(x), hi.max(x))
+            });
+        hi - lo
+    };
+    let (mut width, mut length) = (f64::INFINITY, 0.0_f64);
+    for (i, a) in flat.iter().enumerate() {
+        for b in &flat[i + 1..] {
+            let edge = b - a;
+            length = length.max(edge.norm());
+            if let Some(across) = n.cross(&edge).try_normalize(1e-12) {
+                width = width.min(extent_across(&across));
+            }
+        }
+    }
+    let width = if width.is_finite() && width >= CORNER_SPAN {
+        width
+    } else {
+        length
+    };
+    LIFT_TILT * width.max(CORNER_SPAN)
+}
 
 /// The look-ahead of a point's rise (s): a point counts as `h + T |ḣ|` up, `ḣ` its speed along
 /// the contact normal. Rising, a foot that starts to roll (Romeo under a diagonal push: far

@@ -314,10 +314,12 @@ fn a_sole_rolled_onto_its_front_edge_is_held_at_the_edge_and_free_to_roll_about_
     );
     contact.kp = 0.0;
     contact.kd = 0.0;
-    assert_eq!(
-        contact.lift_height,
-        tasks::support::LIFT_HEIGHT,
-        "on by default"
+    // On by default: a tilt of LIFT_TILT across the biped's 12 cm wide sole.
+    let lift = tasks::support::LIFT_TILT * 0.12;
+    assert!(
+        (contact.lift_height - lift).abs() < 1e-15,
+        "{} {lift}",
+        contact.lift_height
     );
     let mut data = Data::new(model);
     let zero = vec![0.0; model.nv];
@@ -416,6 +418,39 @@ fn a_sole_rolled_onto_its_front_edge_is_held_at_the_edge_and_free_to_roll_about_
 /// The support of a rectangle's corners (front-left, front-right, back-left, back-right) by
 /// which have lifted: one corner lifted leaves three — flat; two adjacent, an edge; two
 /// diagonal, the other diagonal; three, a corner; all four (a foot in the air) is held as made.
+/// The lift height is a tilt of `LIFT_TILT` across the sole's least width: the short side of a
+/// rectangle, a trapezoid's width across its long sides, a line of points' length, and the same
+/// numbers for a sole whose normal is not the frame's z.
+#[test]
+fn a_soles_lift_height_is_its_lift_tilt_across_its_least_width() {
+    use tasks::support::{lift_height, CORNER_SPAN, LIFT_TILT};
+    let z = Vector3::z();
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-15;
+    let rect: Vec<_> = [(0.1, 0.05), (0.1, -0.05), (-0.1, -0.05), (-0.1, 0.05)]
+        .iter()
+        .map(|&(x, y)| Vector3::new(x, y, -0.03))
+        .collect();
+    assert!(close(lift_height(&rect, &z), LIFT_TILT * 0.1));
+    // G1's sole: 6 cm wide at the toe, 5 cm at the heel, 17 cm long. Its least width lies
+    // across a long side: the distance from the far toe corner to the line of the other side.
+    let g1: Vec<_> = [(-0.05, 0.025), (-0.05, -0.025), (0.12, 0.03), (0.12, -0.03)]
+        .iter()
+        .map(|&(x, y)| Vector3::new(x, y, -0.035))
+        .collect();
+    let side = Vector3::new(0.17, 0.005, 0.0).normalize();
+    let r = Vector3::new(0.17, -0.055, 0.0);
+    let across = (r - side * side.dot(&r)).norm();
+    assert!(across < 0.06 && across > 0.05);
+    assert!(close(lift_height(&g1, &z), LIFT_TILT * across));
+    // Two points: the line's length; one point: the corner span.
+    let line = [Vector3::new(0.1, 0.0, 0.0), Vector3::new(-0.1, 0.0, 0.0)];
+    assert!(close(lift_height(&line, &z), LIFT_TILT * 0.2));
+    assert!(close(lift_height(&line[..1], &z), LIFT_TILT * CORNER_SPAN));
+    // The rectangle in a frame whose x axis is the sole's normal.
+    let turned: Vec<_> = rect.iter().map(|p| Vector3::new(p.z, p.y, p.x)).collect();
+    assert!(close(lift_height(&turned, &Vector3::x()), LIFT_TILT * 0.1));
+}
+
 #[test]
 fn a_soles_support_follows_its_bearing_corners() {
     use tasks::Support;
@@ -438,7 +473,7 @@ fn a_soles_support_follows_its_bearing_corners() {
     assert!(pivot.norm() < 1e-15 && axis.cross(&(c[0] - c[3])).norm() < 1e-15);
     assert_eq!(Support::of(&c, 0b1110), Support::Corner { pivot: c[0] });
     // Hysteresis: a point lifts above h_l and bears again below h_l / 4.
-    let h = tasks::support::LIFT_HEIGHT;
+    let h = 1e-3;
     let up = tasks::support::update_lifted(0, [1.1 * h, 0.9 * h].into_iter(), h);
     assert_eq!(up, 0b01);
     assert_eq!(

@@ -243,3 +243,86 @@ fn active_set_equals_clarabel_along_a_solo12_push_recovery() {
     let t = closed_loop("solo12", 15.0, 1.0);
     t.check("solo12, closed loop", 0.98);
 }
+
+/// Per level of a strict hierarchy, the largest difference of the task residuals
+/// `‖W^{1/2}(A q̈ − b)‖` of the active set's command and clarabel's, relative to max(1, r).
+#[derive(Default, Debug)]
+struct LevelTally {
+    ticks: usize,
+    settled: usize,
+    worst: [f64; 3],
+    /// Ticks the active set settled and the reference did not solve.
+    reference_failed: usize,
+}
+
+/// A push recovery of `name` under the default tasks split into three strict levels (CoM and
+/// angular momentum; torso; posture, `wbc::lab::tick_bench::split_into_three_levels`): the
+/// active set level after level against clarabel level after level (tolerance 1e-10), tick by
+/// tick on the same sensed states.
+fn three_level_closed_loop(name: &str, push: f64, seconds: f64) -> LevelTally {
+    let robot = Robot::builtin(name).unwrap();
+    let states =
+        wbc::lab::states::push_trial_states(&robot, push, (seconds / 1e-3) as usize).unwrap();
+    let mut a = fast(&robot);
+    let mut b = reference(&robot, REFERENCE_TOLERANCES[1]);
+    wbc::lab::tick_bench::split_into_three_levels(&mut a);
+    wbc::lab::tick_bench::split_into_three_levels(&mut b);
+    assert_eq!((a.n_levels(), b.n_levels()), (3, 3));
+    let mut tally = LevelTally::default();
+    for (q, v) in &states {
+        a.step(q.as_slice(), v.as_slice()).unwrap();
+        b.step(q.as_slice(), v.as_slice()).unwrap();
+        tally.ticks += 1;
+        if a.command().stats.path != SolvePath::ActiveSet {
+            continue;
+        }
+        tally.settled += 1;
+        check_constraints(&a, q.as_slice(), v.as_slice()).unwrap();
+        if b.command().status != wbc::Status::Solved {
+            tally.reference_failed += 1;
+            continue;
+        }
+        for level in 0..3 {
+            let ra = a.level_residual(level, a.command().qdd.as_slice());
+            let rb = b.level_residual(level, b.command().qdd.as_slice());
+            let d = (ra - rb).abs() / rb.max(1.0);
+            tally.worst[level] = tally.worst[level].max(d);
+        }
+    }
+    eprintln!("{name}, three levels: {tally:?}");
+    tally
+}
+
+/// The strict hierarchy by the active set, level after level, each earlier level held at its
+/// optimal task value — the same rows clarabel holds: wherever the active set settles every
+/// level, its command satisfies every constraint and each level's task residual is clarabel's
+/// (tolerance 1e-10) to 1e-6 relative (measured: 7e-8 on Talos, 1.2e-7 on the biped; clarabel
+/// solved every tick). Under the old second-order-cone epigraph clarabel's posture residual was
+/// 1.6 % below the linear rows' on Talos (the epigraph admits task values O(√ε) off the
+/// optimum; `wbc::formulation::StackedProblem`), and clarabel at 1e-10 failed 568 of 1,000
+/// standing ticks. Settled on every level, measured: Talos 971 of 1,000 ticks, the biped 1,042 of
+/// 1,200. The biped's hierarchy is degenerate: its two fixed feet and its CoM and
+/// angular-momentum level pin q̈, so its later levels only split the forces, their apex cones'
+/// multipliers are not unique, and the guess cycles on some ticks (clarabel then solves them).
+#[test]
+fn a_three_level_hierarchy_by_the_active_set_equals_clarabel_s_along_push_recoveries() {
+    for (name, push, seconds, min_settled) in
+        [("talos", 100.0, 1.0, 0.95), ("biped", 120.0, 1.2, 0.85)]
+    {
+        let t = three_level_closed_loop(name, push, seconds);
+        assert!(
+            t.settled as f64 >= min_settled * t.ticks as f64,
+            "{name}: {} of {} ticks settled on every level",
+            t.settled,
+            t.ticks
+        );
+        assert!(
+            t.reference_failed * 20 <= t.settled,
+            "{name}: clarabel failed {} ticks",
+            t.reference_failed
+        );
+        for (level, w) in t.worst.iter().enumerate() {
+            assert!(*w <= 1e-6, "{name}: level {level} differs by {w:e}");
+        }
+    }
+}

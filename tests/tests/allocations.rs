@@ -73,12 +73,47 @@ fn allocations_over_200_ticks(active_set: bool) -> (usize, usize) {
     (COUNT.load(Ordering::SeqCst), settled)
 }
 
+/// Allocations in 200 ticks of Talos's default tasks split into three strict levels
+/// (`wbc::lab::tick_bench::split_into_three_levels`), along a push recovery's sensed states, after
+/// two warm-up ticks; and how many of the ticks the active set settled on every level.
+fn hierarchy_allocations_over_200_ticks() -> (usize, usize) {
+    let robot = robots::Robot::builtin("talos").unwrap();
+    let q0 = robot.standing_configuration();
+    let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    wbc::lab::tick_bench::split_into_three_levels(&mut ctrl);
+    let states = wbc::lab::states::push_trial_states(&robot, 100.0, 760).unwrap();
+    for (q, v) in &states[..2] {
+        ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+    }
+    TRACE.store(std::env::var_os("ALLOC_TRACE").is_some(), Ordering::SeqCst);
+    COUNT.store(0, Ordering::SeqCst);
+    ARMED.store(true, Ordering::SeqCst);
+    let mut settled = 0;
+    // The recovery from the push (100 N from 0.3 s for 0.1 s), from 0.56 s, where the active
+    // set settles every level of every tick (during the push up to 26 ticks of 200 have a level
+    // it does not settle, which then go to clarabel and its own allocation).
+    for (q, v) in &states[560..760] {
+        let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+        assert!(cmd.status.is_solved());
+        settled += (cmd.stats.path == wbc::SolvePath::ActiveSet) as usize;
+    }
+    ARMED.store(false, Ordering::SeqCst);
+    (COUNT.load(Ordering::SeqCst), settled)
+}
+
 #[test]
 fn control_tick_does_not_allocate_after_the_first() {
-    // The active-set tick (the default path) allocates nothing at all.
+    // The active-set tick (the default path) allocates nothing at all, on one level and on a
+    // strict hierarchy of three (each level its own active set).
     let (n, settled) = allocations_over_200_ticks(true);
     assert_eq!(settled, 200, "the active set settles these standing ticks");
     assert_eq!(n, 0, "{n} allocations in 200 active-set ticks");
+    let (n, settled) = hierarchy_allocations_over_200_ticks();
+    assert_eq!(
+        settled, 200,
+        "the active set settles every level of these ticks"
+    );
+    assert_eq!(n, 0, "{n} allocations in 200 three-level active-set ticks");
     // The clarabel tick: clarabel 0.11 itself allocates in every `solve()` (its internal timers
     // drop and rebuild a nested hash map: clarabel/src/timers, `InnerTimer::reset` clears child
     // timers). Measure that floor on a bare clarabel re-solve and require the tick to add nothing.

@@ -214,15 +214,9 @@ fn a_failed_lower_level_returns_the_higher_levels_solution_and_names_the_level()
         );
         c.add_task_at_level(Box::new(hand), 1.0, 0).unwrap();
     };
-    // The same level 0 solved by the same solver (clarabel, which solves every level of a
-    // hierarchy).
-    let mut alone = Controller::new(
-        model.clone(),
-        Settings {
-            active_set: false,
-            ..Settings::default()
-        },
-    );
+    // The same level 0 alone, solved by the same solver (the active set, which solves every
+    // level of a hierarchy until one does not settle).
+    let mut alone = Controller::new(model.clone(), Settings::default());
     level0(&mut alone);
     let expected = alone.step(q.as_slice(), v.as_slice()).unwrap().clone();
     assert_eq!(expected.status, Status::Solved);

@@ -2,11 +2,11 @@
 //! example-robot-data, `tests/data/zoo/`) and a config of at most 12 lines written by `wbc init`.
 //! What every one of them must do with the default gains: stand 10 s at rest with zero QP
 //! failures and no slip, recover pushes (through the CoM) of a share of the finite-push 0-step
-//! bound in each of 8 directions with zero QP failures (0.9 for Alexander, Romeo and Talos, 0.8
-//! for Go2 and ANYmal C, 0.75 for G1 and Solo-12, 0.7 for HyQ), and end pushes of 3 × the bound
-//! in a clean fall, never a blown-up state. What they do not yet do — 0.9 × the bound in every
-//! direction for every robot (the quadrupeds' diagonals, a pocket on G1's front diagonals) — is
-//! measured in the README, not asserted.
+//! bound in each of 8 directions with zero QP failures (0.9 for Alexander, Romeo, G1 and Talos,
+//! 0.8 for Go2 and ANYmal C, 0.75 for Solo-12, 0.7 for HyQ; 0.9 of the torque-limited bound for
+//! ANYmal C, HyQ and Solo-12), and end pushes of 3 × the bound in a clean fall, never a blown-up
+//! state. What they do not yet do — 0.9 × the pendulum's bound on the quadrupeds' diagonals, and
+//! on Go2's front diagonals 0.9 of either bound — is measured in the README, not asserted.
 
 use robots::Robot;
 use std::path::PathBuf;
@@ -167,7 +167,7 @@ fn recovers_against(
 // CoM, the disturbance observer on, the rolling support on): Go2 0.84–0.96, ANYmal C 0.84–0.94,
 // HyQ 0.73–0.96, Romeo 0.91–1.01, G1 0.94–0.96, Alexander 0.94–1.01, Talos 0.96–1.01, Solo-12
 // 0.80–0.91. The bisection assumes that a robot that recovers from a push recovers from every
-// smaller one; the grid finds that G1's front diagonals break it (README, "The zoo").
+// smaller one, and the grid checks it (it found G1's front-diagonal pocket; README, "The zoo").
 
 #[test]
 fn go2_and_anymal_c_recover_0_8_of_the_bound_in_eight_directions() {
@@ -176,14 +176,14 @@ fn go2_and_anymal_c_recover_0_8_of_the_bound_in_eight_directions() {
 }
 
 /// G1's light feet (47 g of effective mass under four sole points) recovered 0.40 sideways before
-/// the observer (pushed at the pelvis origin, 12 % above the CoM). Its front diagonals are not
-/// monotonic: at 45° and 315° it recovers 0.6, 0.7 and 0.9 but falls at 0.8 (one sole rolls onto
-/// its heel, the other onto its toe, and the CoM tips over the diagonal line between them while
-/// the soles flatten too slowly), so it is held at 0.75, below the pocket. (With the rolling
-/// support off the pockets were on its back diagonals, at 0.8 and 0.9.)
+/// the observer (pushed at the pelvis origin, 12 % above the CoM). With a lift height of 1 mm on
+/// every sole — 1.0° of roll across G1's 6 cm — its front diagonals were not monotonic: at 45°
+/// and 315° it recovered 0.6, 0.7 and 0.9 but fell at 0.8 (a sole held flat on its toe edge with
+/// its heel just off the ground); the lift height is now a tilt across the sole's width
+/// (`tasks::support::LIFT_TILT`).
 #[test]
-fn g1_recovers_0_75_of_the_bound_in_eight_directions() {
-    recovers_up_to(&zoo_robot("g1"), &EIGHT, 0.75);
+fn g1_recovers_0_9_of_the_bound_in_eight_directions() {
+    recovers_up_to(&zoo_robot("g1"), &EIGHT, 0.9);
 }
 
 /// Alexander, whose soles `wbc init` took from its foot mesh. Before the viable joint bounds

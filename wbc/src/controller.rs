@@ -1,7 +1,7 @@
 //! The controller's public API (`Controller::step`: state in, command out) and its fallback
 //! policy. The formulation ([`crate::formulation`]) builds each tick's stacked problem; the
-//! solvers ([`crate::solvers`]) solve it: the exact active set first on single-level problems,
-//! clarabel for whatever it does not settle and for every strict hierarchy.
+//! solvers ([`crate::solvers`]) solve it: the exact active set first, level by level, clarabel
+//! from the first level it does not settle on, and for the relaxed problem.
 
 use crate::error::ControlError;
 use crate::formulation::{
@@ -106,7 +106,8 @@ pub struct Stats {
     pub solve_us: f64,
     /// Which solver produced the command.
     pub path: SolvePath,
-    /// Active-set rounds (KKT solves) tried this tick, 0 when the active set was not tried.
+    /// Active-set rounds (KKT solves) tried this tick over its levels, 0 when the active set was
+    /// not tried.
     pub active_set_rounds: u32,
     /// Inequality rows active at the active-set solution (bounds, apex and boundary cone rows).
     pub active_rows: u32,
@@ -194,8 +195,8 @@ pub struct Settings {
     pub joint_limits: bool,
     /// Clarabel options.
     pub solver: SolverOptions,
-    /// Try the exact active-set solve first on single-level problems (clarabel remains the
-    /// fallback and decides every tick the active set does not settle).
+    /// Try the exact active-set solve first, level by level (clarabel remains the fallback and
+    /// decides every level from the first one the active set does not settle on).
     pub active_set: bool,
     /// The penalties of the relaxed problem, solved when the hard one has no solution.
     pub relaxation: Relaxation,
@@ -246,7 +247,8 @@ pub struct Controller {
     /// Settings.
     pub settings: Settings,
     formulation: InverseDynamics,
-    active_set: ActiveSet,
+    /// One active set per priority level (its guess is that level's last active set).
+    active_sets: Vec<ActiveSet>,
     conic: ConicSolver,
     time: f64,
     command: Command,
@@ -262,7 +264,7 @@ impl Controller {
         Controller {
             data: Data::new(&model),
             formulation: InverseDynamics::new(&model),
-            active_set: ActiveSet::default(),
+            active_sets: vec![ActiveSet::default()],
             conic: ConicSolver::new(settings.solver),
             settings,
             time: 0.0,
@@ -442,9 +444,10 @@ impl Controller {
     /// One control tick: state in, command out. Never panics; a failed solve falls back (see
     /// [`Status`]); invalid input is an error and leaves the last command untouched.
     ///
-    /// With tasks on several priority levels, the levels are solved in order; level k is
-    /// constrained to keep every earlier level j at its optimum through the second-order-cone
-    /// epigraph `‖W_j^{1/2} (A_j q̈ − b_j)‖ ≤ r_j* + ε`, `ε = 1e-6 max(1, r_j*)`.
+    /// With tasks on several priority levels, the levels are solved in order; level k keeps
+    /// every earlier level j at its optimum, as the linear rows `W_j^{1/2} A_j q̈ = z_j*` (its
+    /// optimal task value; see [`crate::formulation::StackedProblem`]), for the active set and
+    /// clarabel alike.
     pub fn step(&mut self, q: &[f64], v: &[f64]) -> Result<&Command, ControlError> {
         let t_start = Instant::now();
         let budget = self
@@ -498,35 +501,39 @@ impl Controller {
         Ok(&self.command)
     }
 
-    /// The solver policy: the active set on a single-level problem, else (or when it does not
-    /// settle) clarabel level after level. Every solved level's solution is copied into the
-    /// command's buffers, so when level k ≥ 1 fails they hold levels 0..k's solution.
+    /// The solver policy: level after level, each by its own active set (warm-started from the
+    /// same level's last tick), and from the first level it does not settle on, clarabel (each
+    /// clarabel level's solution the guess of that level's active set next tick). Every solved
+    /// level's solution is copied into the command's buffers, so when level k ≥ 1 fails they hold
+    /// levels 0..k's solution.
     fn solve(&mut self, stats: &mut Stats) -> Outcome {
         let eps = self.settings.qdd_regularization;
         let levels = self.formulation.n_levels();
-        // Level 0's cost, shared by the active set and clarabel's first level.
-        self.formulation.prepare_level(0, eps);
-        if levels == 1 && self.settings.active_set {
-            let t = Instant::now();
-            let result = self
-                .active_set
-                .solve(&self.model, self.formulation.problem());
-            stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
-            match result {
-                Ok(report) => {
-                    stats.record(&report);
-                    stats.active_set_rounds = report.rounds;
-                    self.keep_level(0, SolverChoice::ActiveSet);
-                    return Outcome::Solved { exact: true };
-                }
-                Err(e) => stats.active_set_rounds = e.rounds(),
-            }
+        if self.active_sets.len() < levels {
+            // Setup: a new priority level (not a real-time tick's work).
+            self.active_sets.resize_with(levels, ActiveSet::default);
         }
         self.conic.options = self.settings.solver;
+        let mut by_active_set = self.settings.active_set;
         let mut exact = true;
         for level in 0..levels {
-            if level > 0 {
-                self.formulation.prepare_level(level, eps);
+            self.formulation.prepare_level(level, eps);
+            if by_active_set {
+                let t = Instant::now();
+                let result = self.active_sets[level].solve(&self.model, self.formulation.problem());
+                stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
+                match result {
+                    Ok(report) => {
+                        stats.record(&report);
+                        stats.active_set_rounds += report.rounds;
+                        self.keep_level(level, SolverChoice::ActiveSet);
+                        continue;
+                    }
+                    Err(e) => {
+                        stats.active_set_rounds += e.rounds();
+                        by_active_set = false;
+                    }
+                }
             }
             let t = Instant::now();
             let result = self.conic.solve(&self.model, self.formulation.problem());
@@ -536,6 +543,9 @@ impl Controller {
                     stats.record(&report);
                     exact &= report.exact;
                     self.keep_level(level, SolverChoice::Conic);
+                    // The next tick's guess for this level: this solution's active constraints.
+                    let x = self.conic.solution();
+                    self.active_sets[level].warm_start(self.formulation.problem(), x);
                 }
                 Err(e) => {
                     stats.record_failure(&e);
@@ -548,11 +558,6 @@ impl Controller {
                     };
                 }
             }
-        }
-        if levels == 1 {
-            // The next tick's active-set guess: this solution's active constraints.
-            let x = self.conic.solution();
-            self.active_set.warm_start(self.formulation.problem(), x);
         }
         Outcome::Solved { exact }
     }
@@ -594,7 +599,7 @@ impl Controller {
     /// Records a solved level's optimum and copies its solution into the command.
     fn keep_level(&mut self, level: usize, solver: SolverChoice) {
         let x = match solver {
-            SolverChoice::ActiveSet => self.active_set.solution(),
+            SolverChoice::ActiveSet => self.active_sets[level].solution(),
             SolverChoice::Conic => self.conic.solution(),
         };
         let l = self.formulation.problem().layout;

@@ -520,8 +520,8 @@ fn init_writes_a_config_that_balance_runs() {
 
 /// `wbc bench-tick --json` reports the tick times in order (median ≤ p99 ≤ p99.9 ≤ max, all
 /// positive) and how the ticks were solved: on the closed loop the active set settles nearly
-/// every tick, clarabel alone none, and a three-level hierarchy goes to clarabel (the active set
-/// solves single levels); an unsupported level count is a usage error.
+/// every tick, clarabel alone none, and so it does on a three-level hierarchy, level by level;
+/// an unsupported level count is a usage error.
 #[test]
 fn bench_tick_reports_percentiles_and_the_active_set_share() {
     let bench = |extra: &[&str]| -> serde_json::Value {
@@ -549,7 +549,7 @@ fn bench_tick_reports_percentiles_and_the_active_set_share() {
     assert_eq!(f(&clarabel, "active_set_share"), 0.0);
     assert_eq!(clarabel["failed_ticks"], 0);
     let levels = bench(&["--levels", "3", "--ticks", "50"]);
-    assert_eq!(f(&levels, "active_set_share"), 0.0);
+    assert!(f(&levels, "active_set_share") >= 0.95, "{levels}");
     assert_eq!(levels["failed_ticks"], 0);
     let out = wbc()
         .args(["bench-tick", "--levels", "2", "--ticks", "5"])

@@ -123,16 +123,14 @@ impl StackedProblem {
             }
         }
         for level in self.earlier_levels() {
-            let mut sq = 0.0;
             for r in 0..level.a.nrows() {
-                let mut e = -level.b[r];
+                let target = level.value[r];
+                let mut e = -target;
                 for (c, a) in qdd.iter().enumerate() {
                     e += level.a[(r, c)] * a;
                 }
-                sq += e * e;
+                worst.note(e.abs() / target.abs().max(1.0), "earlier level");
             }
-            let bound = level.bound();
-            worst.note((sq.sqrt() - bound) / bound.max(1.0), "earlier level");
         }
         worst
     }

@@ -28,6 +28,8 @@ pub struct InverseDynamics {
     contacts: Vec<Contact>,
     actuation: ActuationBounds,
     level_optimum: [f64; MAX_LEVELS],
+    /// Each level's solution q̈* (filled by [`InverseDynamics::record_optimum`]).
+    level_qdd: Vec<DVector<f64>>,
     external: DVector<f64>,
     stack: StackedProblem,
 }
@@ -40,6 +42,7 @@ impl InverseDynamics {
             contacts: Vec::new(),
             actuation: ActuationBounds::from_model(model),
             level_optimum: [0.0; MAX_LEVELS],
+            level_qdd: vec![DVector::zeros(model.nv); MAX_LEVELS],
             external: DVector::zeros(model.nv),
             stack: StackedProblem::new(model.nv, model.n_actuated()),
         }
@@ -261,7 +264,8 @@ impl InverseDynamics {
 
     /// Writes the cost of `level` into the stacked problem, `H = Σ w_t A_tᵀA_t + ε I`,
     /// `g = −Σ w_t A_tᵀ b_t` over that level's tasks, and the rows of every earlier level with
-    /// its optimum (see [`InverseDynamics::record_optimum`]).
+    /// its optimum and its task value (see [`InverseDynamics::record_optimum`],
+    /// [`super::LevelRows`]).
     pub fn prepare_level(&mut self, level: usize, qdd_regularization: f64) {
         let st = &mut self.stack;
         st.hessian.as_mut_slice().fill(0.0);
@@ -296,6 +300,10 @@ impl InverseDynamics {
                 }
             }
             rows.optimum = self.level_optimum[j];
+            let qdd = &self.level_qdd[j];
+            for k in 0..dim {
+                rows.value[k] = (0..st.layout.nv).map(|c| rows.a[(k, c)] * qdd[c]).sum();
+            }
         }
     }
 
@@ -306,9 +314,11 @@ impl InverseDynamics {
         self.stack.relaxation = relaxation;
     }
 
-    /// Records level `level`'s optimal residual at its solution's `q̈`, for the levels after it.
+    /// Records level `level`'s optimal residual and its solution's `q̈` (for its task value), for
+    /// the levels after it.
     pub fn record_optimum(&mut self, level: usize, qdd: &[f64]) {
         self.level_optimum[level] = self.level_residual(level, qdd);
+        self.level_qdd[level].as_mut_slice().copy_from_slice(qdd);
     }
 
     /// `‖W^{1/2} (A q̈ − b)‖` of the tasks of one level at q̈.
@@ -363,12 +373,14 @@ fn level_rows(hierarchy: &mut Vec<LevelRows>, j: usize, dim: usize, nv: usize) -
             a: DMatrix::zeros(0, nv),
             b: DVector::zeros(0),
             optimum: 0.0,
+            value: DVector::zeros(0),
         });
     }
     let rows = &mut hierarchy[j];
     if rows.a.nrows() != dim {
         rows.a = DMatrix::zeros(dim, nv);
         rows.b = DVector::zeros(dim);
+        rows.value = DVector::zeros(dim);
     }
     rows
 }

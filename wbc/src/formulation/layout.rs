@@ -12,7 +12,7 @@
 //! zero cone        dynamics (nv) | contact motion (n_motion)
 //! nonnegative      force bounds (2 per point) | per joint: τ ≤, −τ ≤ [, q̈ ≤, −q̈ ≤]
 //! SOC(3) per point friction cones
-//! SOC(1 + d_j)     one per earlier priority level j (hierarchy epigraphs)
+//! zero (Σ d_j)     the earlier priority levels' task values, `W_j^{1/2} A_j q̈ = z_j*`
 //! ```
 
 use std::ops::Range;
@@ -145,7 +145,7 @@ impl DecisionLayout {
         r..r + 3
     }
 
-    /// First row of the hierarchy epigraphs (after every cone).
+    /// First row of the earlier levels' rows (after every cone).
     pub fn hierarchy_start(&self) -> usize {
         self.n_equality() + self.n_inequality() + 3 * self.np
     }

@@ -9,8 +9,22 @@
 //!            J_c q̈ = r_c                                     (contact motion rows)
 //!            f_min,p ≤ n_pᵀ f_p ≤ f_max,p,  ‖(t₁, t₂)ᵀ f_p‖ ≤ μ_p n_pᵀ f_p
 //!            |τ| ≤ τ_max,  q̈_lo ≤ q̈_a ≤ q̈_hi
-//!            ‖W_j^{1/2}(A_j q̈ − b_j)‖ ≤ r_j* + ε_j          for every earlier level j
+//!            W_j^{1/2} A_j q̈ = z_j*                          for every earlier level j
 //! ```
+//!
+//! A strict hierarchy keeps each earlier level j optimal. Its task residual
+//! `‖W_j^{1/2}(A_j q̈ − b_j)‖` is strictly convex in the task value `z_j = W_j^{1/2} A_j q̈`, so
+//! over the (convex) feasible set the optimal `z_j` is unique: "level j stays optimal" is the
+//! linear equality `z_j = z_j*` ([`LevelRows::value`]), the same rows for the active set and the
+//! conic program. The second-order-cone epigraph `‖z_j − W_j^{1/2} b_j‖ ≤ r_j* + ε` (this
+//! project's form before, and the usual one for a conic solver) is the same set only for an
+//! unregularised level. A level is solved with the regulariser `ε‖q̈‖² + w_F‖F − F_ref‖²`, so its
+//! `r_j*` exceeds the least residual by O(ε), and the epigraph's ball admits task values O(√ε)
+//! away from `z_j*` — a freedom the later levels used: on Talos's closed loop the posture level's
+//! residual came out 1.6 % lower than under the linear rows, whatever the epigraph's slack
+//! (1e-6 to 1e-8), with the CoM and torso levels' task values moved off their optima. The
+//! linear rows pin `z_j` within O(ε) of the true optimum and need no slack (the epigraph needed
+//! ε = 1e-6 max(1, r_j*) for the interior-point tolerance).
 
 use super::{DecisionLayout, Relaxation};
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -24,14 +38,8 @@ pub struct LevelRows {
     pub b: DVector<f64>,
     /// The level's optimal residual `r* = ‖W^{1/2}(A q̈* − b)‖`.
     pub optimum: f64,
-}
-
-impl LevelRows {
-    /// The slack the epigraph allows above the optimum, `ε = 1e-6 max(1, r*)` (the conic
-    /// solver's own tolerance would otherwise make the constraint infeasible).
-    pub fn bound(&self) -> f64 {
-        self.optimum + 1e-6 * self.optimum.max(1.0)
-    }
+    /// The level's optimal task value `z* = W^{1/2} A q̈*` (d), held by the later levels' rows.
+    pub value: DVector<f64>,
 }
 
 /// The per-tick data of the whole-body program, in preallocated buffers.

@@ -58,7 +58,7 @@ pub struct TickBench {
 
 /// Splits the balance controller's default tasks into three strict levels: CoM and angular
 /// momentum (0), torso orientation (1), posture (2).
-fn split_into_three_levels(ctrl: &mut crate::Controller) {
+pub fn split_into_three_levels(ctrl: &mut crate::Controller) {
     for (name, level) in [("torso", 1), ("posture", 2)] {
         if let Some(entry) = ctrl.task_mut(name) {
             entry.level = level;

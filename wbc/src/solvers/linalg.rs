@@ -42,6 +42,39 @@ pub fn cholesky(a: &mut [f64], n: usize) -> bool {
     true
 }
 
+/// In-place Cholesky of a positive *semi*definite row-major n × n matrix whose dependent rows
+/// are to be ignored: a pivot below `rel_tol` of its diagonal entry (rounding can make it
+/// negative) marks row j as a linear combination of the rows before it; its pivot becomes 1 and
+/// its column below zero, so that the solve `L Lᵀ x = b` gives `x_j` = the part of `b_j` the
+/// earlier rows do not explain (zero for a consistent right-hand side) and the other rows ignore
+/// it. The caller checks the solution's residuals. Returns the number of rows so marked, or
+/// `None` on a non-finite pivot.
+pub fn cholesky_semidefinite(a: &mut [f64], n: usize, rel_tol: f64) -> Option<usize> {
+    let mut dependent = 0;
+    for j in 0..n {
+        let diag = a[j * n + j];
+        let d = diag - dot(&a[j * n..j * n + j], &a[j * n..j * n + j]);
+        if !d.is_finite() {
+            return None;
+        }
+        if d <= rel_tol * diag.abs() {
+            dependent += 1;
+            a[j * n + j] = 1.0;
+            for i in j + 1..n {
+                a[i * n + j] = 0.0;
+            }
+            continue;
+        }
+        let ljj = d.sqrt();
+        a[j * n + j] = ljj;
+        for i in j + 1..n {
+            let s = a[i * n + j] - dot(&a[i * n..i * n + j], &a[j * n..j * n + j]);
+            a[i * n + j] = s / ljj;
+        }
+    }
+    Some(dependent)
+}
+
 /// Solves `L x = b` in place (L row-major lower).
 pub fn forward(l: &[f64], n: usize, b: &mut [f64]) {
     for i in 0..n {

@@ -2,9 +2,10 @@
 //!
 //! - [`active_set::ActiveSet`]: exact primal–dual active set, warm-started from the last tick,
 //!   that accepts a point only when it satisfies every KKT condition of the conic program (so it
-//!   is the unique optimum); single-level problems.
+//!   is the unique optimum); each level of a strict hierarchy, the earlier levels' task values
+//!   held by equality rows; not the relaxed problem.
 //! - [`conic::ConicSolver`]: the clarabel conic program, one fixed sparsity pattern per problem
-//!   shape with values updated in place; any number of levels.
+//!   shape with values updated in place; any level, and the relaxed problem.
 //!
 //! The controller ([`crate::Controller`]) tries the solvers in order and applies the fallback
 //! policy when none succeeds.

@@ -34,7 +34,7 @@ impl ActiveSet {
     /// solve): a bound or cone counts as active when within `1e-6` (relative) of it.
     pub fn guess_from(&mut self, stack: &StackedProblem, x: &[f64]) {
         let d = stack.layout;
-        self.ensure(d);
+        self.ensure(stack);
         self.adopt_shape(stack);
         let near = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b.abs().max(1.0);
         for i in 0..d.na {
@@ -113,7 +113,7 @@ impl ActiveSet {
         while j < m {
             let lambda = self.lambda[j];
             match self.rows[j] {
-                Row::Base | Row::Motion => {}
+                Row::Base | Row::Motion | Row::Level => {}
                 Row::Torque(i, _) if !dual_ok(lambda) => self.torque[i] = Bound::Free,
                 Row::Qdd(i, _) if !dual_ok(lambda) => self.qdd[i] = Bound::Free,
                 Row::Normal(p, _) if !dual_ok(lambda) => self.normal[p] = Bound::Free,
@@ -138,7 +138,7 @@ impl ActiveSet {
                     continue;
                 }
             }
-            if !matches!(self.rows[j], Row::Base | Row::Motion) {
+            if !matches!(self.rows[j], Row::Base | Row::Motion | Row::Level) {
                 ok = false;
             }
             j += 1;
@@ -235,9 +235,12 @@ impl ActiveSet {
                     self.curvature[p] /= radius;
                 }
                 // Through the apex (negative normal force, or a tangential force that turned
-                // by more than a right angle): try the apex.
+                // by more than a right angle), or at it (a lift within the primal tolerance, where
+                // the curvature ν/‖f_t‖ would grow without bound: 1e13–1e18 on a strict
+                // hierarchy's later levels, whose force split the earlier levels leave to the
+                // regulariser): try the apex.
                 let reversed = ft[0] * u[0] + ft[1] * u[1] < 0.0;
-                if lift < 0.0 || reversed {
+                if lift <= PRIMAL_TOL || reversed {
                     return to_apex(self);
                 }
                 if ftn > 0.0 {

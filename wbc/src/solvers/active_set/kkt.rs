@@ -7,7 +7,10 @@
 use super::cones::apply_force_hessian_inverse;
 use super::{ActiveSet, ConeState};
 use crate::formulation::{DecisionLayout, StackedProblem};
-use crate::solvers::linalg::{axpy, backward, cholesky, dot, forward};
+use crate::solvers::linalg::{axpy, backward, cholesky_semidefinite, dot, forward};
+
+/// A Schur-complement pivot below this share of its diagonal entry marks a dependent row.
+pub const DEPENDENT_PIVOT: f64 = 1e-10;
 
 impl ActiveSet {
     /// `X = L⁻¹ E_qᵀ`, `Z = H_F⁻¹ E_Fᵀ` and the Schur complement `S = XᵀX + E_F Z`, factorised.
@@ -16,7 +19,7 @@ impl ActiveSet {
     /// a boundary cone's curvature changes).
     pub(super) fn factor(&mut self, d: DecisionLayout, wf: f64, reuse_fixed: bool) -> bool {
         let (nv, ny, m, nf) = (d.nv, d.ny(), self.rows.len(), d.ny() - d.nv);
-        let n_fixed = d.actuated_offset + d.n_motion;
+        let n_fixed = self.n_fixed;
         let first = if reuse_fixed { n_fixed } else { 0 };
         for j in first..m {
             let xj = &mut self.x[j * nv..(j + 1) * nv];
@@ -49,15 +52,14 @@ impl ActiveSet {
                 self.s[i * m + j] = xx + dot(ei, zj);
             }
         }
-        // A zero row (the free rotation of a rolling contact, `tasks::support`) constrains
-        // nothing: `S_ii = ‖L⁻¹e_i‖² + e_iᵀH_F⁻¹e_i` is zero exactly for it, and a unit pivot
-        // gives its multiplier the value zero (its right-hand side is zero).
-        for i in 0..m {
-            if self.s[i * m + i] == 0.0 {
-                self.s[i * m + i] = 1.0;
-            }
-        }
-        cholesky(&mut self.s[..m * m], m)
+        // A row that depends on the rows before it constrains nothing new: a zero row (the free
+        // rotation of a rolling contact, `tasks::support`), or, in a strict hierarchy, an
+        // earlier level's row or an active bound once the earlier levels and the contacts pin
+        // q̈ (the biped's two fixed feet and its CoM and angular-momentum level leave no
+        // freedom in q̈ for the torso level). Its pivot is made 1 and its multiplier is the part
+        // of its right-hand side the other rows do not explain — zero when it is consistent,
+        // and the primal residual check rejects the guess when it is not.
+        cholesky_semidefinite(&mut self.s[..m * m], m, DEPENDENT_PIVOT).is_some()
     }
 
     /// Solves `H y + Eᵀλ = −c`, `E y = b` with the factorisations; writes `(y, λ)`, or adds the

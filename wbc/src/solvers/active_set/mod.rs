@@ -1,4 +1,4 @@
-//! Exact solve of a single-level tick by a primal–dual active-set method: a guess of which
+//! Exact solve of one level of a tick by a primal–dual active-set method: a guess of which
 //! inequalities hold with equality (warm-started from the last tick) turns the conic program into
 //! an equality-constrained QP, solved in closed form on its KKT system; the guess is accepted only
 //! when the solution satisfies every KKT condition of the full conic problem, so that it *is* the
@@ -11,6 +11,7 @@
 //! ```text
 //! minimise   ½ yᵀ diag(H, w_F I) y + cᵀy
 //! subject to (M q̈ + h − J_cᵀF)_u = 0,  J_c q̈ = r_c                       (always)
+//!            W_j^{1/2} A_j q̈ = z_j*   for every earlier level j of a strict hierarchy   (always)
 //!            active rows aᵢᵀ y = bᵢ of the inequalities aᵢᵀ y ≤ bᵢ                 (multiplier λᵢ ≥ 0)
 //!            f_p = 0 for a cone at its apex                         (−λ_p in the dual cone: −λ_n ≥ μ‖λ_t‖)
 //!            uᵀ(t₁, t₂)ᵀ f_p − μ nᵀf_p ≤ 0 for a cone on its boundary, u = f_t/‖f_t‖      (λ ≥ 0)
@@ -28,6 +29,11 @@
 //! ‖f_t‖ is taken as the radius the constraint gives, μ f_n (the same at the solution), and a cone
 //! that has just reached its boundary starts with a stiff curvature ([`ENTRY_CURVATURE`]) until its
 //! multiplier is known, so that its tangential force does not swing across on the first round.
+//!
+//! A strict hierarchy is solved level after level, each level by its own active set (warm-started
+//! from the same level's last tick): level k holds every earlier level j at its optimal task
+//! value `z_j*` ([`crate::formulation::LevelRows::value`]), which is unique because a level's
+//! task residual is strictly convex in it — the rows the conic program holds too.
 
 mod cones;
 mod guess;
@@ -69,6 +75,7 @@ pub enum Bound {
 pub(crate) enum Row {
     Base,
     Motion,
+    Level,
     Torque(usize, f64),
     Qdd(usize, f64),
     Normal(usize, f64),
@@ -92,6 +99,9 @@ pub struct ActiveSetInfo {
 #[derive(Clone, Debug, Default)]
 pub struct ActiveSet {
     rounds: u32,
+    /// Rows every guess shares: the unactuated dynamics, the contact motion and the earlier
+    /// levels' (set by `build_fixed_rows`).
+    n_fixed: usize,
     /// The body of each force point the guess was made for (a new contact set resets it).
     point_body: Vec<usize>,
     /// The solution `x = [q̈ | F | τ]` of the last accepted solve.
@@ -147,8 +157,12 @@ impl ActiveSet {
         &self.tau
     }
 
-    pub(crate) fn ensure(&mut self, d: DecisionLayout) {
-        let max_rows = d.actuated_offset + d.n_motion + 2 * d.na + 3 * d.np;
+    /// Grows the work space for `stack` (no allocation when it fits).
+    pub(crate) fn ensure(&mut self, stack: &StackedProblem) {
+        let d = stack.layout;
+        let level_rows: usize = stack.earlier_levels().iter().map(|l| l.a.nrows()).sum();
+        let n_fixed = d.actuated_offset + d.n_motion + level_rows;
+        let max_rows = n_fixed + 2 * d.na + 3 * d.np;
         grow(&mut self.torque, d.na, Bound::Free);
         grow(&mut self.qdd, d.na, Bound::Free);
         grow(&mut self.normal, d.np, Bound::Free);
@@ -163,11 +177,7 @@ impl ActiveSet {
         grow(&mut self.e, max_rows * d.ny(), 0.0);
         grow(&mut self.x, max_rows * d.nv, 0.0);
         grow(&mut self.s, max_rows * max_rows, 0.0);
-        grow(
-            &mut self.s_fixed,
-            (d.actuated_offset + d.n_motion).pow(2),
-            0.0,
-        );
+        grow(&mut self.s_fixed, n_fixed * n_fixed, 0.0);
         for v in [
             &mut self.b,
             &mut self.lambda,
@@ -220,16 +230,17 @@ impl ActiveSet {
         true
     }
 
-    /// Solves the single-level problem of `stack` exactly: up to [`MAX_ROUNDS`] guesses, each an
-    /// equality-constrained QP solved on its KKT system and accepted only when every KKT
-    /// condition of the conic program holds. Allocates only when the problem grew.
+    /// Solves the level of `stack` exactly, its earlier levels held at their task values: up to
+    /// [`MAX_ROUNDS`] guesses, each an equality-constrained QP solved on its KKT system and
+    /// accepted only when every KKT condition of the conic program holds. Allocates only when
+    /// the problem grew.
     pub fn solve_stack(&mut self, stack: &StackedProblem) -> Result<ActiveSetInfo, SolveError> {
         let d = stack.layout;
-        self.ensure(d);
+        self.ensure(stack);
         self.adopt_shape(stack);
         self.rounds = 0;
         let positive_force_weight = stack.force_weight > 0.0;
-        if stack.level > 0 || !positive_force_weight || !self.prepare_cost(d, stack) {
+        if d.relaxed || !positive_force_weight || !self.prepare_cost(d, stack) {
             return Err(SolveError::NotApplicable);
         }
         self.build_fixed_rows(d, stack);
@@ -237,7 +248,7 @@ impl ActiveSet {
             self.rounds = round as u32;
             self.build_active_rows(d, stack);
             let m = self.rows.len();
-            if m > d.ny() || !self.factor(d, stack.force_weight, round > 1) {
+            if !self.factor(d, stack.force_weight, round > 1) {
                 return Err(SolveError::Singular {
                     rounds: self.rounds,
                 });
@@ -251,7 +262,7 @@ impl ActiveSet {
             self.compute_tau(d, stack);
             if self.update_guess(d, stack) {
                 return Ok(ActiveSetInfo {
-                    active_rows: m - d.n_equality() + d.nv - d.actuated_offset,
+                    active_rows: m - self.n_fixed,
                     r_prim: rp,
                     r_dual: rd,
                 });
@@ -291,9 +302,9 @@ impl HqpSolver for ActiveSet {
         "active set"
     }
 
-    /// Single-level problems only (strict hierarchies go to the conic program).
+    /// Every level of a strict hierarchy; not the relaxed problem (its slacks are clarabel's).
     fn accepts(&self, problem: &StackedProblem) -> bool {
-        problem.level == 0 && problem.earlier_levels().is_empty() && !problem.layout.relaxed
+        !problem.layout.relaxed
     }
 
     fn solve(

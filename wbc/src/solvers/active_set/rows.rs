@@ -1,5 +1,6 @@
-//! The rows of the KKT system: the fixed ones (unactuated dynamics, contact motion) and those of
-//! the guessed active inequalities (τ eliminated through the actuated dynamics rows).
+//! The rows of the KKT system: the fixed ones (unactuated dynamics, contact motion, the earlier
+//! levels' task values) and those of the guessed active inequalities (τ eliminated through the
+//! actuated dynamics rows).
 
 // The rows are written entry by entry as the formulas index them.
 #![allow(clippy::needless_range_loop)]
@@ -8,8 +9,8 @@ use super::{ActiveSet, Bound, ConeState, Row};
 use crate::formulation::{DecisionLayout, StackedProblem};
 
 impl ActiveSet {
-    /// Writes the rows every guess shares, the unactuated dynamics and the contact motion, into
-    /// `e` (row-major, ny per row).
+    /// Writes the rows every guess shares, the unactuated dynamics, the contact motion and each
+    /// earlier level's `W^{1/2} A q̈ = z*`, into `e` (row-major, ny per row).
     pub(super) fn build_fixed_rows(&mut self, d: DecisionLayout, stack: &StackedProblem) {
         self.rows.clear();
         let mut r = 0;
@@ -31,11 +32,24 @@ impl ActiveSet {
             self.rows.push(Row::Motion);
             r += 1;
         }
+        for level in stack.earlier_levels() {
+            for k in 0..level.a.nrows() {
+                let row = self.row_mut(d, r);
+                row.fill(0.0);
+                for col in 0..d.nv {
+                    row[col] = level.a[(k, col)];
+                }
+                self.b[r] = level.value[k];
+                self.rows.push(Row::Level);
+                r += 1;
+            }
+        }
+        self.n_fixed = r;
     }
 
     /// Appends the rows of the current guess's active inequalities after the fixed ones.
     pub(super) fn build_active_rows(&mut self, d: DecisionLayout, stack: &StackedProblem) {
-        let n_fixed = d.actuated_offset + d.n_motion;
+        let n_fixed = self.n_fixed;
         self.rows.truncate(n_fixed);
         let mut r = n_fixed;
         for i in 0..d.na {

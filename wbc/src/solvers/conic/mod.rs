@@ -1,6 +1,6 @@
 //! The clarabel conic program of a stacked problem: zero cone (dynamics, contact motion),
 //! nonnegative cone (force, torque and acceleration bounds), one exact SOC(3) friction cone per
-//! force point, and one SOC epigraph per earlier priority level. One [`ConicProgram`] per
+//! force point, and a zero cone holding the earlier priority levels' task values. One [`ConicProgram`] per
 //! problem shape, cached; its pattern and values come from one writer ([`rows`]).
 
 mod program;

@@ -132,7 +132,7 @@ impl ConicProgram {
     /// writer and its cones in row order.
     pub fn new(model: &Model, st: &StackedProblem, options: SolverOptions) -> ConicProgram {
         let l = st.layout;
-        let levels: usize = st.earlier_levels().iter().map(|j| 1 + j.a.nrows()).sum();
+        let levels: usize = st.earlier_levels().iter().map(|j| j.a.nrows()).sum();
         let (m, n) = (l.hierarchy_start() + levels, l.n());
         let mut marks = PatternSink {
             a: DMatrix::from_element(m, n, false),
@@ -144,11 +144,9 @@ impl ConicProgram {
             SupportedConeT::NonnegativeConeT(l.n_inequality()),
         ];
         cones.extend((0..l.np).map(|_| SupportedConeT::SecondOrderConeT(3)));
-        cones.extend(
-            st.earlier_levels()
-                .iter()
-                .map(|j| SupportedConeT::SecondOrderConeT(1 + j.a.nrows())),
-        );
+        if levels > 0 {
+            cones.push(SupportedConeT::ZeroConeT(levels));
+        }
         let (p_pattern, a_pattern) = (Pattern::from_mask(&marks.p), Pattern::from_mask(&marks.a));
         ConicProgram {
             p: DMatrix::zeros(n, n),

@@ -12,7 +12,7 @@
 //! force bounds      ±n_pᵀ on f_p                                           f_max, −f_min
 //! joint bounds      ±1 on τ_i, ±1 on q̈_i                                   τ_max, q̈_hi, −q̈_lo
 //! friction cone p   −[μ n_pᵀ; t₁ᵀ; t₂ᵀ] on f_p   (b − A x ∈ SOC(3))        0
-//! level j < k       [0; W_j^{1/2} A_j] on q̈       (b − A x ∈ SOC(1 + d_j))  [r_j* + ε; W^{1/2} b_j]
+//! level j < k       W_j^{1/2} A_j on q̈             (b − A x = 0)             z_j* = W_j^{1/2} A_j q̈_j*
 //! cost              P = diag(H (upper), w_F I, 0),  q = [g | −w_F share e_z | 0]
 //! relaxed           −1 on s_c in the motion rows, ∓1 on s_q in the q̈ rows, P += diag(w_c, w_q)
 //! ```
@@ -142,18 +142,17 @@ fn write_cones(st: &StackedProblem, sink: &mut impl ProgramSink) {
     }
 }
 
-/// Earlier levels: `(r_j* + ε, W^{1/2}(b_j − A_j q̈)) ∈ SOC(1 + d_j)`.
+/// Earlier levels, held at their optimal task values: `W_j^{1/2} A_j q̈ = z_j*` (zero cone).
 fn write_hierarchy(st: &StackedProblem, sink: &mut impl ProgramSink) {
     let mut r = st.layout.hierarchy_start();
     for level in st.earlier_levels() {
-        sink.b(r, level.bound());
         for k in 0..level.a.nrows() {
             for c in st.layout.qdd() {
-                sink.a(r + 1 + k, c, level.a[(k, c)]);
+                sink.a(r + k, c, level.a[(k, c)]);
             }
-            sink.b(r + 1 + k, level.b[k]);
+            sink.b(r + k, level.value[k]);
         }
-        r += 1 + level.a.nrows();
+        r += level.a.nrows();
     }
 }
 
