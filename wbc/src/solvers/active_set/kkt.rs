@@ -5,12 +5,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::cones::apply_force_hessian_inverse;
-use super::{ActiveSet, ConeState};
+use super::{ActiveSet, ConeState, DEPENDENT_PIVOT};
 use crate::formulation::{DecisionLayout, StackedProblem};
 use crate::solvers::linalg::{axpy, backward, cholesky_semidefinite, dot, forward};
-
-/// A Schur-complement pivot below this share of its diagonal entry marks a dependent row.
-pub const DEPENDENT_PIVOT: f64 = 1e-10;
 
 impl ActiveSet {
     /// `X = L⁻¹ E_qᵀ`, `Z = H_F⁻¹ E_Fᵀ` and the Schur complement `S = XᵀX + E_F Z`, factorised.

@@ -56,6 +56,11 @@ pub const DUAL_TOL: f64 = 1e-9;
 /// Curvature a cone gets on its first round on the boundary, before its multiplier is known: stiff,
 /// so that the tangential force stays along the chosen direction instead of swinging across.
 pub const ENTRY_CURVATURE: f64 = 1.0;
+/// A Schur-complement pivot below this share of its diagonal entry marks a row that depends on
+/// the rows before it (see `cholesky_semidefinite`): measured on the biped's three-level
+/// hierarchy, 1e-8 also dropped rows that were needed (its posture level then failed the
+/// residual check on 849 of 1,000 ticks), 1e-10 none.
+pub const DEPENDENT_PIVOT: f64 = 1e-10;
 /// Largest accepted KKT residual (relative).
 pub const KKT_TOL: f64 = 1e-9;
 
