@@ -22,7 +22,7 @@
 //! `r_j*` exceeds the least residual by O(ε), and the epigraph's ball admits task values O(√ε)
 //! away from `z_j*` — a freedom the later levels used: on Talos's closed loop the posture level's
 //! residual came out 1.6 % lower than under the linear rows, whatever the epigraph's slack
-//! (1e-6 to 1e-8), with the CoM and torso levels' task values moved off their optima. The
+//! (1e-6 to 1e-8), while the earlier levels' residuals stayed within that slack. The
 //! linear rows pin `z_j` within O(ε) of the true optimum and need no slack (the epigraph needed
 //! ε = 1e-6 max(1, r_j*) for the interior-point tolerance).
 
