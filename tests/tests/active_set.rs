@@ -300,7 +300,7 @@ fn three_level_closed_loop(name: &str, push: f64, seconds: f64) -> LevelTally {
 /// solved every tick). Under the old second-order-cone epigraph clarabel's posture residual was
 /// 1.6 % below the linear rows' on Talos (the epigraph admits task values O(√ε) off the
 /// optimum; `wbc::formulation::StackedProblem`), and clarabel at 1e-10 failed 568 of 1,000
-/// standing ticks. Settled on every level, measured: Talos 971 of 1,000 ticks, the biped 1,042 of
+/// standing ticks (a 0.6 N push). Settled on every level, measured: Talos 971 of 1,000 ticks, the biped 1,042 of
 /// 1,200. The biped's hierarchy is degenerate: its two fixed feet and its CoM and
 /// angular-momentum level pin q̈, so its later levels only split the forces, their apex cones'
 /// multipliers are not unique, and the guess cycles on some ticks (clarabel then solves them).

@@ -518,37 +518,13 @@ impl Controller {
         let mut exact = true;
         for level in 0..levels {
             self.formulation.prepare_level(level, eps);
-            if by_active_set {
-                let t = Instant::now();
-                let result = self.active_sets[level].solve(&self.model, self.formulation.problem());
-                stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
-                match result {
-                    Ok(report) => {
-                        stats.record(&report);
-                        stats.active_set_rounds += report.rounds;
-                        self.keep_level(level, SolverChoice::ActiveSet);
-                        continue;
-                    }
-                    Err(e) => {
-                        stats.active_set_rounds += e.rounds();
-                        by_active_set = false;
-                    }
-                }
+            if by_active_set && self.solve_level_by_active_set(level, stats) {
+                continue;
             }
-            let t = Instant::now();
-            let result = self.conic.solve(&self.model, self.formulation.problem());
-            stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
-            match result {
-                Ok(report) => {
-                    stats.record(&report);
-                    exact &= report.exact;
-                    self.keep_level(level, SolverChoice::Conic);
-                    // The next tick's guess for this level: this solution's active constraints.
-                    let x = self.conic.solution();
-                    self.active_sets[level].warm_start(self.formulation.problem(), x);
-                }
+            by_active_set = false;
+            match self.solve_level_by_clarabel(level, stats) {
+                Ok(level_exact) => exact &= level_exact,
                 Err(e) => {
-                    stats.record_failure(&e);
                     return if level == 0 {
                         Outcome::Failed {
                             over_budget: matches!(e, SolveError::OverBudget { .. }),
@@ -560,6 +536,52 @@ impl Controller {
             }
         }
         Outcome::Solved { exact }
+    }
+
+    /// The prepared level by its active set; whether it settled (its solution then kept).
+    fn solve_level_by_active_set(&mut self, level: usize, stats: &mut Stats) -> bool {
+        let t = Instant::now();
+        let result = self.active_sets[level].solve(&self.model, self.formulation.problem());
+        stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
+        match result {
+            Ok(report) => {
+                stats.record(&report);
+                stats.active_set_rounds += report.rounds;
+                self.keep_level(level, SolverChoice::ActiveSet);
+                true
+            }
+            Err(e) => {
+                stats.active_set_rounds += e.rounds();
+                false
+            }
+        }
+    }
+
+    /// The prepared level by clarabel; whether it solved exactly (its solution then kept, and
+    /// the guess of the level's active set next tick), or its error.
+    fn solve_level_by_clarabel(
+        &mut self,
+        level: usize,
+        stats: &mut Stats,
+    ) -> Result<bool, SolveError> {
+        let t = Instant::now();
+        let result = self.conic.solve(&self.model, self.formulation.problem());
+        stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
+        match result {
+            Ok(report) => {
+                stats.record(&report);
+                self.keep_level(level, SolverChoice::Conic);
+                if self.settings.active_set {
+                    let x = self.conic.solution();
+                    self.active_sets[level].warm_start(self.formulation.problem(), x);
+                }
+                Ok(report.exact)
+            }
+            Err(e) => {
+                stats.record_failure(&e);
+                Err(e)
+            }
+        }
     }
 
     /// The relaxed problem of level 0 (see [`crate::formulation::Relaxation`]), by clarabel: its

@@ -264,8 +264,7 @@ impl InverseDynamics {
 
     /// Writes the cost of `level` into the stacked problem, `H = Σ w_t A_tᵀA_t + ε I`,
     /// `g = −Σ w_t A_tᵀ b_t` over that level's tasks, and the rows of every earlier level with
-    /// its optimum and its task value (see [`InverseDynamics::record_optimum`],
-    /// [`super::LevelRows`]).
+    /// its optimal task value (see [`InverseDynamics::record_optimum`], [`super::LevelRows`]).
     pub fn prepare_level(&mut self, level: usize, qdd_regularization: f64) {
         let st = &mut self.stack;
         st.hessian.as_mut_slice().fill(0.0);
@@ -299,7 +298,6 @@ impl InverseDynamics {
                     k += 1;
                 }
             }
-            rows.optimum = self.level_optimum[j];
             let qdd = &self.level_qdd[j];
             for k in 0..dim {
                 rows.value[k] = (0..st.layout.nv).map(|c| rows.a[(k, c)] * qdd[c]).sum();
@@ -372,7 +370,6 @@ fn level_rows(hierarchy: &mut Vec<LevelRows>, j: usize, dim: usize, nv: usize) -
         hierarchy.push(LevelRows {
             a: DMatrix::zeros(0, nv),
             b: DVector::zeros(0),
-            optimum: 0.0,
             value: DVector::zeros(0),
         });
     }

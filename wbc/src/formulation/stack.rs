@@ -20,9 +20,10 @@
 //! project's form before, and the usual one for a conic solver) is the same set only for an
 //! unregularised level. A level is solved with the regulariser `ε‖q̈‖² + w_F‖F − F_ref‖²`, so its
 //! `r_j*` exceeds the least residual by O(ε), and the epigraph's ball admits task values O(√ε)
-//! away from `z_j*` — a freedom the later levels used: on Talos's closed loop the posture level's
-//! residual came out 1.6 % lower than under the linear rows, whatever the epigraph's slack
-//! (1e-6 to 1e-8), while the earlier levels' residuals stayed within that slack. The
+//! away from `z_j*` — a freedom the later levels used: on Talos standing (1,000 closed-loop ticks,
+//! a 0.6 N push) the posture level's residual came out 1.6 % lower than under the linear rows,
+//! whatever the epigraph's slack (1e-6 to 1e-8), while the earlier levels' residuals stayed
+//! within that slack. The
 //! linear rows pin `z_j` within O(ε) of the true optimum and need no slack (the epigraph needed
 //! ε = 1e-6 max(1, r_j*) for the interior-point tolerance).
 
@@ -36,8 +37,6 @@ pub struct LevelRows {
     pub a: DMatrix<f64>,
     /// `W^{1/2} b` (d).
     pub b: DVector<f64>,
-    /// The level's optimal residual `r* = ‖W^{1/2}(A q̈* − b)‖`.
-    pub optimum: f64,
     /// The level's optimal task value `z* = W^{1/2} A q̈*` (d), held by the later levels' rows.
     pub value: DVector<f64>,
 }

@@ -23,28 +23,36 @@ impl ActiveSet {
             r += 1;
         }
         for k in 0..d.n_motion {
-            let row = self.row_mut(d, r);
-            row.fill(0.0);
-            for col in 0..d.nv {
-                row[col] = stack.motion_jacobian[(k, col)];
-            }
-            self.b[r] = stack.motion_rhs[k];
-            self.rows.push(Row::Motion);
-            r += 1;
+            let (a, b) = (stack.motion_jacobian.row(k), stack.motion_rhs[k]);
+            self.push_qdd_row(d, &mut r, |col| a[col], b, Row::Motion);
         }
         for level in stack.earlier_levels() {
             for k in 0..level.a.nrows() {
-                let row = self.row_mut(d, r);
-                row.fill(0.0);
-                for col in 0..d.nv {
-                    row[col] = level.a[(k, col)];
-                }
-                self.b[r] = level.value[k];
-                self.rows.push(Row::Level);
-                r += 1;
+                let (a, b) = (level.a.row(k), level.value[k]);
+                self.push_qdd_row(d, &mut r, |col| a[col], b, Row::Level);
             }
         }
         self.n_fixed = r;
+    }
+
+    /// Writes row `r` over q̈ alone, `aᵀq̈ = b` (`a(col)` its entries, zero on the forces), and
+    /// advances `r`.
+    fn push_qdd_row(
+        &mut self,
+        d: DecisionLayout,
+        r: &mut usize,
+        a: impl Fn(usize) -> f64,
+        b: f64,
+        kind: Row,
+    ) {
+        let row = self.row_mut(d, *r);
+        row.fill(0.0);
+        for col in 0..d.nv {
+            row[col] = a(col);
+        }
+        self.b[*r] = b;
+        self.rows.push(kind);
+        *r += 1;
     }
 
     /// Appends the rows of the current guess's active inequalities after the fixed ones.
