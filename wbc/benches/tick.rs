@@ -16,7 +16,7 @@ fn bench(c: &mut Criterion) {
                 "closed_loop",
                 push_trial_states(&robot, push, 1500).unwrap(),
             ),
-            ("random", random_standing_states(&robot, 64, 2)),
+            ("random", random_standing_states(&robot, 64, 2).unwrap()),
         ];
         for (set, states) in &sets {
             for (path, active_set) in [("active_set", true), ("clarabel", false)] {

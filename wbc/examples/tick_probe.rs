@@ -25,7 +25,7 @@ fn main() {
             let push = if name == "talos" { 100.0 } else { 120.0 };
             push_trial_states(&robot, push, 1500).unwrap()
         }
-        "random" => random_standing_states(&robot, 400, 2),
+        "random" => random_standing_states(&robot, 400, 2).unwrap(),
         other => panic!("unknown state set '{other}' (closed-loop or random)"),
     };
     let variants: Vec<Variant> = vec![

@@ -78,7 +78,7 @@ pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, L
     let ticks = opts.ticks.max(1);
     let states: States = match opts.states {
         StateSet::ClosedLoop => push_trial_states(robot, opts.push, ticks)?,
-        StateSet::Random => random_standing_states(robot, ticks, 2),
+        StateSet::Random => random_standing_states(robot, ticks, 2)?,
     };
     let q0 = robot.standing_configuration();
     let mut ctrl = scenario::balance_controller(robot, q0.as_slice(), 1e-3)?;

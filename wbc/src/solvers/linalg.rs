@@ -47,10 +47,16 @@ pub fn cholesky(a: &mut [f64], n: usize) -> bool {
 /// negative) marks row j as a linear combination of the rows before it; its pivot becomes 1 and
 /// its column below zero, so that the solve `L Lᵀ x = b` gives `x_j` = the part of `b_j` the
 /// earlier rows do not explain (zero for a consistent right-hand side) and the other rows ignore
-/// it. The caller checks the solution's residuals. Returns the number of rows so marked, or
-/// `None` on a non-finite pivot.
-pub fn cholesky_semidefinite(a: &mut [f64], n: usize, rel_tol: f64) -> Option<usize> {
-    let mut dependent = 0;
+/// it. The caller checks the solution's residuals. Sets `dependent[j]` for each row so marked
+/// (the others false) and returns their number, or `None` on a non-finite pivot.
+pub fn cholesky_semidefinite(
+    a: &mut [f64],
+    n: usize,
+    rel_tol: f64,
+    dependent: &mut [bool],
+) -> Option<usize> {
+    dependent[..n].fill(false);
+    let mut count = 0;
     for j in 0..n {
         let diag = a[j * n + j];
         let d = diag - dot(&a[j * n..j * n + j], &a[j * n..j * n + j]);
@@ -58,7 +64,8 @@ pub fn cholesky_semidefinite(a: &mut [f64], n: usize, rel_tol: f64) -> Option<us
             return None;
         }
         if d <= rel_tol * diag.abs() {
-            dependent += 1;
+            dependent[j] = true;
+            count += 1;
             a[j * n + j] = 1.0;
             for i in j + 1..n {
                 a[i * n + j] = 0.0;
@@ -72,7 +79,7 @@ pub fn cholesky_semidefinite(a: &mut [f64], n: usize, rel_tol: f64) -> Option<us
             a[i * n + j] = s / ljj;
         }
     }
-    Some(dependent)
+    Some(count)
 }
 
 /// Solves `L x = b` in place (L row-major lower).

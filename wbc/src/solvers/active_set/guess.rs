@@ -2,7 +2,9 @@
 //! against every KKT condition of the conic program, and corrected (violated constraints added,
 //! wrong-sign multipliers dropped, boundary directions re-aimed) until it holds.
 
-use super::{ActiveSet, Bound, ConeState, Row, DUAL_TOL, ENTRY_CURVATURE, KKT_TOL, PRIMAL_TOL};
+use super::{
+    ActiveSet, Bound, ConeState, Row, DUAL_TOL, ENTRY_CURVATURE, KKT_TOL, MAX_ENTERING, PRIMAL_TOL,
+};
 use crate::formulation::{DecisionLayout, StackedProblem};
 use nalgebra::Vector3;
 
@@ -20,13 +22,6 @@ fn side(upper: bool, lower: bool) -> Bound {
     } else {
         Bound::Free
     }
-}
-
-/// Makes a violated inequality active; returns false when it was inactive (the guess changed).
-fn activate(bound: &mut Bound, side: Bound) -> bool {
-    let was_active = *bound != Bound::Free;
-    *bound = side;
-    was_active
 }
 
 impl ActiveSet {
@@ -77,9 +72,11 @@ impl ActiveSet {
     pub(super) fn update_guess(&mut self, d: DecisionLayout, stack: &StackedProblem) -> bool {
         // Before the multipliers update the curvatures for the next round.
         let curvature = self.curvature_vanishes(d);
+        self.released[..d.np].fill(false);
         let dual = self.check_multipliers(stack);
         let bounds = self.check_joint_bounds(d, stack);
         let points = self.check_points(d, stack);
+        self.admit_entering();
         dual && bounds && points && curvature
     }
 
@@ -101,6 +98,37 @@ impl ActiveSet {
             }
             _ => true,
         })
+    }
+
+    /// A guess whose equality system is inconsistent: active inequality rows that depend on the
+    /// rows before them and that the solution misses (`|E y − b|` above the primal tolerance)
+    /// cannot hold with the others, so they are released (a bound freed, a cone to its
+    /// interior). Returns whether any was.
+    pub(super) fn release_inconsistent(
+        &mut self,
+        d: DecisionLayout,
+        stack: &StackedProblem,
+    ) -> bool {
+        let _ = (d, stack);
+        let m = self.rows.len();
+        let mut released = false;
+        for j in self.n_fixed..m {
+            if !self.dependent[j] || self.res_p[j].abs() <= PRIMAL_TOL * self.b[j].abs().max(1.0) {
+                continue;
+            }
+            released = true;
+            match self.rows[j] {
+                Row::Torque(i, _) => self.torque[i] = Bound::Free,
+                Row::Qdd(i, _) => self.qdd[i] = Bound::Free,
+                Row::Normal(p, _) => self.normal[p] = Bound::Free,
+                Row::Apex(p) | Row::Boundary(p) => {
+                    self.cone[p] = ConeState::Interior;
+                    self.curvature[p] = 0.0;
+                }
+                Row::Base | Row::Motion | Row::Level => {}
+            }
+        }
+        released
     }
 
     /// Multiplier signs of the active rows, and the dual-cone condition at an apex.
@@ -154,6 +182,7 @@ impl ActiveSet {
         if z[0] >= mu * zt - tol {
             return true;
         }
+        self.released[p] = true;
         self.cone[p] = if -z[0] * mu >= zt || zt == 0.0 {
             ConeState::Interior
         } else {
@@ -163,27 +192,72 @@ impl ActiveSet {
         false
     }
 
-    /// Primal feasibility of the torque and acceleration bounds; violated ones become active.
+    /// Primal feasibility of the torque and acceleration bounds: a violated inactive one is a
+    /// candidate to enter, scored by its violation relative to max(1, |bound|).
     fn check_joint_bounds(&mut self, d: DecisionLayout, stack: &StackedProblem) -> bool {
         let tol = |bound: f64| PRIMAL_TOL * bound.abs().max(1.0);
+        let excess = |v: f64, bound: f64| (v - bound) / bound.abs().max(1.0);
         let mut ok = true;
         for i in 0..d.na {
             let (t, lim) = (self.tau[i], stack.tau_max[i]);
             if t > lim + tol(lim) {
-                ok &= activate(&mut self.torque[i], Bound::Upper);
+                ok &= self.enter(Entering::Torque(i, Bound::Upper), excess(t, lim));
             } else if t < -lim - tol(lim) {
-                ok &= activate(&mut self.torque[i], Bound::Lower);
+                ok &= self.enter(Entering::Torque(i, Bound::Lower), excess(-t, lim));
             }
             if d.joint_limits {
                 let (a, lo, hi) = (self.y[d.actuated_dof(i)], stack.qdd_lo[i], stack.qdd_hi[i]);
                 if a > hi + tol(hi) {
-                    ok &= activate(&mut self.qdd[i], Bound::Upper);
+                    ok &= self.enter(Entering::Qdd(i, Bound::Upper), excess(a, hi));
                 } else if a < lo - tol(lo) {
-                    ok &= activate(&mut self.qdd[i], Bound::Lower);
+                    ok &= self.enter(Entering::Qdd(i, Bound::Lower), excess(-a, -lo));
                 }
             }
         }
         ok
+    }
+
+    /// A violated inequality: made active at once when it already was (on the other side), else
+    /// queued to enter with its score; returns false (the guess changes).
+    fn enter(&mut self, entering: Entering, score: f64) -> bool {
+        let (bound, side) = match entering {
+            Entering::Torque(i, side) => (&mut self.torque[i], side),
+            Entering::Qdd(i, side) => (&mut self.qdd[i], side),
+            Entering::Normal(p, side) => (&mut self.normal[p], side),
+            Entering::Cone(..) => {
+                self.entering.push((score, entering));
+                return false;
+            }
+        };
+        if *bound != Bound::Free {
+            *bound = side;
+            return true;
+        }
+        self.entering.push((score, entering));
+        false
+    }
+
+    /// Makes the [`MAX_ENTERING`] most violated queued inequalities active (all of them enter
+    /// at once in a plain primal–dual active set; from an unrelated guess its solutions swing
+    /// to tens of active torque limits and the KKT system to 1e10 multipliers).
+    fn admit_entering(&mut self) {
+        let queue = &mut self.entering;
+        queue.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+        for k in 0..queue.len().min(MAX_ENTERING) {
+            match queue[k].1 {
+                Entering::Torque(i, side) => self.torque[i] = side,
+                Entering::Qdd(i, side) => self.qdd[i] = side,
+                Entering::Normal(p, side) => self.normal[p] = side,
+                Entering::Cone(p, state) => {
+                    self.cone[p] = state;
+                    if state == ConeState::Apex {
+                        self.normal[p] = Bound::Free;
+                    }
+                    self.curvature[p] = ENTRY_CURVATURE;
+                }
+            }
+        }
+        queue.clear();
     }
 
     /// Each point's cone and normal-force bounds.
@@ -191,6 +265,9 @@ impl ActiveSet {
         let tol = |bound: f64| PRIMAL_TOL * bound.abs().max(1.0);
         let mut ok = true;
         for p in 0..d.np {
+            if self.released[p] {
+                continue;
+            }
             let (fn_, ft) = components(&stack.point_frames[p], &self.y[d.force(p)]);
             let (fmin, fmax) = (stack.fmin[p], stack.fmax[p]);
             // The cone in the normal force above its apex, `f_n − f_min`: the apex `f = f_min n`
@@ -198,7 +275,7 @@ impl ActiveSet {
             match self.check_cone(p, fn_ - fmin, ft, stack.mu[p]) {
                 CheckedCone::Settled => {}
                 CheckedCone::Moved => ok = false,
-                CheckedCone::ToApex => {
+                CheckedCone::ToApex | CheckedCone::Entering => {
                     ok = false;
                     continue;
                 }
@@ -206,10 +283,11 @@ impl ActiveSet {
             if self.cone[p] == ConeState::Apex {
                 continue;
             }
+            let excess = |v: f64, bound: f64| (v - bound) / bound.abs().max(1.0);
             if fn_ > fmax + tol(fmax) {
-                ok &= activate(&mut self.normal[p], Bound::Upper);
+                ok &= self.enter(Entering::Normal(p, Bound::Upper), excess(fn_, fmax));
             } else if fmin > 0.0 && fn_ < fmin - tol(fmin) {
-                ok &= activate(&mut self.normal[p], Bound::Lower);
+                ok &= self.enter(Entering::Normal(p, Bound::Lower), excess(-fn_, -fmin));
             }
         }
         ok
@@ -253,17 +331,18 @@ impl ActiveSet {
                 CheckedCone::Settled
             }
             ConeState::Interior => {
-                if ftn - mu * lift <= PRIMAL_TOL * lift.abs().max(1.0) {
+                let violation = ftn - mu * lift;
+                if violation <= PRIMAL_TOL * lift.abs().max(1.0) {
                     return CheckedCone::Settled;
                 }
-                if lift <= 0.0 {
-                    return to_apex(self);
-                }
-                if ftn > 0.0 {
-                    self.cone[p] = ConeState::Boundary([ft[0] / ftn, ft[1] / ftn]);
-                    self.curvature[p] = ENTRY_CURVATURE;
-                }
-                CheckedCone::Moved
+                let score = violation / lift.abs().max(1.0);
+                let state = if lift <= 0.0 || ftn == 0.0 {
+                    ConeState::Apex
+                } else {
+                    ConeState::Boundary([ft[0] / ftn, ft[1] / ftn])
+                };
+                self.enter(Entering::Cone(p, state), score);
+                CheckedCone::Entering
             }
         }
     }
@@ -277,6 +356,17 @@ enum CheckedCone {
     Moved,
     /// It moved to the apex (its normal bounds no longer apply).
     ToApex,
+    /// The force left the interior: the cone is queued to enter (boundary or apex).
+    Entering,
+}
+
+/// An inequality queued to become active (see `ActiveSet::admit_entering`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Entering {
+    Torque(usize, Bound),
+    Qdd(usize, Bound),
+    Normal(usize, Bound),
+    Cone(usize, ConeState),
 }
 
 /// The new boundary direction `un` from `u`; a turn of more than 45° is damped to the bisector

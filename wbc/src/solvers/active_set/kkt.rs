@@ -54,9 +54,16 @@ impl ActiveSet {
         // earlier level's row or an active bound once the earlier levels and the contacts pin
         // q̈ (the biped's two fixed feet and its CoM and angular-momentum level leave no
         // freedom in q̈ for the torso level). Its pivot is made 1 and its multiplier is the part
-        // of its right-hand side the other rows do not explain — zero when it is consistent,
-        // and the primal residual check rejects the guess when it is not.
-        cholesky_semidefinite(&mut self.s[..m * m], m, DEPENDENT_PIVOT).is_some()
+        // of its right-hand side the other rows do not explain — zero when it is consistent;
+        // when it is not, the primal residual shows it and an active inequality so marked is
+        // released (`release_inconsistent`).
+        cholesky_semidefinite(
+            &mut self.s[..m * m],
+            m,
+            DEPENDENT_PIVOT,
+            &mut self.dependent,
+        )
+        .is_some()
     }
 
     /// Solves `H y + Eᵀλ = −c`, `E y = b` with the factorisations; writes `(y, λ)`, or adds the

@@ -49,6 +49,8 @@ use dynamics::Model;
 
 /// Largest number of corrected guesses before giving up (then clarabel decides).
 pub const MAX_ROUNDS: usize = 10;
+/// Most inequalities that become active in one round (the most violated first).
+pub const MAX_ENTERING: usize = 1;
 /// Primal tolerance: a constraint may be violated by this much, relative to max(1, |bound|).
 pub const PRIMAL_TOL: f64 = 1e-9;
 /// Dual tolerance: a multiplier may have the wrong sign by this much, relative to max(1, max |λ|).
@@ -61,6 +63,9 @@ pub const ENTRY_CURVATURE: f64 = 1.0;
 /// hierarchy, 1e-8 also dropped rows that were needed (its posture level then failed the
 /// residual check on 849 of 1,000 ticks), 1e-10 none.
 pub const DEPENDENT_PIVOT: f64 = 1e-10;
+/// Most steps of iterative refinement of one KKT solve (taken while each at least halves the
+/// residual).
+pub const REFINEMENT_STEPS: usize = 3;
 /// Largest accepted KKT residual (relative).
 pub const KKT_TOL: f64 = 1e-9;
 
@@ -115,6 +120,11 @@ pub struct ActiveSet {
     qdd: Vec<Bound>,
     normal: Vec<Bound>,
     cone: Vec<ConeState>,
+    /// Points the dual check moved off their apex this round: their force is still the apex's,
+    /// so the primal check leaves them alone until the next round's solution.
+    released: Vec<bool>,
+    /// Violated inequalities queued to enter this round, with their scores.
+    entering: Vec<(f64, guess::Entering)>,
     curvature: Vec<f64>,
     perp: Vec<[f64; 3]>,
     rows: Vec<Row>,
@@ -133,6 +143,8 @@ pub struct ActiveSet {
     dlambda: Vec<f64>,
     res_d: Vec<f64>,
     res_p: Vec<f64>,
+    /// The rows the last factorisation found dependent on the rows before them.
+    dependent: Vec<bool>,
     tmp: Vec<f64>,
     tau: Vec<f64>,
 }
@@ -173,6 +185,11 @@ impl ActiveSet {
         grow(&mut self.normal, d.np, Bound::Free);
         grow(&mut self.cone, d.np, ConeState::Interior);
         grow(&mut self.curvature, d.np, 0.0);
+        grow(&mut self.released, d.np, false);
+        let queue = 2 * d.na + 2 * d.np;
+        if self.entering.capacity() < queue {
+            self.entering.reserve(queue - self.entering.len());
+        }
         grow(&mut self.perp, d.np, [0.0; 3]);
         grow(&mut self.hf_e, max_rows * 3 * d.np, 0.0);
         if self.rows.capacity() < max_rows {
@@ -191,6 +208,7 @@ impl ActiveSet {
         ] {
             grow(v, max_rows, 0.0);
         }
+        grow(&mut self.dependent, max_rows, false);
         for v in [
             &mut self.c,
             &mut self.w,
@@ -260,6 +278,9 @@ impl ActiveSet {
             }
             let (rp, rd) = self.solve_refined(d, stack);
             if !(rp <= KKT_TOL && rd <= KKT_TOL) {
+                if self.release_inconsistent(d, stack) {
+                    continue;
+                }
                 return Err(SolveError::Inaccurate {
                     rounds: self.rounds,
                 });
@@ -285,7 +306,10 @@ impl ActiveSet {
         let (c, b) = (std::mem::take(&mut self.c), std::mem::take(&mut self.b));
         self.kkt_solve(d, stack.force_weight, &c, &b[..m], false);
         let (mut rp, mut rd) = self.residuals(d, stack, &c, &b[..m]);
-        if rp > KKT_TOL * 1e-3 || rd > KKT_TOL * 1e-3 {
+        for _ in 0..REFINEMENT_STEPS {
+            if rp <= KKT_TOL * 1e-3 && rd <= KKT_TOL * 1e-3 {
+                break;
+            }
             let (rd_v, mut rp_v) = (
                 std::mem::take(&mut self.res_d),
                 std::mem::take(&mut self.res_p),
@@ -294,7 +318,12 @@ impl ActiveSet {
             self.kkt_solve(d, stack.force_weight, &rd_v, &rp_v[..m], true);
             self.res_d = rd_v;
             self.res_p = rp_v;
-            (rp, rd) = self.residuals(d, stack, &c, &b[..m]);
+            let (rp_new, rd_new) = self.residuals(d, stack, &c, &b[..m]);
+            let stalled = rp_new.max(rd_new) > 0.5 * rp.max(rd);
+            (rp, rd) = (rp_new, rd_new);
+            if stalled {
+                break;
+            }
         }
         self.c = c;
         self.b = b;
