@@ -190,10 +190,16 @@ fn closed_loop(name: &str, push: f64, seconds: f64) -> Tally {
     let robot = Robot::builtin(name).unwrap();
     let states =
         wbc::lab::states::push_trial_states(&robot, push, (seconds / 1e-3) as usize).unwrap();
-    let mut a = fast(&robot);
-    let [mut b, mut c] = REFERENCE_TOLERANCES.map(|tol| reference(&robot, tol));
+    replay(&robot, &states)
+}
+
+/// One active-set controller and the references solve `states` in order (the active set
+/// warm-started from the previous state's solution).
+fn replay(robot: &Robot, states: &wbc::lab::states::States) -> Tally {
+    let mut a = fast(robot);
+    let [mut b, mut c] = REFERENCE_TOLERANCES.map(|tol| reference(robot, tol));
     let mut tally = Tally::default();
-    for (q, v) in &states {
+    for (q, v) in states {
         a.step(q.as_slice(), v.as_slice()).unwrap();
         b.step(q.as_slice(), v.as_slice()).unwrap();
         c.step(q.as_slice(), v.as_slice()).unwrap();
@@ -202,19 +208,112 @@ fn closed_loop(name: &str, push: f64, seconds: f64) -> Tally {
     tally
 }
 
+// The campaigns' states are not projected onto the contacts: most soles read as lifted, and
+// on Talos every corner of both feet often does (no contact force at all, every cone at its
+// apex). Measured settled shares, from a cold guess: the biped 150 of 150, Talos 91 of 100,
+// Solo-12 150 of 150.
+
 #[test]
 fn active_set_equals_clarabel_on_random_biped_states() {
-    random_campaign("biped", 150, 11).check("biped, random states", 0.5);
+    random_campaign("biped", 150, 11).check("biped, random states", 0.95);
 }
 
 #[test]
 fn active_set_equals_clarabel_on_random_talos_states() {
-    random_campaign("talos", 100, 12).check("talos, random states", 0.5);
+    random_campaign("talos", 100, 12).check("talos, random states", 0.85);
 }
 
 #[test]
 fn active_set_equals_clarabel_on_random_solo12_states() {
-    random_campaign("solo12", 150, 13).check("solo12, random states", 0.5);
+    random_campaign("solo12", 150, 13).check("solo12, random states", 0.95);
+}
+
+/// `wbc bench-tick --states random`'s stress set, in order: every tick's guess is the last,
+/// unrelated state's. Measured: 400 of 400 settled on Talos and on the biped (before one
+/// inequality entered per round and inconsistent dependent rows were released, Talos settled
+/// 89.5 % of the bench's 400).
+#[test]
+fn active_set_settles_the_stress_set_from_unrelated_guesses() {
+    for (name, seed) in [("talos", 2), ("biped", 3)] {
+        let robot = Robot::builtin(name).unwrap();
+        let states = wbc::lab::states::random_standing_states(&robot, 400, seed).unwrap();
+        replay(&robot, &states).check(&format!("{name}, stress set"), 0.98);
+    }
+}
+
+/// Contact switches along the biped's push-recovery states: the left foot's contact re-made
+/// with a 0.1 s force ramp (tick 300), broken over a 50 ms ramp (tick 600; its points leave
+/// the problem at tick 650) and made again with a 50 ms ramp (tick 800). The active-set
+/// controller and the references make the same switches; every tick the active set settles
+/// meets every constraint and equals clarabel's, and it settles the tick of each switch, whose
+/// guess is carried over from the points that persist. (The states are the trial's, not the
+/// switches' own motion: a solver test, not a balance one.)
+#[test]
+fn active_set_settles_contact_switches() {
+    let robot = Robot::builtin("biped").unwrap();
+    let states = wbc::lab::states::push_trial_states(&robot, 120.0, 1000).unwrap();
+    let mut a = fast(&robot);
+    let mut refs = REFERENCE_TOLERANCES.map(|tol| reference(&robot, tol));
+    let mut tally = Tally::default();
+    let mut switch_ticks = Vec::new();
+    let mut points = a.stacked_problem().n_points();
+    for (k, (q, v)) in states.iter().enumerate() {
+        for c in std::iter::once(&mut a).chain(refs.iter_mut()) {
+            let left = c.contacts().iter().find(|x| x.name == "left_foot").cloned();
+            match (k, left) {
+                (300, Some(left)) => {
+                    c.remove_contact("left_foot", 0.0).unwrap();
+                    c.add_contact(left, 0.1).unwrap();
+                }
+                (600, Some(_)) => c.remove_contact("left_foot", 0.05).unwrap(),
+                (800, None) => {
+                    let left = wbc::lab::scenario::balance_controller(
+                        &robot,
+                        robot.standing_configuration().as_slice(),
+                        1e-3,
+                    )
+                    .unwrap()
+                    .contacts()
+                    .iter()
+                    .find(|x| x.name == "left_foot")
+                    .cloned()
+                    .unwrap();
+                    c.add_contact(left, 0.05).unwrap();
+                }
+                _ => {}
+            }
+        }
+        a.step(q.as_slice(), v.as_slice()).unwrap();
+        for r in refs.iter_mut() {
+            r.step(q.as_slice(), v.as_slice()).unwrap();
+        }
+        tally.add(
+            &a,
+            [refs[0].command(), refs[1].command()],
+            q.as_slice(),
+            v.as_slice(),
+        );
+        let now = a.stacked_problem().n_points();
+        if k == 300 || (k > 0 && now != points) {
+            let stats = a.command().stats;
+            switch_ticks.push((k, stats.path, stats.active_set_rounds));
+        }
+        points = now;
+    }
+    tally.check("biped, contact switches", 0.98);
+    eprintln!("switch ticks (tick, path, rounds): {switch_ticks:?}");
+    let ticks: Vec<usize> = switch_ticks.iter().map(|s| s.0).collect();
+    assert!(
+        ticks.len() == 3 && ticks[0] == 300 && (640..=660).contains(&ticks[1]) && ticks[2] == 800,
+        "the switches happened when scheduled: {ticks:?}"
+    );
+    for (k, path, _) in switch_ticks {
+        assert_eq!(
+            path,
+            SolvePath::ActiveSet,
+            "tick {k} (a contact switch) not settled"
+        );
+    }
 }
 
 #[test]

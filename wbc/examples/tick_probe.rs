@@ -3,8 +3,9 @@
 //! - `closed-loop`: the states of a push-recovery trial (TSID's: 1.5 s standing, a 0.1 s lateral
 //!   push at 0.3 s of 100 N on Talos, 120 N on the biped), replayed in order, so the active set
 //!   is warm-started from the previous tick as it is in a control loop;
-//! - `random`: 400 independent perturbed standing states (±0.02 rad, ±0.1 rad/s on every joint), a
-//!   stress set where many bounds and cones are active and nothing carries over between ticks.
+//! - `random`: 400 independent perturbed standing states (±0.02 rad, ±0.1 rad/s on every joint,
+//!   projected back onto the standing contacts), a stress set where nothing carries over between
+//!   ticks.
 //!
 //! `cargo run --release -p wbc --example tick_probe -- biped|talos [closed-loop|random]` prints,
 //! per variant, the median, p99 and max wall-clock tick (µs), the share of ticks the active set

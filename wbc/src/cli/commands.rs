@@ -70,7 +70,7 @@ pub fn bench_dynamics(
 pub enum TickStates {
     /// A closed-loop push trial's sensed states, in order.
     ClosedLoop,
-    /// Independent random perturbations of the standing posture.
+    /// Independent random perturbations of the standing posture, feet kept on the ground.
     Random,
 }
 

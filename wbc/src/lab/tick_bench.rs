@@ -16,8 +16,9 @@ pub enum StateSet {
     /// The sensed states of a closed-loop trial with a lateral push, replayed in order (what a
     /// control loop sees: the active set warm-started tick to tick).
     ClosedLoop,
-    /// Independent random perturbations of the standing posture (a stress set: each tick's guess
-    /// is the last, unrelated state's).
+    /// Independent random perturbations of the standing posture with the feet kept on the ground
+    /// ([`super::states::random_standing_states`]; a stress set: each tick's guess is the last,
+    /// unrelated state's).
     Random,
 }
 

@@ -237,14 +237,16 @@ impl ActiveSet {
         false
     }
 
-    /// Makes the [`MAX_ENTERING`] most violated queued inequalities active (all of them enter
-    /// at once in a plain primal–dual active set; from an unrelated guess its solutions swing
-    /// to tens of active torque limits and the KKT system to 1e10 multipliers).
+    /// Makes the [`MAX_ENTERING`] most violated queued inequalities active. In a plain
+    /// primal–dual active set all of them enter at once; from an unrelated guess (the stress
+    /// set) its rounds then swung to 10–24 active torque limits, multipliers of 1e7–1e17 and
+    /// KKT residuals the refinement could not bring below 1e-9, and Talos settled 89.5 % of the
+    /// set (2 entering per round: 98.9 %; 1: 99.9 %; the closed loop settles 100 % with any).
     fn admit_entering(&mut self) {
         let queue = &mut self.entering;
         queue.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
-        for k in 0..queue.len().min(MAX_ENTERING) {
-            match queue[k].1 {
+        for &(_, entering) in queue.iter().take(MAX_ENTERING) {
+            match entering {
                 Entering::Torque(i, side) => self.torque[i] = side,
                 Entering::Qdd(i, side) => self.qdd[i] = side,
                 Entering::Normal(p, side) => self.normal[p] = side,

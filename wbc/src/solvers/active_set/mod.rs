@@ -49,7 +49,8 @@ use dynamics::Model;
 
 /// Largest number of corrected guesses before giving up (then clarabel decides).
 pub const MAX_ROUNDS: usize = 10;
-/// Most inequalities that become active in one round (the most violated first).
+/// Most inequalities that become active in one round (the most violated first; see
+/// `admit_entering` for the measurement behind 1).
 pub const MAX_ENTERING: usize = 1;
 /// Primal tolerance: a constraint may be violated by this much, relative to max(1, |bound|).
 pub const PRIMAL_TOL: f64 = 1e-9;
@@ -120,6 +121,10 @@ pub struct ActiveSet {
     qdd: Vec<Bound>,
     normal: Vec<Bound>,
     cone: Vec<ConeState>,
+    /// The point states before a change of the contact set (see `adopt_shape`).
+    prev_cone: Vec<ConeState>,
+    prev_normal: Vec<Bound>,
+    prev_curvature: Vec<f64>,
     /// Points the dual check moved off their apex this round: their force is still the apex's,
     /// so the primal check leaves them alone until the next round's solution.
     released: Vec<bool>,
@@ -150,7 +155,7 @@ pub struct ActiveSet {
 }
 
 impl ActiveSet {
-    /// Forgets the active set (every inequality inactive), for a new contact set.
+    /// Forgets the active set (every inequality inactive).
     pub fn reset(&mut self) {
         self.torque.iter_mut().for_each(|b| *b = Bound::Free);
         self.qdd.iter_mut().for_each(|b| *b = Bound::Free);
@@ -186,6 +191,14 @@ impl ActiveSet {
         grow(&mut self.cone, d.np, ConeState::Interior);
         grow(&mut self.curvature, d.np, 0.0);
         grow(&mut self.released, d.np, false);
+        // The previous contact set may have had more points than this one (vectors only grow).
+        let most_points = self.cone.len().max(self.point_body.len());
+        grow(&mut self.prev_cone, most_points, ConeState::Interior);
+        grow(&mut self.prev_normal, most_points, Bound::Free);
+        grow(&mut self.prev_curvature, most_points, 0.0);
+        if self.point_body.capacity() < d.np {
+            self.point_body.reserve(d.np - self.point_body.len());
+        }
         let queue = 2 * d.na + 2 * d.np;
         if self.entering.capacity() < queue {
             self.entering.reserve(queue - self.entering.len());
@@ -223,13 +236,37 @@ impl ActiveSet {
         grow(&mut self.solution, d.n(), 0.0);
     }
 
-    /// Resets the guess when the contact set (the bodies of the force points) changed.
+    /// Carries the guess over a change of the contact set (the bodies of the force points): a
+    /// point that persists — the k-th point on the same body before and after — keeps its cone
+    /// state, normal bound and curvature at its new index; a new point starts inactive, or at its
+    /// apex when its force bound is zero. The torque
+    /// and acceleration bounds keep theirs (the same joints). A contact made or broken thus
+    /// costs the rounds of its own points, not those of the whole guess again.
     fn adopt_shape(&mut self, stack: &StackedProblem) {
-        if self.point_body != stack.point_body {
-            self.reset();
-            self.point_body.clear();
-            self.point_body.extend_from_slice(&stack.point_body);
+        if self.point_body == stack.point_body {
+            return;
         }
+        let old = self.point_body.len();
+        self.prev_cone[..old].copy_from_slice(&self.cone[..old]);
+        self.prev_normal[..old].copy_from_slice(&self.normal[..old]);
+        self.prev_curvature[..old].copy_from_slice(&self.curvature[..old]);
+        for (p, &body) in stack.point_body.iter().enumerate() {
+            let k = stack.point_body[..p].iter().filter(|&&b| b == body).count();
+            let before = (0..old).filter(|&q| self.point_body[q] == body).nth(k);
+            (self.cone[p], self.normal[p], self.curvature[p]) = match before {
+                Some(q) => (
+                    self.prev_cone[q],
+                    self.prev_normal[q],
+                    self.prev_curvature[q],
+                ),
+                // A point whose force bound is zero (a contact made with a force ramp starts
+                // there) can only be at its apex.
+                None if stack.fmax[p] <= stack.fmin[p] => (ConeState::Apex, Bound::Free, 0.0),
+                None => (ConeState::Interior, Bound::Free, 0.0),
+            };
+        }
+        self.point_body.clear();
+        self.point_body.extend_from_slice(&stack.point_body);
     }
 
     /// Factorises `H = L Lᵀ` and writes the linear cost `c = [g | −w_F share e_z]`; false when
