@@ -14,8 +14,10 @@ pub mod contact_geometry;
 pub mod gains;
 pub mod meshes;
 pub mod starter;
+pub mod stepping;
 
 pub use gains::{Gains, GainsConfig, StandingScale};
+pub use stepping::{StepGeometry, StepLimits, SteppingConfig};
 
 /// Errors of config loading and validation; each names the offending key or frame.
 #[derive(Debug, Error)]
@@ -217,6 +219,9 @@ pub struct RobotConfig {
     /// lab's plant module, whose errors name the key).
     #[serde(default)]
     pub plant: Option<toml::Table>,
+    /// Step limits and timing (`[stepping]`; missing keys derived, see [`stepping`]).
+    #[serde(default)]
+    pub stepping: Option<SteppingConfig>,
 }
 
 fn yes() -> bool {
@@ -395,6 +400,50 @@ impl Robot {
         self.config.gains.resolve(&self.standing_scale())
     }
 
+    /// The step limits ([`stepping`]): the `[stepping]` table's keys, the missing ones derived
+    /// from the standing geometry. `None` for a fixed base, or without a table's `feet` when the
+    /// config does not have exactly two contacts.
+    pub fn step_limits(&self) -> Option<StepLimits> {
+        let table = self.config.stepping.clone().unwrap_or_default();
+        let feet = match (&table.feet, self.config.contacts.as_slice()) {
+            (Some(f), _) => f.clone(),
+            (None, [a, b]) => [a.name.clone(), b.name.clone()],
+            (None, _) => return None,
+        };
+        if !self.model.has_free_flyer() {
+            return None;
+        }
+        let q0 = self.standing_configuration();
+        let mut data = dynamics::Data::new(&self.model);
+        dynamics::update_placements(&self.model, &mut data, q0.as_slice()).ok()?;
+        let mut centres = Vec::with_capacity(2);
+        let mut sole_width = f64::INFINITY;
+        for name in &feet {
+            let c = self.config.contacts.iter().find(|c| &c.name == name)?;
+            let f = self.model.frame_id(&c.frame).ok()?;
+            let m = dynamics::kinematics::frame_placement_of(&self.model, &data, f);
+            let pts: Vec<Vector3<f64>> = c.points().iter().map(|p| m.act_point(p)).collect();
+            let centre = pts.iter().sum::<Vector3<f64>>() / pts.len().max(1) as f64;
+            let extent = |k: usize| {
+                let (lo, hi) = pts
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                        (lo.min(p[k]), hi.max(p[k]))
+                    });
+                hi - lo
+            };
+            sole_width = sole_width.min(extent(0).min(extent(1)));
+            centres.push(centre);
+        }
+        let d = centres[0] - centres[1];
+        let geometry = StepGeometry {
+            leg_length: q0[2],
+            standing_width: d.x.hypot(d.y),
+            sole_width,
+        };
+        Some(table.resolve(feet, geometry))
+    }
+
     /// The lowest contact point's height in the placements of `data`.
     fn lowest_contact_point(&self, data: &dynamics::Data) -> f64 {
         let mut lowest = f64::INFINITY;
@@ -440,6 +489,9 @@ pub fn validate(config: &RobotConfig, model: &mut Model) -> Result<(), ConfigErr
         validate_contact(k, c, model)?;
     }
     validate_joint_tables(config, model)?;
+    if let Some(st) = &config.stepping {
+        validate_stepping(st, config)?;
+    }
     for (key, v) in config.gains.stated() {
         if !(v.is_finite() && v >= 0.0) {
             return invalid(
@@ -447,6 +499,58 @@ pub fn validate(config: &RobotConfig, model: &mut Model) -> Result<(), ConfigErr
                 format!("must be finite and ≥ 0, got {v}"),
             );
         }
+    }
+    Ok(())
+}
+
+/// `[stepping]`: positive finite lengths and times, widths in order, feet that name contacts.
+fn validate_stepping(st: &SteppingConfig, config: &RobotConfig) -> Result<(), ConfigError> {
+    let invalid = |key: String, reason: String| Err(ConfigError::Invalid { key, reason });
+    for (key, v) in st.stated() {
+        let ok = if key == "min_step_width" {
+            v.is_finite() && v >= 0.0
+        } else {
+            v.is_finite() && v > 0.0
+        };
+        if !ok {
+            return invalid(
+                format!("stepping.{key}"),
+                format!("must be finite and positive, got {v}"),
+            );
+        }
+    }
+    if let (Some(lo), Some(hi)) = (st.min_step_width, st.max_step_width) {
+        if lo >= hi {
+            return invalid(
+                "stepping.min_step_width".into(),
+                format!("({lo}) must be below max_step_width ({hi})"),
+            );
+        }
+    }
+    match &st.feet {
+        Some(feet) => {
+            for name in feet {
+                if !config.contacts.iter().any(|c| &c.name == name) {
+                    return invalid(
+                        "stepping.feet".into(),
+                        format!("names '{name}', which is not a contact of the config"),
+                    );
+                }
+            }
+            if feet[0] == feet[1] {
+                return invalid("stepping.feet".into(), "names one contact twice".into());
+            }
+        }
+        None if config.contacts.len() != 2 => {
+            return invalid(
+                "stepping.feet".into(),
+                format!(
+                    "is needed: the config has {} contacts, not two",
+                    config.contacts.len()
+                ),
+            )
+        }
+        None => {}
     }
     Ok(())
 }

@@ -81,8 +81,11 @@ fn a_short_sweep_writes_json_csv_and_png() {
         ] {
             assert!(d[key].is_number(), "{key}");
         }
-        // Without stepping there is no 1-step bound.
-        assert!(d["bound_one_step_ns"].is_null() && d["ratio_one_step"].is_null());
+        // The biped's derived step limits give a 1-step bound above the 0-step one, and the
+        // ankle strategy's ratio to it below 1.
+        let one_step = d["bound_one_step_ns"].as_f64().unwrap();
+        assert!(one_step > d["bound_ns"].as_f64().unwrap());
+        assert!(d["ratio_one_step"].as_f64().unwrap() < 1.0);
         // The finite-push bound is above the impulsive one.
         assert!(d["bound_ns"].as_f64().unwrap() > d["bound_impulsive_ns"].as_f64().unwrap());
         // The torque-limited bound is positive and never above the pendulum's.

@@ -19,8 +19,14 @@
 //!   push direction that the torque limits and friction allow at the standing start
 //!   ([`super::actuated_reach`]); the pendulum counts every CoP in the polygon as reachable, a
 //!   robot only those its legs can carry (at most the finite-push bound).
-//! - **Stepping bounds** (1-step, N-step) join the family with the reactive-stepping issue; they
-//!   are `None` for a robot without a `[stepping]` table.
+//! - **Stepping bounds** (Koolen et al. 2012): a step lands the swing foot up to `l` further along
+//!   the push direction ([`robots::StepLimits::reach`]) no sooner than `Δt_s` after the push
+//!   (unloading ramp + swing). Meanwhile the capture point's distance beyond the CoP grows as
+//!   `e^{ωt}`, so one step captures a capture point up to `l e^{−ωΔt_s}` beyond the 0-step
+//!   reach, and N steps (each another Δt_s later) `d_N = d_0 + l Σ_{i=1..N} e^{−iωΔt_s}`;
+//!   `J_N = m ω d_N` times the finite-push factor. The N-step bound reported is N → ∞,
+//!   `d_∞ = d_0 + l e^{−ωΔt_s}/(1 − e^{−ωΔt_s})`. `None` for a robot without step limits
+//!   ([`robots::Robot::step_limits`]).
 
 use nalgebra::Vector2;
 use robots::Robot;
@@ -146,6 +152,18 @@ pub fn finite_push_factor(omega: f64, duration: f64) -> f64 {
     }
 }
 
+/// The capture-point distance that `steps` steps add to the 0-step reach (m): the step reach `l`
+/// along the push direction, `Δt_s` from the push to each touchdown,
+/// `l Σ_{i=1..N} e^{−iωΔt_s}`; `steps = None` is N → ∞, `l e^{−ωΔt_s}/(1 − e^{−ωΔt_s})`.
+pub fn step_gain(reach: f64, omega: f64, time_to_touchdown: f64, steps: Option<usize>) -> f64 {
+    let r = (-omega * time_to_touchdown).exp();
+    match steps {
+        Some(n) => reach * (1..=n).map(|i| r.powi(i as i32)).sum::<f64>(),
+        None if r < 1.0 => reach * r / (1.0 - r),
+        None => f64::INFINITY,
+    }
+}
+
 /// The bounds of one push direction (`bounds_ns` in `wbc balance --json`), N·s.
 #[derive(Clone, Copy, Debug, Default, serde::Serialize, PartialEq)]
 pub struct Bounds {
@@ -157,9 +175,11 @@ pub struct Bounds {
     /// `m ω d_τ · ωT e^{ωT}/(e^{ωT} − 1)` ([`super::actuated_reach`]); 0 when that program does
     /// not solve.
     pub torque_limited: f64,
-    /// The 1-step capture bound (with stepping).
+    /// The 1-step capture bound `m ω (d_0 + l e^{−ωΔt_s})` times the finite-push factor; `None`
+    /// without step limits.
     pub one_step: Option<f64>,
-    /// The N-step capture bound (with stepping).
+    /// The N-step capture bound, N → ∞: `m ω (d_0 + l e^{−ωΔt_s}/(1 − e^{−ωΔt_s}))` times the
+    /// finite-push factor; `None` without step limits.
     pub n_step: Option<f64>,
 }
 
@@ -195,12 +215,19 @@ pub fn standing_bounds_of(
     };
     // The program's reach never exceeds the polygon's but by its tolerance.
     let torque_limited = (model.total_mass() * omega * reach * factor).min(impulsive * factor);
+    let stepping = |steps: Option<usize>| {
+        let limits = robot.step_limits()?;
+        let u = if n > 0.0 { direction / n } else { *direction };
+        let l = limits.reach([u.x, u.y]);
+        let gain = step_gain(l, omega, limits.time_to_touchdown(), steps);
+        Some((impulsive + model.total_mass() * omega * gain) * factor)
+    };
     Bounds {
         impulsive,
         finite_push: impulsive * factor,
         torque_limited,
-        one_step: None,
-        n_step: None,
+        one_step: stepping(Some(1)),
+        n_step: stepping(None),
     }
 }
 
@@ -301,6 +328,20 @@ mod tests {
         }
         assert!((finite_push_factor(3.59, 0.1) - 1.19).abs() < 0.005);
         assert!((finite_push_factor(3.59, 0.0) - 1.0).abs() < 1e-12);
+    }
+
+    /// The stepping gains against their sums: one step, three, and the limit.
+    #[test]
+    fn step_gain_is_the_capturability_series() {
+        let (l, omega, dt): (f64, f64, f64) = (0.3, 3.6, 0.3);
+        let r = (-omega * dt).exp();
+        assert!((step_gain(l, omega, dt, Some(1)) - l * r).abs() < 1e-15);
+        assert!((step_gain(l, omega, dt, Some(3)) - l * (r + r * r + r * r * r)).abs() < 1e-15);
+        let infinite = step_gain(l, omega, dt, None);
+        assert!((infinite - step_gain(l, omega, dt, Some(200))).abs() < 1e-12);
+        // One step dominates: r = 0.34, the second adds a third of the first.
+        assert!(step_gain(l, omega, dt, Some(1)) > 0.6 * infinite);
+        assert_eq!(step_gain(l, 0.0, dt, None), f64::INFINITY);
     }
 
     #[test]

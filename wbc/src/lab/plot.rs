@@ -1,5 +1,6 @@
 //! The polar recovery map of a sweep (PNG, plotters): the largest recovered impulse per direction
-//! beside both 0-step bounds of the LIP (finite-push, the yardstick, and impulsive).
+//! beside the 0-step bounds of the LIP (finite-push, the yardstick, and impulsive) and, for a robot
+//! with step limits, the 1-step capture bound.
 
 use super::sweep::{DirectionResult, SweepResult};
 use super::LabError;
@@ -8,7 +9,8 @@ use std::path::Path;
 static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 /// The polar recovery map: recovered impulse per direction (blue) beside the finite-push bound
-/// (red) and the impulsive bound (thin orange), closed curves in the (x, y) impulse plane.
+/// (red), the torque-limited bound (magenta), the impulsive bound (thin orange) and the 1-step
+/// bound where there is one (green), closed curves in the (x, y) impulse plane.
 pub fn recovery_map(result: &SweepResult, path: &Path) -> Result<(), LabError> {
     draw(result, path).map_err(|e| LabError::Plot(format!("{}: {e}", path.display())))
 }
@@ -22,13 +24,18 @@ fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Err
     let r = result
         .directions
         .iter()
-        .map(|d| d.survived_ns.max(d.bound_ns).max(d.bound_impulsive_ns))
+        .map(|d| {
+            d.survived_ns
+                .max(d.bound_ns)
+                .max(d.bound_impulsive_ns)
+                .max(d.bound_one_step_ns.unwrap_or(0.0))
+        })
         .fold(1.0, f64::max)
         * 1.15;
     let mut chart = ChartBuilder::on(&root)
         .caption(
             format!(
-                "{}: recovered impulse vs 0-step bounds ({} s pushes{})",
+                "{}: recovered impulse vs capture bounds ({} s pushes{})",
                 result.robot,
                 result.push_duration_s,
                 if result.plant_mismatch {
@@ -76,6 +83,17 @@ fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Err
         .draw_series(LineSeries::new(impulsive, ORANGE.stroke_width(1)))?
         .label("impulsive 0-step bound (m ω d)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], ORANGE));
+    if result
+        .directions
+        .iter()
+        .all(|d| d.bound_one_step_ns.is_some())
+    {
+        let one_step = curve(&|d| d.bound_one_step_ns.unwrap_or(0.0));
+        chart
+            .draw_series(LineSeries::new(one_step, GREEN.stroke_width(2)))?
+            .label("1-step capture bound (LIP, step limits, finite push)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREEN));
+    }
     chart
         .draw_series(LineSeries::new(
             curve(&|d| d.survived_ns),

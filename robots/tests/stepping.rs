@@ -1,0 +1,125 @@
+//! `[stepping]`: limits derived from the standing geometry where the table is silent, stated keys
+//! winning, errors that name the key, and the step reach along a direction.
+
+use robots::{parse_config, Robot, StepGeometry, SteppingConfig};
+
+fn biped_text(extra: &str) -> String {
+    std::fs::read_to_string(robots::robot_file("biped", "toml")).unwrap() + extra
+}
+
+fn validation_error(extra: &str) -> String {
+    let cfg = parse_config(&biped_text(extra), "biped.toml").unwrap();
+    let mut model = Robot::builtin("biped").unwrap().model;
+    robots::validate(&cfg, &mut model).unwrap_err().to_string()
+}
+
+#[test]
+fn the_bipeds_limits_are_derived_from_its_standing_geometry() {
+    let biped = Robot::builtin("biped").unwrap();
+    assert!(
+        biped.config.stepping.is_none(),
+        "the biped's config has no table"
+    );
+    let s = biped.step_limits().expect("two feet: derived limits");
+    let g = s.geometry;
+    // The base stands at the standing configuration's height; the soles (0.22 × 0.12 m) sit at
+    // y = ±0.1 m under the hips (biped.urdf).
+    let q0 = biped.standing_configuration();
+    assert_eq!(g.leg_length, q0[2]);
+    assert!((g.standing_width - 0.2).abs() < 1e-9, "{g:?}");
+    assert!((g.sole_width - 0.12).abs() < 1e-9, "{g:?}");
+    let l = g.leg_length;
+    assert_eq!(s.max_step_length, 0.4 * l);
+    assert_eq!(s.max_step_width, 0.2 + 0.25 * l);
+    assert!((s.min_step_width - 0.14).abs() < 1e-9);
+    assert_eq!(s.lift_height, 0.05 * l);
+    assert_eq!(
+        (s.swing_time, s.unload_time, s.load_time),
+        (0.25, 0.05, 0.05)
+    );
+    assert_eq!(s.time_to_touchdown(), 0.3);
+    assert_eq!(s.feet, ["left_foot".to_string(), "right_foot".to_string()]);
+}
+
+#[test]
+fn stated_keys_win_and_feet_can_be_named() {
+    let cfg = parse_config(
+        &biped_text("\n[stepping]\nmax_step_length = 0.3\nswing_time = 0.4\nfeet = [\"right_foot\", \"left_foot\"]\n"),
+        "biped.toml",
+    )
+    .unwrap();
+    let g = StepGeometry {
+        leg_length: 0.8,
+        standing_width: 0.2,
+        sole_width: 0.12,
+    };
+    let st = cfg.stepping.clone().unwrap();
+    let s = st.resolve(st.feet.clone().unwrap(), g);
+    assert_eq!((s.max_step_length, s.swing_time), (0.3, 0.4));
+    assert_eq!(s.max_step_width, 0.2 + 0.25 * 0.8);
+    assert_eq!(s.feet[0], "right_foot");
+    let talos = Robot::builtin("talos").unwrap();
+    let stated = talos
+        .config
+        .stepping
+        .clone()
+        .expect("Talos's config has a table");
+    let limits = talos.step_limits().unwrap();
+    assert_eq!(Some(limits.max_step_length), stated.max_step_length);
+    assert_eq!(Some(limits.swing_time), stated.swing_time);
+}
+
+#[test]
+fn bad_stepping_keys_are_errors_naming_them() {
+    let err = validation_error("\n[stepping]\nswing_time = -0.1\n");
+    assert!(err.contains("stepping.swing_time"), "{err}");
+    let err = validation_error("\n[stepping]\nmin_step_width = 0.5\nmax_step_width = 0.3\n");
+    assert!(err.contains("stepping.min_step_width"), "{err}");
+    let err = validation_error("\n[stepping]\nfeet = [\"left_foot\", \"nose\"]\n");
+    assert!(
+        err.contains("stepping.feet") && err.contains("nose"),
+        "{err}"
+    );
+    let err = validation_error("\n[stepping]\nfeet = [\"left_foot\", \"left_foot\"]\n");
+    assert!(err.contains("stepping.feet"), "{err}");
+    let err = parse_config(&biped_text("\n[stepping]\nswing_tme = 0.3\n"), "biped.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("swing_tme"), "{err}");
+}
+
+#[test]
+fn a_quadruped_without_a_table_has_no_step_limits() {
+    assert!(Robot::builtin("solo12").unwrap().step_limits().is_none());
+}
+
+#[test]
+fn the_reach_is_the_ellipse_of_the_step_limits() {
+    let g = StepGeometry {
+        leg_length: 0.8,
+        standing_width: 0.2,
+        sole_width: 0.12,
+    };
+    let cfg = SteppingConfig {
+        max_step_length: Some(0.3),
+        max_step_width: Some(0.4),
+        ..SteppingConfig::default()
+    };
+    let s = cfg.resolve(["a".into(), "b".into()], g);
+    assert!((s.reach([1.0, 0.0]) - 0.3).abs() < 1e-15);
+    assert!((s.reach([-1.0, 0.0]) - 0.3).abs() < 1e-15);
+    assert!((s.reach([0.0, 1.0]) - 0.2).abs() < 1e-15);
+    // On the diagonal, the ellipse x²/0.3² + y²/0.2² = 1 at x = y = r/√2.
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let r = s.reach([h, h]);
+    assert!(((r * h / 0.3).powi(2) + (r * h / 0.2).powi(2) - 1.0).abs() < 1e-12);
+    // No lateral room: no sideways reach.
+    let narrow = SteppingConfig {
+        max_step_width: Some(0.2),
+        ..SteppingConfig::default()
+    }
+    .resolve(["a".into(), "b".into()], g);
+    assert_eq!(narrow.reach([0.0, 1.0]), 0.0);
+    assert_eq!(narrow.reach([h, h]), 0.0);
+    assert!((narrow.reach([1.0, 0.0]) - 0.32).abs() < 1e-12);
+}
