@@ -50,62 +50,108 @@ pub fn push_trial_states(robot: &Robot, push: f64, ticks: usize) -> Result<State
 pub fn random_standing_states(robot: &Robot, n: usize, seed: u64) -> Result<States, LabError> {
     let model = &robot.model;
     let q0 = robot.standing_configuration();
-    let ctrl = scenario::balance_controller(robot, q0.as_slice(), 1e-3)?;
-    let contacts: Vec<(usize, usize)> = ctrl
-        .contacts()
-        .iter()
-        .map(|c| (c.frame, c.n_motion_rows()))
-        .collect();
-    let mut data = dynamics::Data::new(model);
-    let placements = |data: &mut dynamics::Data, q: &[f64]| -> Result<Vec<Se3>, LabError> {
-        dynamics::compute_joint_jacobians(model, data, q)?;
-        Ok(contacts
-            .iter()
-            .map(|&(f, _)| dynamics::kinematics::frame_placement_of(model, data, f))
-            .collect())
-    };
-    let targets = placements(&mut data, q0.as_slice())?;
-    let rows: usize = contacts.iter().map(|c| c.1).sum();
-    let jacobian = |data: &dynamics::Data| {
-        let mut j = DMatrix::zeros(rows, model.nv);
-        let mut r = 0;
-        for &(f, k) in &contacts {
-            let jf = dynamics::statics::frame_jacobian_lwa(model, data, f);
-            j.rows_mut(r, k).copy_from(&jf.rows(0, k));
-            r += k;
-        }
-        j
-    };
+    let mut contacts = StandingContacts::new(robot, q0.as_slice())?;
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let mut states = Vec::with_capacity(n);
     for _ in 0..n {
         let dq = DVector::from_fn(model.nv, |_, _| rng.random_range(-0.02..0.02));
         let mut q = q0.clone();
         dynamics::integrate(model, q0.as_slice(), dq.as_slice(), q.as_mut_slice())?;
+        let q = contacts.project(q)?;
+        let v = DVector::from_fn(model.nv, |_, _| rng.random_range(-0.1..0.1));
+        let v = contacts.still(q.as_slice(), v)?;
+        states.push((q, v));
+    }
+    Ok(states)
+}
+
+/// The default balance controller's contact frames held at their standing placements: each
+/// frame's motion rows (6 for a surface, the 3 position rows for a point).
+struct StandingContacts<'a> {
+    model: &'a dynamics::Model,
+    data: dynamics::Data,
+    /// `(frame, rows)` per contact.
+    frames: Vec<(usize, usize)>,
+    /// Each frame's standing placement.
+    targets: Vec<Se3>,
+}
+
+impl<'a> StandingContacts<'a> {
+    fn new(robot: &'a Robot, q0: &[f64]) -> Result<Self, LabError> {
+        let ctrl = scenario::balance_controller(robot, q0, 1e-3)?;
+        let frames = ctrl
+            .contacts()
+            .iter()
+            .map(|c| (c.frame, c.n_motion_rows()))
+            .collect();
+        let mut s = StandingContacts {
+            model: &robot.model,
+            data: dynamics::Data::new(&robot.model),
+            frames,
+            targets: Vec::new(),
+        };
+        s.targets = s.placements(q0)?;
+        Ok(s)
+    }
+
+    /// The frames' placements at q (joint Jacobians updated too, for [`Self::jacobian`]).
+    fn placements(&mut self, q: &[f64]) -> Result<Vec<Se3>, LabError> {
+        dynamics::compute_joint_jacobians(self.model, &mut self.data, q)?;
+        Ok(self
+            .frames
+            .iter()
+            .map(|&(f, _)| dynamics::kinematics::frame_placement_of(self.model, &self.data, f))
+            .collect())
+    }
+
+    /// The stacked motion rows of the frames' Jacobians (LOCAL_WORLD_ALIGNED) at the last
+    /// [`Self::placements`].
+    fn jacobian(&self) -> DMatrix<f64> {
+        let rows = self.frames.iter().map(|f| f.1).sum();
+        let mut j = DMatrix::zeros(rows, self.model.nv);
+        let mut r = 0;
+        for &(f, k) in &self.frames {
+            let jf = dynamics::statics::frame_jacobian_lwa(self.model, &self.data, f);
+            j.rows_mut(r, k).copy_from(&jf.rows(0, k));
+            r += k;
+        }
+        j
+    }
+
+    /// Gauss–Newton steps `δq = J_c⁺ e_c` until every frame is back at its target.
+    fn project(&mut self, mut q: DVector<f64>) -> Result<DVector<f64>, LabError> {
         let mut next = q.clone();
         for _ in 0..PROJECTION_STEPS {
-            let current = placements(&mut data, q.as_slice())?;
-            let mut e = DVector::zeros(rows);
+            let current = self.placements(q.as_slice())?;
+            let mut e = DVector::zeros(self.frames.iter().map(|f| f.1).sum());
             let mut r = 0;
-            for ((&(_, k), c), t) in contacts.iter().zip(&current).zip(&targets) {
-                let ek = dynamics::ik::frame_error(c, t);
-                e.rows_mut(r, k).copy_from_slice(&ek[..k]);
+            for ((&(_, k), c), t) in self.frames.iter().zip(&current).zip(&self.targets) {
+                e.rows_mut(r, k)
+                    .copy_from_slice(&dynamics::ik::frame_error(c, t)[..k]);
                 r += k;
             }
             if e.amax() < 1e-12 {
                 break;
             }
-            let step = pseudo_inverse_solve(&jacobian(&data), &e);
-            dynamics::integrate(model, q.as_slice(), step.as_slice(), next.as_mut_slice())?;
+            let step = pseudo_inverse_solve(&self.jacobian(), &e);
+            dynamics::integrate(
+                self.model,
+                q.as_slice(),
+                step.as_slice(),
+                next.as_mut_slice(),
+            )?;
             std::mem::swap(&mut q, &mut next);
         }
-        dynamics::compute_joint_jacobians(model, &mut data, q.as_slice())?;
-        let j = jacobian(&data);
-        let mut v = DVector::from_fn(model.nv, |_, _| rng.random_range(-0.1..0.1));
-        v -= pseudo_inverse_solve(&j, &(&j * &v));
-        states.push((q, v));
+        Ok(q)
     }
-    Ok(states)
+
+    /// `v − J_c⁺ J_c v`: the velocity with the frames still.
+    fn still(&mut self, q: &[f64], v: DVector<f64>) -> Result<DVector<f64>, LabError> {
+        dynamics::compute_joint_jacobians(self.model, &mut self.data, q)?;
+        let j = self.jacobian();
+        let correction = pseudo_inverse_solve(&j, &(&j * &v));
+        Ok(v - correction)
+    }
 }
 
 /// Gauss–Newton steps of the contact projection (it converges quadratically from a ±0.02 rad

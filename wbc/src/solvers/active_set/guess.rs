@@ -102,33 +102,30 @@ impl ActiveSet {
 
     /// A guess whose equality system is inconsistent: active inequality rows that depend on the
     /// rows before them and that the solution misses (`|E y − b|` above the primal tolerance)
-    /// cannot hold with the others, so they are released (a bound freed, a cone to its
-    /// interior). Returns whether any was.
-    pub(super) fn release_inconsistent(
-        &mut self,
-        d: DecisionLayout,
-        stack: &StackedProblem,
-    ) -> bool {
-        let _ = (d, stack);
-        let m = self.rows.len();
+    /// cannot hold with the others, so they are released. Returns whether any was.
+    pub(super) fn release_inconsistent(&mut self) -> bool {
         let mut released = false;
-        for j in self.n_fixed..m {
-            if !self.dependent[j] || self.res_p[j].abs() <= PRIMAL_TOL * self.b[j].abs().max(1.0) {
-                continue;
-            }
-            released = true;
-            match self.rows[j] {
-                Row::Torque(i, _) => self.torque[i] = Bound::Free,
-                Row::Qdd(i, _) => self.qdd[i] = Bound::Free,
-                Row::Normal(p, _) => self.normal[p] = Bound::Free,
-                Row::Apex(p) | Row::Boundary(p) => {
-                    self.cone[p] = ConeState::Interior;
-                    self.curvature[p] = 0.0;
-                }
-                Row::Base | Row::Motion | Row::Level => {}
+        for j in self.n_fixed..self.rows.len() {
+            if self.dependent[j] && self.res_p[j].abs() > PRIMAL_TOL * self.b[j].abs().max(1.0) {
+                self.release(self.rows[j]);
+                released = true;
             }
         }
         released
+    }
+
+    /// Makes the inequality of an active row inactive: a bound freed, a cone to its interior.
+    fn release(&mut self, row: Row) {
+        match row {
+            Row::Torque(i, _) => self.torque[i] = Bound::Free,
+            Row::Qdd(i, _) => self.qdd[i] = Bound::Free,
+            Row::Normal(p, _) => self.normal[p] = Bound::Free,
+            Row::Apex(p) | Row::Boundary(p) => {
+                self.cone[p] = ConeState::Interior;
+                self.curvature[p] = 0.0;
+            }
+            Row::Base | Row::Motion | Row::Level => {}
+        }
     }
 
     /// Multiplier signs of the active rows, and the dual-cone condition at an apex.
@@ -142,9 +139,11 @@ impl ActiveSet {
             let lambda = self.lambda[j];
             match self.rows[j] {
                 Row::Base | Row::Motion | Row::Level => {}
-                Row::Torque(i, _) if !dual_ok(lambda) => self.torque[i] = Bound::Free,
-                Row::Qdd(i, _) if !dual_ok(lambda) => self.qdd[i] = Bound::Free,
-                Row::Normal(p, _) if !dual_ok(lambda) => self.normal[p] = Bound::Free,
+                row @ (Row::Torque(..) | Row::Qdd(..) | Row::Normal(..) | Row::Boundary(_))
+                    if !dual_ok(lambda) =>
+                {
+                    self.release(row)
+                }
                 Row::Torque(..) | Row::Qdd(..) | Row::Normal(..) => {
                     j += 1;
                     continue;
@@ -154,10 +153,6 @@ impl ActiveSet {
                     ok &= self.check_apex_dual(p, stack.mu[p], z, DUAL_TOL * lmax);
                     j += 3;
                     continue;
-                }
-                Row::Boundary(p) if !dual_ok(lambda) => {
-                    self.cone[p] = ConeState::Interior;
-                    self.curvature[p] = 0.0;
                 }
                 Row::Boundary(p) => {
                     // ν, for the Newton curvature ν/‖f_t‖ of the next round.
@@ -237,29 +232,33 @@ impl ActiveSet {
         false
     }
 
+    /// Makes a queued inequality active.
+    fn apply_entering(&mut self, entering: Entering) {
+        match entering {
+            Entering::Torque(i, side) => self.torque[i] = side,
+            Entering::Qdd(i, side) => self.qdd[i] = side,
+            Entering::Normal(p, side) => self.normal[p] = side,
+            Entering::Cone(p, state) => {
+                self.cone[p] = state;
+                if state == ConeState::Apex {
+                    self.normal[p] = Bound::Free;
+                }
+                self.curvature[p] = ENTRY_CURVATURE;
+            }
+        }
+    }
+
     /// Makes the [`MAX_ENTERING`] most violated queued inequalities active. In a plain
     /// primal–dual active set all of them enter at once; from an unrelated guess (the stress
     /// set) its rounds then swung to 10–24 active torque limits, multipliers of 1e7–1e17 and
     /// KKT residuals the refinement could not bring below 1e-9, and Talos settled 89.5 % of the
     /// set (2 entering per round: 98.9 %; 1: 99.9 %; the closed loop settles 100 % with any).
     fn admit_entering(&mut self) {
-        let queue = &mut self.entering;
-        queue.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
-        for &(_, entering) in queue.iter().take(MAX_ENTERING) {
-            match entering {
-                Entering::Torque(i, side) => self.torque[i] = side,
-                Entering::Qdd(i, side) => self.qdd[i] = side,
-                Entering::Normal(p, side) => self.normal[p] = side,
-                Entering::Cone(p, state) => {
-                    self.cone[p] = state;
-                    if state == ConeState::Apex {
-                        self.normal[p] = Bound::Free;
-                    }
-                    self.curvature[p] = ENTRY_CURVATURE;
-                }
-            }
+        self.entering.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+        for k in 0..self.entering.len().min(MAX_ENTERING) {
+            self.apply_entering(self.entering[k].1);
         }
-        queue.clear();
+        self.entering.clear();
     }
 
     /// Each point's cone and normal-force bounds.

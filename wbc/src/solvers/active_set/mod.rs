@@ -238,10 +238,9 @@ impl ActiveSet {
 
     /// Carries the guess over a change of the contact set (the bodies of the force points): a
     /// point that persists — the k-th point on the same body before and after — keeps its cone
-    /// state, normal bound and curvature at its new index; a new point starts inactive, or at its
-    /// apex when its force bound is zero. The torque
-    /// and acceleration bounds keep theirs (the same joints). A contact made or broken thus
-    /// costs the rounds of its own points, not those of the whole guess again.
+    /// state, normal bound and curvature at its new index; a new point starts inactive. The
+    /// torque and acceleration bounds keep theirs (the same joints). A contact made or broken
+    /// thus costs the rounds of its own points, not those of the whole guess again.
     fn adopt_shape(&mut self, stack: &StackedProblem) {
         if self.point_body == stack.point_body {
             return;
@@ -259,9 +258,6 @@ impl ActiveSet {
                     self.prev_normal[q],
                     self.prev_curvature[q],
                 ),
-                // A point whose force bound is zero (a contact made with a force ramp starts
-                // there) can only be at its apex.
-                None if stack.fmax[p] <= stack.fmin[p] => (ConeState::Apex, Bound::Free, 0.0),
                 None => (ConeState::Interior, Bound::Free, 0.0),
             };
         }
@@ -315,7 +311,7 @@ impl ActiveSet {
             }
             let (rp, rd) = self.solve_refined(d, stack);
             if !(rp <= KKT_TOL && rd <= KKT_TOL) {
-                if self.release_inconsistent(d, stack) {
+                if self.release_inconsistent() {
                     continue;
                 }
                 return Err(SolveError::Inaccurate {
