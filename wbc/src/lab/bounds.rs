@@ -215,8 +215,9 @@ pub fn standing_bounds_of(
     };
     // The program's reach never exceeds the polygon's but by its tolerance.
     let torque_limited = (model.total_mass() * omega * reach * factor).min(impulsive * factor);
+    let limits = robot.step_limits();
     let stepping = |steps: Option<usize>| {
-        let limits = robot.step_limits()?;
+        let limits = limits.as_ref()?;
         let u = if n > 0.0 { direction / n } else { *direction };
         let l = limits.reach([u.x, u.y]);
         let gain = step_gain(l, omega, limits.time_to_touchdown(), steps);
