@@ -418,9 +418,11 @@ impl Robot {
         dynamics::update_placements(&self.model, &mut data, q0.as_slice()).ok()?;
         let mut centres = Vec::with_capacity(2);
         let mut sole_width = f64::INFINITY;
+        let mut leg_reach = f64::INFINITY;
         for name in &feet {
             let c = self.config.contacts.iter().find(|c| &c.name == name)?;
             let f = self.model.frame_id(&c.frame).ok()?;
+            leg_reach = leg_reach.min(self.leg_reach(f, q0.as_slice(), &data)?);
             let m = dynamics::kinematics::frame_placement_of(&self.model, &data, f);
             let pts: Vec<Vector3<f64>> = c.points().iter().map(|p| m.act_point(p)).collect();
             let centre = pts.iter().sum::<Vector3<f64>>() / pts.len().max(1) as f64;
@@ -440,8 +442,48 @@ impl Robot {
             leg_length: q0[2],
             standing_width: d.x.hypot(d.y),
             sole_width,
+            leg_reach,
         };
         Some(table.resolve(feet, geometry))
+    }
+
+    /// How far the sole of `frame` reaches horizontally from under its hip with the hip at its
+    /// standing height: `r = √(ℓ² − h²)`, `ℓ` the hip-to-sole distance with the leg's joints at
+    /// zero clamped into their limits (straight, for the usual URDF convention), `h` the
+    /// hip-to-sole height standing (`data` holds the standing placements at `q0`). The hip is the
+    /// joint of the sole's chain attached to the floating base. 0 when the leg is straight
+    /// standing.
+    fn leg_reach(&self, frame: usize, q0: &[f64], data: &dynamics::Data) -> Option<f64> {
+        let model = &self.model;
+        let mut chain = Vec::new();
+        let mut j = model.frames[frame].parent?;
+        while let Some(p) = model.joints[j].parent {
+            chain.push(j);
+            if p == 0 {
+                break;
+            }
+            j = p;
+        }
+        let hip = *chain.last()?;
+        let height = |d: &dynamics::Data| {
+            let sole = dynamics::kinematics::frame_placement_of(model, d, frame).translation;
+            d.o_m_i[hip].translation - sole
+        };
+        let h = height(data).z;
+        let mut q = q0.to_vec();
+        for &k in &chain {
+            let jm = &model.joints[k];
+            if matches!(
+                jm.kind,
+                dynamics::JointKind::Revolute { .. } | dynamics::JointKind::Prismatic { .. }
+            ) {
+                q[jm.idx_q] = 0.0f64.clamp(jm.lower, jm.upper);
+            }
+        }
+        let mut straight = dynamics::Data::new(model);
+        dynamics::update_placements(model, &mut straight, &q).ok()?;
+        let l = height(&straight).norm();
+        Some((l * l - h * h).max(0.0).sqrt())
     }
 
     /// The lowest contact point's height in the placements of `data`.

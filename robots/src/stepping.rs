@@ -3,13 +3,16 @@
 //! Part 1", IJRR 2012) and of reactive stepping.
 //!
 //! Every key is optional. A missing one is derived from the standing geometry: the leg length ℓ
-//! (the base's height above the ground in the standing configuration), the standing distance w₀
-//! between the two feet's centres and the soles' least width s:
+//! (the base's height above the ground in the standing configuration), the legs' reach r (how far
+//! a sole reaches horizontally from under its hip with the hip at its standing height,
+//! `r = √(ℓ_s² − h²)`, `ℓ_s` the hip-to-sole distance of the leg straightened within its joint
+//! limits and `h` the hip-to-sole height standing; the smaller of the two legs'), the standing
+//! distance w₀ between the two feet's centres and the soles' least width s:
 //!
 //! | key | meaning | derived |
 //! |---|---|---|
-//! | `max_step_length` | how far the swing foot may land ahead of or behind its standing place (m) | 0.4 ℓ |
-//! | `max_step_width` | the largest distance between the feet's centres across the step (m) | w₀ + 0.25 ℓ |
+//! | `max_step_length` | how far the swing foot may land ahead of or behind its standing place (m) | 1.6 r (both legs leaning to 80 % of their reach) |
+//! | `max_step_width` | the largest distance between the feet's centres across the step (m) | w₀ + 0.8 r (the swing leg leaning out) |
 //! | `min_step_width` | the least (no crossing, no collision of the feet; m) | min(w₀, s + 0.02) |
 //! | `swing_time` | lift-off to touchdown (s) | 0.25 |
 //! | `lift_height` | the swing foot's apex above the ground (m) | 0.05 ℓ |
@@ -17,8 +20,9 @@
 //! | `load_time` | the ramp that loads it after touchdown (s) | 0.05 |
 //! | `feet` | the names of the two stepping contacts | the config's two contacts |
 //!
-//! The derived lengths are those of a quick human step (a step of 40 % of the leg length, 0.3 s from
-//! the push to touchdown); joint limits do not enter them. A robot whose config has neither a
+//! The derived timing is that of a quick human step (0.3 s from the push to touchdown). The
+//! joint limits enter the reach through the straightened leg (each joint of the hip-to-sole
+//! chain at zero, clamped into its limits); the hip's range is not checked further. A robot whose config has neither a
 //! `[stepping]` table nor exactly two contacts has no step limits (its stepping bounds are `None`).
 
 use serde::Deserialize;
@@ -55,6 +59,8 @@ pub struct StepGeometry {
     pub standing_width: f64,
     /// The soles' least horizontal width s (m).
     pub sole_width: f64,
+    /// The legs' horizontal reach r from under the hip at standing hip height (m).
+    pub leg_reach: f64,
 }
 
 /// Step limits and timing, every one stated.
@@ -101,8 +107,10 @@ impl SteppingConfig {
     pub fn resolve(&self, feet: [String; 2], g: StepGeometry) -> StepLimits {
         let l = g.leg_length;
         StepLimits {
-            max_step_length: self.max_step_length.unwrap_or(0.4 * l),
-            max_step_width: self.max_step_width.unwrap_or(g.standing_width + 0.25 * l),
+            max_step_length: self.max_step_length.unwrap_or(1.6 * g.leg_reach),
+            max_step_width: self
+                .max_step_width
+                .unwrap_or(g.standing_width + 0.8 * g.leg_reach),
             min_step_width: self
                 .min_step_width
                 .unwrap_or(g.standing_width.min(g.sole_width + 0.02)),

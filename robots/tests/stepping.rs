@@ -28,9 +28,18 @@ fn the_bipeds_limits_are_derived_from_its_standing_geometry() {
     assert_eq!(g.leg_length, q0[2]);
     assert!((g.standing_width - 0.2).abs() < 1e-9, "{g:?}");
     assert!((g.sole_width - 0.12).abs() < 1e-9, "{g:?}");
+    // The legs' reach: the hip 0.08 m below the base, the straight leg 0.35 + 0.35 m to the
+    // ankle and the sole (0.03, 0, −0.06) from it, against the hip's standing height above the
+    // sole (on the ground, z = 0).
     let l = g.leg_length;
-    assert_eq!(s.max_step_length, 0.4 * l);
-    assert_eq!(s.max_step_width, 0.2 + 0.25 * l);
+    let straight = 0.03f64.hypot(0.35 + 0.35 + 0.06);
+    let h = q0[2] - 0.08;
+    assert!(
+        (g.leg_reach - (straight * straight - h * h).sqrt()).abs() < 1e-9,
+        "{g:?}"
+    );
+    assert_eq!(s.max_step_length, 1.6 * g.leg_reach);
+    assert_eq!(s.max_step_width, 0.2 + 0.8 * g.leg_reach);
     assert!((s.min_step_width - 0.14).abs() < 1e-9);
     assert_eq!(s.lift_height, 0.05 * l);
     assert_eq!(
@@ -52,11 +61,12 @@ fn stated_keys_win_and_feet_can_be_named() {
         leg_length: 0.8,
         standing_width: 0.2,
         sole_width: 0.12,
+        leg_reach: 0.25,
     };
     let st = cfg.stepping.clone().unwrap();
     let s = st.resolve(st.feet.clone().unwrap(), g);
     assert_eq!((s.max_step_length, s.swing_time), (0.3, 0.4));
-    assert_eq!(s.max_step_width, 0.2 + 0.25 * 0.8);
+    assert_eq!(s.max_step_width, 0.2 + 0.8 * 0.25);
     assert_eq!(s.feet[0], "right_foot");
     let talos = Robot::builtin("talos").unwrap();
     let stated = talos
@@ -99,6 +109,7 @@ fn the_reach_is_the_ellipse_of_the_step_limits() {
         leg_length: 0.8,
         standing_width: 0.2,
         sole_width: 0.12,
+        leg_reach: 0.25,
     };
     let cfg = SteppingConfig {
         max_step_length: Some(0.3),
@@ -121,5 +132,5 @@ fn the_reach_is_the_ellipse_of_the_step_limits() {
     .resolve(["a".into(), "b".into()], g);
     assert_eq!(narrow.reach([0.0, 1.0]), 0.0);
     assert_eq!(narrow.reach([h, h]), 0.0);
-    assert!((narrow.reach([1.0, 0.0]) - 0.32).abs() < 1e-12);
+    assert!((narrow.reach([1.0, 0.0]) - 1.6 * 0.25).abs() < 1e-12);
 }

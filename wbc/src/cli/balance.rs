@@ -1,7 +1,7 @@
 //! `wbc balance`: one push-recovery trial with a recording and a summary.
 
 use super::{CliError, RobotArgs};
-use crate::lab::trial::{run_trial, PushPoint, TickObserver, TrialOptions, TrialSummary};
+use crate::lab::trial::{run_trial, PushPoint, Strategy, TickObserver, TrialOptions, TrialSummary};
 use crate::record::{MeshSearch, Recorder};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -50,6 +50,10 @@ pub struct BalanceArgs {
     /// Solve every tick with clarabel (the exact active-set solve off), for comparison.
     #[arg(long)]
     clarabel_only: bool,
+    /// Recover with the feet where they are (ankle) or by stepping (step; a robot with two
+    /// feet). Default: step for a robot whose config has a `[stepping]` table, else ankle.
+    #[arg(long, value_enum)]
+    strategy: Option<Strategy>,
     /// The gain K (1/s) of the controller's disturbance observer, which estimates the push from
     /// the generalised momentum and the feet's contact forces (time constant 1/K).
     #[arg(long, default_value_t = crate::estimation::DEFAULT_OBSERVER_GAIN, conflicts_with = "no_observer")]
@@ -109,6 +113,9 @@ impl BalanceArgs {
             clarabel_only: self.clarabel_only,
             observer_gain: (!self.no_observer).then_some(self.observer_gain),
             tick_budget: self.tick_budget.map(|ms| ms * 1e-3),
+            strategy: self
+                .strategy
+                .unwrap_or_else(|| Strategy::default_for(robot)),
             ..Default::default()
         })
     }
@@ -201,9 +208,32 @@ pub fn describe(s: &TrialSummary) -> String {
             s.log_us_mean
         )
     });
+    let steps: Vec<String> = s
+        .steps
+        .iter()
+        .map(|st| {
+            let landed = st.landed_xy.map_or("not landed".to_string(), |l| {
+                format!("landed ({:.3}, {:.3})", l[0], l[1])
+            });
+            format!(
+                "{} off at {:.3} s, planned ({:.3}, {:.3}), {landed}",
+                st.foot, st.liftoff_s, st.planned_xy[0], st.planned_xy[1]
+            )
+        })
+        .collect();
+    let stepping = format!(
+        "\n  strategy {}: {} step(s){}{}; 1-step bound {}",
+        s.strategy,
+        s.steps.len(),
+        if steps.is_empty() { "" } else { ": " },
+        steps.join("; "),
+        s.bounds_ns
+            .one_step
+            .map_or("none".to_string(), |b| format!("{b:.2} N·s")),
+    );
     format!(
-        "{robot}: {outcome}{mismatch}\n  push {:.1} N on {} {} for {:.3} s at {:.2} s = {:.2} N·s; 0-step bounds: finite-push {:.2} N·s (ratio {:.2}), torque-limited {:.2} N·s, impulsive {:.2} N·s\n  \
-         at the end: CoM speed {:.3} m/s, capture-point margin {:.4} m; max stance slip {:.4} m; max joint-limit excess {:.2e} rad\n  \
+        "{robot}: {outcome}{mismatch}{stepping}\n  push {:.1} N on {} {} for {:.3} s at {:.2} s = {:.2} N·s; 0-step bounds: finite-push {:.2} N·s (ratio {:.2}), torque-limited {:.2} N·s, impulsive {:.2} N·s\n  \
+         at the end: CoM speed {:.3} m/s, capture-point margin {:.4} m; max stance slip {:.4} m{}; max joint-limit excess {:.2e} rad\n  \
          peak CoM excursion {:.4} m, peak capture-point excursion {:.4} m, min capture-point margin {:.4} m\n  \
          tick {:.0} µs mean ({:.0} assembly + {:.0} solve), {:.0} µs median, {:.0} µs p99, {:.0} µs max; {} ticks over the {:.0} ms period; {:.2} % settled by the active set, {:.1} clarabel iterations per tick; {} QP failures ({} over budget), {} relaxed, over {} ticks\n  \
          plant vs prediction (after {:.1} s, no push, {} ticks): q̈ relative RMS median {:.3}, worst {:.3} ({}); per foot: {}{}",
@@ -220,6 +250,7 @@ pub fn describe(s: &TrialSummary) -> String {
         r.com_speed_mps,
         r.capture_point_margin_m,
         r.max_slip_m,
+        r.max_slip_point.as_ref().map_or(String::new(), |p| format!(" ({p})")),
         r.joint_limit_excess_rad,
         s.peak_com_error_m,
         s.peak_capture_point_excursion_m,

@@ -5,7 +5,7 @@ use super::{CliError, RobotArgs};
 use crate::lab::sweep::{
     direction_trial, run_sweep, write_outputs, Progress, SweepOptions, SweepResult,
 };
-use crate::lab::trial::{run_trial, PushPoint};
+use crate::lab::trial::{run_trial, PushPoint, Strategy};
 use crate::record::Recorder;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -49,6 +49,10 @@ pub struct SweepArgs {
     /// generalised momentum and the feet's contact forces).
     #[arg(long)]
     no_observer: bool,
+    /// Recover with the feet where they are (ankle) or by stepping (step). Default: step for a
+    /// robot whose config has a `[stepping]` table, else ankle.
+    #[arg(long, value_enum)]
+    strategy: Option<Strategy>,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -104,6 +108,8 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
         friction: a.friction,
         push_point: a.push_point,
         observer_gain: (!a.no_observer).then_some(crate::estimation::DEFAULT_OBSERVER_GAIN),
+        strategy: a.strategy.unwrap_or_else(|| Strategy::default_for(&robot)),
+        ..SweepOptions::default()
     };
     let t = std::time::Instant::now();
     let bar = ProgressBar::new(0);
@@ -153,8 +159,9 @@ fn record_worst(
 }
 
 fn print_table(result: &SweepResult) {
+    println!("strategy: {}", result.strategy);
     println!(
-        "{:>9} {:>13} {:>17} {:>7} {:>15} {:>7} {:>14} {:>7}",
+        "{:>9} {:>13} {:>17} {:>7} {:>15} {:>7} {:>14} {:>7} {:>14} {:>7} {:>5}",
         "angle",
         "recovered",
         "finite-push bound",
@@ -162,11 +169,15 @@ fn print_table(result: &SweepResult) {
         "impulsive bound",
         "ratio",
         "torque-limited",
-        "ratio"
+        "ratio",
+        "1-step bound",
+        "ratio",
+        "steps"
     );
+    let opt = |x: Option<f64>, unit: &str| x.map_or("—".to_string(), |v| format!("{v:.2}{unit}"));
     for d in &result.directions {
         println!(
-            "{:>8.1}° {:>9.2} N·s {:>13.2} N·s {:>7.2} {:>11.2} N·s {:>7.2} {:>10.2} N·s {:>7.2}",
+            "{:>8.1}° {:>9.2} N·s {:>13.2} N·s {:>7.2} {:>11.2} N·s {:>7.2} {:>10.2} N·s {:>7.2} {:>14} {:>7} {:>5}",
             d.angle_deg,
             d.survived_ns,
             d.bound_ns,
@@ -174,7 +185,10 @@ fn print_table(result: &SweepResult) {
             d.bound_impulsive_ns,
             d.ratio_impulsive,
             d.bound_torque_limited_ns,
-            d.ratio_torque_limited
+            d.ratio_torque_limited,
+            opt(d.bound_one_step_ns, " N·s"),
+            opt(d.ratio_one_step, ""),
+            d.steps
         );
     }
     let worst = result

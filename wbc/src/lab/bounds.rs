@@ -152,18 +152,6 @@ pub fn finite_push_factor(omega: f64, duration: f64) -> f64 {
     }
 }
 
-/// The capture-point distance that `steps` steps add to the 0-step reach (m): the step reach `l`
-/// along the push direction, `Δt_s` from the push to each touchdown,
-/// `l Σ_{i=1..N} e^{−iωΔt_s}`; `steps = None` is N → ∞, `l e^{−ωΔt_s}/(1 − e^{−ωΔt_s})`.
-pub fn step_gain(reach: f64, omega: f64, time_to_touchdown: f64, steps: Option<usize>) -> f64 {
-    let r = (-omega * time_to_touchdown).exp();
-    match steps {
-        Some(n) => reach * (1..=n).map(|i| r.powi(i as i32)).sum::<f64>(),
-        None if r < 1.0 => reach * r / (1.0 - r),
-        None => f64::INFINITY,
-    }
-}
-
 /// The bounds of one push direction (`bounds_ns` in `wbc balance --json`), N·s.
 #[derive(Clone, Copy, Debug, Default, serde::Serialize, PartialEq)]
 pub struct Bounds {
@@ -175,11 +163,12 @@ pub struct Bounds {
     /// `m ω d_τ · ωT e^{ωT}/(e^{ωT} − 1)` ([`super::actuated_reach`]); 0 when that program does
     /// not solve.
     pub torque_limited: f64,
-    /// The 1-step capture bound `m ω (d_0 + l e^{−ωΔt_s})` times the finite-push factor; `None`
-    /// without step limits.
+    /// The 1-step capture bound `m ω d_1` times the finite-push factor, `d_1` the capture-point
+    /// distance one step can stop ([`super::capturability`]; along the feet
+    /// `d_0 + l e^{−ωΔt_s}`); `None` without step limits.
     pub one_step: Option<f64>,
-    /// The N-step capture bound, N → ∞: `m ω (d_0 + l e^{−ωΔt_s}/(1 − e^{−ωΔt_s}))` times the
-    /// finite-push factor; `None` without step limits.
+    /// The N-step capture bound, N → ∞, `m ω d_∞` times the finite-push factor (along the feet
+    /// `d_0 + l e^{−ωΔt_s}/(1 − e^{−ωΔt_s})`); `None` without step limits.
     pub n_step: Option<f64>,
 }
 
@@ -216,12 +205,14 @@ pub fn standing_bounds_of(
     // The program's reach never exceeds the polygon's but by its tolerance.
     let torque_limited = (model.total_mass() * omega * reach * factor).min(impulsive * factor);
     let limits = robot.step_limits();
+    let capture = limits
+        .as_ref()
+        .and_then(|l| standing_step_capture(robot, model, l, &com.xy(), omega));
+    let d0 = distance_to_boundary(&hull, &xi, &(direction / n.max(1e-300)));
     let stepping = |steps: Option<usize>| {
-        let limits = limits.as_ref()?;
+        let c = capture.as_ref()?;
         let u = if n > 0.0 { direction / n } else { *direction };
-        let l = limits.reach([u.x, u.y]);
-        let gain = step_gain(l, omega, limits.time_to_touchdown(), steps);
-        Some((impulsive + model.total_mass() * omega * gain) * factor)
+        Some(model.total_mass() * omega * c.distance(&u, d0, steps) * factor)
     };
     Bounds {
         impulsive,
@@ -230,6 +221,43 @@ pub fn standing_bounds_of(
         one_step: stepping(Some(1)),
         n_step: stepping(None),
     }
+}
+
+/// The stepping feet of `limits` at the robot's standing configuration on `model`, relative to
+/// the standing capture point `xi`, for [`super::capturability`].
+fn standing_step_capture<'a>(
+    robot: &Robot,
+    model: &dynamics::Model,
+    limits: &'a robots::StepLimits,
+    xi: &Vector2<f64>,
+    omega: f64,
+) -> Option<super::capturability::StepCapture<'a>> {
+    let q0 = robot.standing_configuration();
+    let mut data = dynamics::Data::new(model);
+    dynamics::update_placements(model, &mut data, q0.as_slice()).ok()?;
+    let mut shapes: [Vec<Vector2<f64>>; 2] = Default::default();
+    let mut centres = [Vector2::zeros(); 2];
+    let mut forward = Vector2::x();
+    for (k, name) in limits.feet.iter().enumerate() {
+        let cc = robot.config.contacts.iter().find(|c| &c.name == name)?;
+        let m =
+            dynamics::kinematics::frame_placement_of(model, &data, model.frame_id(&cc.frame).ok()?);
+        let pts: Vec<Vector2<f64>> = cc.points().iter().map(|p| m.act_point(p).xy()).collect();
+        let centre = pts.iter().sum::<Vector2<f64>>() / pts.len().max(1) as f64;
+        shapes[k] = pts.iter().map(|p| p - centre).collect();
+        centres[k] = centre - xi;
+        if k == 0 {
+            let x = m.rotation.column(0);
+            forward = Vector2::new(x.x, x.y).try_normalize(1e-9)?;
+        }
+    }
+    Some(super::capturability::StepCapture {
+        limits,
+        shapes,
+        centres,
+        forward,
+        omega,
+    })
 }
 
 /// The support polygon and the CoM of `model` in the robot's standing configuration.
@@ -332,19 +360,6 @@ mod tests {
     }
 
     /// The stepping gains against their sums: one step, three, and the limit.
-    #[test]
-    fn step_gain_is_the_capturability_series() {
-        let (l, omega, dt): (f64, f64, f64) = (0.3, 3.6, 0.3);
-        let r = (-omega * dt).exp();
-        assert!((step_gain(l, omega, dt, Some(1)) - l * r).abs() < 1e-15);
-        assert!((step_gain(l, omega, dt, Some(3)) - l * (r + r * r + r * r * r)).abs() < 1e-15);
-        let infinite = step_gain(l, omega, dt, None);
-        assert!((infinite - step_gain(l, omega, dt, Some(200))).abs() < 1e-12);
-        // One step dominates: r = 0.34, the second adds a third of the first.
-        assert!(step_gain(l, omega, dt, Some(1)) > 0.6 * infinite);
-        assert_eq!(step_gain(l, 0.0, dt, None), f64::INFINITY);
-    }
-
     #[test]
     fn two_foot_polygon_bound_matches_hand_computation() {
         // Feet 0.22 × 0.12 m at y = ±0.1: the hull spans y ∈ [−0.16, 0.16], x ∈ [−0.11, 0.11].

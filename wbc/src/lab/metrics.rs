@@ -188,6 +188,20 @@ fn coordinate_names(ctrl: &Controller) -> Vec<String> {
     names
 }
 
+/// The range of contact `name`'s points in the command's forces (contacts in the controller's
+/// order), if it is a contact now.
+fn command_range(ctrl: &Controller, name: &str) -> Option<std::ops::Range<usize>> {
+    let mut start = 0;
+    for c in ctrl.contacts() {
+        let n = c.n_points();
+        if c.name == name {
+            return Some(start..start + n);
+        }
+        start += n;
+    }
+    None
+}
+
 impl TrialMetrics {
     /// An accumulator for up to `ticks` ticks of `ctrl`'s robot; the prediction is compared
     /// from `settle_s` on.
@@ -241,7 +255,8 @@ impl TrialMetrics {
 
     /// The plant's period (after `plant.step`) against the command that drove it, when the
     /// tick is past the settle time, no push acted during it and the command solved.
-    pub fn record_prediction(&mut self, plant: &Simulator, cmd: &Command) {
+    pub fn record_prediction(&mut self, plant: &Simulator, ctrl: &Controller) {
+        let cmd = ctrl.command();
         let dt = plant.config.control_period;
         let t0 = plant.time() - dt;
         let pushed = plant.pushes().iter().any(|p| p.active(t0));
@@ -267,12 +282,21 @@ impl TrialMetrics {
         );
         let plant_forces = plant.mean_contact_forces();
         for foot in &mut self.feet {
+            // The foot's points in the plant (fixed) and in the command (the controller's
+            // contacts in their current order; a foot in the air is not compared).
             let r = foot.points.clone();
-            if r.end > points.len() || r.end > cmd.forces.len() || r.end > plant_forces.len() {
+            let Some(rc) = command_range(ctrl, &foot.name) else {
+                continue;
+            };
+            if rc.len() != r.len()
+                || r.end > points.len()
+                || rc.end > cmd.forces.len()
+                || r.end > plant_forces.len()
+            {
                 continue;
             }
             let a = foot_wrench(&points[r.clone()], &plant_forces[r.clone()]);
-            let b = foot_wrench(&points[r.clone()], &cmd.forces[r]);
+            let b = foot_wrench(&points[r], &cmd.forces[rc]);
             let (ef, em, ec) = wrench_error(&a, &b);
             foot.force.add(ef);
             foot.moment.add(em);

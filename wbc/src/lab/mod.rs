@@ -18,6 +18,7 @@
 pub mod actuated_reach;
 pub mod bench;
 pub mod bounds;
+pub mod capturability;
 pub mod faults;
 pub mod metrics;
 pub mod plant;
@@ -26,6 +27,7 @@ pub mod recovery;
 pub mod scenario;
 pub mod soak;
 pub mod states;
+pub mod stepping;
 pub mod sweep;
 pub mod tick_bench;
 pub mod trial;

@@ -6,8 +6,10 @@
 //! - it did not fall;
 //! - the CoM speed is below 0.05 m/s;
 //! - the capture point `ξ = c + ċ/ω` is inside the support polygon with a positive margin;
-//! - no stance contact point slid more than 1 cm (horizontally, from the push start to the end;
-//!   stance: touching the ground when the push started);
+//! - no stance contact point slid more than 1 cm (horizontally, over each stretch it stayed on
+//!   the ground from the push start on: a point touching the ground at the push start, or
+//!   touching it again after it left it (higher than [`LIFTED_HEIGHT`]: a step), is anchored
+//!   where it is then);
 //! - no joint went past its URDF limits by more than 1 mrad at any tick.
 //!
 //! Each failed condition is named. With the capture point a few millimetres outside the
@@ -18,6 +20,12 @@ use dynamics::{Data, Model};
 use nalgebra::{DVector, Vector2, Vector3};
 use serde::Serialize;
 use sim::Simulator;
+
+/// A contact point higher than this above the ground has left it (m): the support polygon's
+/// own clearance ([`super::scenario::SUPPORT_CLEARANCE`]), so a point slides only while it is
+/// support. A stepping foot's points leave the ground and are anchored again where they land;
+/// a sole rolled onto an edge keeps its bearing points on the ground, and those measure its slide.
+pub const LIFTED_HEIGHT: f64 = super::scenario::SUPPORT_CLEARANCE;
 
 /// The thresholds of [`Recovery`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,6 +60,8 @@ pub struct Recovery {
     pub capture_point_margin_m: f64,
     /// Largest horizontal slide of a stance contact point (m).
     pub max_slip_m: f64,
+    /// The plant contact point that slid the most.
+    pub max_slip_point: Option<String>,
     /// Largest excursion of a joint past its limits over the run (rad or m).
     pub joint_limit_excess_rad: f64,
     /// The failed conditions: "fell", "com_speed", "capture_point", "slip", "joint_limit".
@@ -66,6 +76,11 @@ pub struct RecoveryWatch {
     data: Data,
     zero: DVector<f64>,
     anchors: Vec<Option<Vector3<f64>>>,
+    /// The largest slide of a stretch on the ground that ended (a point that stepped), and
+    /// the point's index.
+    slip: (f64, usize),
+    /// Whether the push started (points are anchored from then on).
+    watching: bool,
     joint_excess: f64,
 }
 
@@ -77,6 +92,8 @@ impl RecoveryWatch {
             data: Data::new(plant.model()),
             zero: DVector::zeros(plant.model().nv),
             anchors: Vec::new(),
+            slip: (0.0, 0),
+            watching: false,
             joint_excess: 0.0,
         }
     }
@@ -107,10 +124,36 @@ impl RecoveryWatch {
             .into_iter()
             .map(|w| (ground.distance(&w) < super::scenario::SUPPORT_CLEARANCE).then_some(w))
             .collect();
+        self.watching = true;
     }
 
-    /// Updates the joint-limit excursion from the plant's true configuration.
+    /// After the push start: a point that left the ground ends its stretch (its slide so far
+    /// kept), one that touches the ground again is anchored where it is.
+    fn follow_steps(&mut self, plant: &Simulator) {
+        let ground = plant.config.ground;
+        let pts = self.point_positions(plant);
+        for (i, (a, w)) in self.anchors.iter_mut().zip(pts).enumerate() {
+            let h = ground.distance(&w);
+            match a {
+                Some(p) if h > LIFTED_HEIGHT => {
+                    let slide = (w - *p).xy().norm();
+                    if slide > self.slip.0 {
+                        self.slip = (slide, i);
+                    }
+                    *a = None;
+                }
+                None if h < super::scenario::SUPPORT_CLEARANCE => *a = Some(w),
+                _ => {}
+            }
+        }
+    }
+
+    /// Updates the joint-limit excursion from the plant's true configuration and
+    /// follows the stance points' stretches on the ground (after the push start).
     pub fn observe(&mut self, plant: &Simulator) {
+        if self.watching {
+            self.follow_steps(plant);
+        }
         let model = plant.model();
         let q = plant.q();
         for i in 0..model.n_actuated() {
@@ -155,12 +198,17 @@ impl RecoveryWatch {
             r.capture_point_margin_m = f64::NEG_INFINITY;
         }
         let end = self.point_positions(plant);
-        r.max_slip_m = self
+        let (slip, point) = self
             .anchors
             .iter()
             .zip(&end)
-            .filter_map(|(a, e)| a.map(|a| (e - a).xy().norm()))
-            .fold(0.0, f64::max);
+            .enumerate()
+            .filter_map(|(i, (a, e))| a.map(|a| ((e - a).xy().norm(), i)))
+            .fold(self.slip, |best, x| if x.0 > best.0 { x } else { best });
+        r.max_slip_m = slip;
+        if slip > 0.0 {
+            r.max_slip_point = plant.contact_points().get(point).map(|p| p.name.clone());
+        }
         if fell {
             r.failed.push("fell");
         }

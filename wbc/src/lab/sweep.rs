@@ -6,7 +6,8 @@
 
 use super::bounds::standing_bounds_of;
 use super::plant::PlantConfig;
-use super::trial::{run_trial, PushPoint, TrialOptions};
+use super::stepping::StepperSettings;
+use super::trial::{run_trial, PushPoint, Strategy, TrialOptions};
 use super::LabError;
 use nalgebra::{Vector2, Vector3};
 use rayon::prelude::*;
@@ -38,6 +39,10 @@ pub struct SweepOptions {
     /// The controller's disturbance-observer gain (1/s; `None`: off; see
     /// [`TrialOptions::observer_gain`]).
     pub observer_gain: Option<f64>,
+    /// Ankle or step.
+    pub strategy: Strategy,
+    /// The stepper's settings (with the step strategy).
+    pub stepper: StepperSettings,
 }
 
 impl Default for SweepOptions {
@@ -52,6 +57,8 @@ impl Default for SweepOptions {
             friction: None,
             observer_gain: TrialOptions::default().observer_gain,
             push_point: PushPoint::Com,
+            strategy: Strategy::Ankle,
+            stepper: StepperSettings::default(),
         }
     }
 }
@@ -101,7 +108,7 @@ pub struct DirectionResult {
 pub struct SweepResult {
     /// Robot name.
     pub robot: String,
-    /// "ankle" (no stepping).
+    /// "ankle" or "step".
     pub strategy: &'static str,
     /// Push duration (s).
     pub push_duration_s: f64,
@@ -123,21 +130,24 @@ pub fn direction_trial(angle_deg: f64, impulse: f64, opts: &SweepOptions) -> Tri
         friction: opts.friction,
         observer_gain: opts.observer_gain,
         push_point: opts.push_point,
+        strategy: opts.strategy,
+        stepper: opts.stepper,
         ..TrialOptions::default()
     }
 }
 
+/// Whether the trial recovers, and then the number of steps it took.
 fn recovers(
     robot: &Robot,
     angle_deg: f64,
     impulse: f64,
     opts: &SweepOptions,
-) -> Result<bool, LabError> {
+) -> Result<Option<usize>, LabError> {
     let s = run_trial(robot, &direction_trial(angle_deg, impulse, opts), None)?;
     if s.interrupted_at_s.is_some() {
         return Err(LabError::Interrupted);
     }
-    Ok(s.recovered == Some(true))
+    Ok((s.recovered == Some(true)).then_some(s.steps.len()))
 }
 
 /// The bisection of one direction: bracket `[recovered, not recovered]`, starting at 1.5 × the
@@ -158,19 +168,21 @@ fn bisect(
     let bounds = standing_bounds_of(robot, &model, &dir, opts.push_duration);
     let bound = bounds.finite_push;
     let (mut lo, mut hi) = (0.0, 1.5 * bound.max(1.0));
-    let mut steps = 0;
-    while steps < opts.steps && recovers(robot, angle_deg, hi, opts)? {
-        lo = hi;
+    let (mut steps, mut taken) = (0, 0);
+    while steps < opts.steps {
+        let Some(n) = recovers(robot, angle_deg, hi, opts)? else {
+            break;
+        };
+        (lo, taken) = (hi, n);
         hi *= 1.5;
         steps += 1;
         progress.advance();
     }
     while steps < opts.steps {
         let mid = 0.5 * (lo + hi);
-        if recovers(robot, angle_deg, mid, opts)? {
-            lo = mid;
-        } else {
-            hi = mid;
+        match recovers(robot, angle_deg, mid, opts)? {
+            Some(n) => (lo, taken) = (mid, n),
+            None => hi = mid,
         }
         steps += 1;
         progress.advance();
@@ -188,7 +200,7 @@ fn bisect(
         ratio_torque_limited: ratio(bounds.torque_limited),
         bound_one_step_ns: bounds.one_step,
         ratio_one_step: bounds.one_step.map(ratio),
-        steps: 0,
+        steps: taken,
     })
 }
 
@@ -215,7 +227,7 @@ pub fn run_sweep(
     results.sort_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg));
     Ok(SweepResult {
         robot: robot.name.clone(),
-        strategy: "ankle",
+        strategy: opts.strategy.name(),
         push_duration_s: opts.push_duration,
         plant_mismatch: !opts.plant.is_ideal(),
         directions: results,

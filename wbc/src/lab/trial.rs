@@ -6,6 +6,7 @@ use super::bounds::{self, Bounds};
 use super::metrics::{PredictionError, TickTimes, TrialMetrics};
 use super::plant::PlantConfig;
 use super::recovery::{Recovery, RecoveryCriteria, RecoveryWatch};
+use super::stepping::{StepRecord, Stepper, StepperSettings};
 use super::{scenario, LabError};
 use crate::estimation::{BodyWrench, MomentumObserver};
 use crate::Controller;
@@ -51,6 +52,40 @@ pub struct TrialOptions {
     /// The gain K (1/s) of the controller's disturbance observer ([`PlantObserver`]), fed by the
     /// plant's contact forces; `None`: the controller does not estimate external forces.
     pub observer_gain: Option<f64>,
+    /// Ankle (stand on the feet it has) or step ([`super::stepping`]).
+    pub strategy: Strategy,
+    /// The stepper's settings (with [`Strategy::Step`]).
+    pub stepper: StepperSettings,
+}
+
+/// How a trial recovers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "snake_case")]
+pub enum Strategy {
+    /// Keep the feet where they are: CoP, CoM and angular momentum only (the 0-step strategy).
+    Ankle,
+    /// Step when the capture point leaves the support ([`super::stepping::Stepper`]).
+    Step,
+}
+
+impl Strategy {
+    /// The name in summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            Strategy::Ankle => "ankle",
+            Strategy::Step => "step",
+        }
+    }
+
+    /// The default for a robot: `step` when its config has a `[stepping]` table, else `ankle`.
+    pub fn default_for(robot: &Robot) -> Strategy {
+        if robot.config.stepping.is_some() && robot.step_limits().is_some() {
+            Strategy::Step
+        } else {
+            Strategy::Ankle
+        }
+    }
 }
 
 impl Default for TrialOptions {
@@ -71,6 +106,8 @@ impl Default for TrialOptions {
             clarabel_only: false,
             tick_budget: None,
             observer_gain: Some(crate::estimation::DEFAULT_OBSERVER_GAIN),
+            strategy: Strategy::Ankle,
+            stepper: StepperSettings::default(),
         }
     }
 }
@@ -149,10 +186,10 @@ pub struct TrialSummary {
     pub capture_point_bound_ns: f64,
     /// Impulse / the finite-push bound.
     pub impulse_to_bound: f64,
-    /// "ankle" (no stepping).
+    /// "ankle" or "step".
     pub strategy: &'static str,
     /// Steps taken (none with the ankle strategy).
-    pub steps: Vec<()>,
+    pub steps: Vec<StepRecord>,
     /// Whether the plant differed from the model (a `[plant]` table or `--plant`).
     pub plant_mismatch: bool,
     /// Peak CoM distance from its initial position (m).
@@ -210,6 +247,8 @@ pub struct TrialTick<'a> {
     pub support_polygon: &'a [Vector2<f64>],
     /// The capture point.
     pub capture_point: Vector2<f64>,
+    /// The stepper, with the step strategy.
+    pub stepper: Option<&'a Stepper>,
 }
 
 /// Something that watches a trial tick by tick (a recorder), outside the tick's timing.
@@ -299,6 +338,10 @@ pub fn run_trial(
     let ticks = (opts.duration / dt).round() as usize;
     let mut metrics = TrialMetrics::new(&ctrl, ticks, PREDICTION_SETTLE_S.min(opts.push_start));
     let mut watch = RecoveryWatch::new(&plant, opts.recovery);
+    let mut stepping = match opts.strategy {
+        Strategy::Ankle => None,
+        Strategy::Step => Some(StepperLoop::new(robot, &ctrl, &plant, opts.stepper)?),
+    };
     let mut end = TrialEnd::Completed;
     let push_tick = (opts.push_start / dt).round() as usize;
     for tick in 0..ticks {
@@ -307,6 +350,9 @@ pub fn run_trial(
             if let Some(ramp) = opts.ramp_at_push {
                 remake_first_contact(&mut ctrl, ramp)?;
             }
+        }
+        if let Some(s) = stepping.as_mut() {
+            s.update(&mut ctrl, &plant)?;
         }
         closed_loop_tick(
             &mut ctrl,
@@ -328,6 +374,7 @@ pub fn run_trial(
                     plant: &plant,
                     support_polygon: &hull,
                     capture_point: xi,
+                    stepper: stepping.as_ref().map(|s| &s.stepper),
                 });
                 metrics.log_us += t_log.elapsed().as_secs_f64() * 1e6;
             }
@@ -345,14 +392,56 @@ pub fn run_trial(
     let recovery = watch.judge(&plant, matches!(end, TrialEnd::Fell(..)));
     let dir = Vector2::new(opts.push_force.x, opts.push_force.y);
     let bounds = bounds::standing_bounds_of(robot, plant.model(), &dir, opts.push_duration);
+    let steps = stepping.map_or(Vec::new(), |s| s.stepper.steps().to_vec());
     Ok(summarise(
         robot,
         opts,
         &metrics,
         end,
-        (recovery, bounds),
+        (recovery, bounds, steps),
         recording,
     ))
+}
+
+/// The stepper of a trial and the plant contact points of its two feet (its force sensing).
+struct StepperLoop {
+    stepper: Stepper,
+    points: [Vec<usize>; 2],
+}
+
+impl StepperLoop {
+    fn new(
+        robot: &Robot,
+        ctrl: &Controller,
+        plant: &Simulator,
+        settings: StepperSettings,
+    ) -> Result<Self, LabError> {
+        let limits = robot.step_limits().ok_or_else(|| LabError::Option {
+            option: "--strategy",
+            reason: format!(
+                "robot '{}' has no step limits (a floating base with two feet, or a [stepping] \
+                 table naming its feet)",
+                robot.name
+            ),
+        })?;
+        let mut stepper = Stepper::new(ctrl, limits)?;
+        stepper.settings = settings;
+        let points = [0, 1].map(|k| {
+            let prefix = format!("{}_", stepper.foot_name(k));
+            (0..plant.contact_points().len())
+                .filter(|&i| plant.contact_points()[i].name.starts_with(&prefix))
+                .collect()
+        });
+        Ok(StepperLoop { stepper, points })
+    }
+
+    /// The feet's sensed normal forces, then the stepper's tick.
+    fn update(&mut self, ctrl: &mut Controller, plant: &Simulator) -> Result<(), LabError> {
+        let states = plant.contact_states();
+        let loads = [0, 1].map(|k| self.points[k].iter().map(|&i| states[i].force.z).sum());
+        self.stepper.update(ctrl, loads)?;
+        Ok(())
+    }
 }
 
 /// The prediction is compared from this time on (s): the standing start's first ticks settle the
@@ -510,7 +599,7 @@ fn closed_loop_tick(
     let sensed = closed_loop_step(ctrl, plant, observer, compute_latency)?;
     let cmd = ctrl.command();
     metrics.record_command(sensed.tick_us, plant.config.control_period, cmd);
-    metrics.record_prediction(plant, cmd);
+    metrics.record_prediction(plant, ctrl);
     Ok(())
 }
 
@@ -531,7 +620,7 @@ fn summarise(
     opts: &TrialOptions,
     m: &TrialMetrics,
     end: TrialEnd,
-    (recovery, bounds): (Recovery, Bounds),
+    (recovery, bounds, steps): (Recovery, Bounds, Vec<StepRecord>),
     recording: Option<String>,
 ) -> TrialSummary {
     let impulse = opts.push_force.norm() * opts.push_duration;
@@ -574,8 +663,8 @@ fn summarise(
         } else {
             f64::INFINITY
         },
-        strategy: "ankle",
-        steps: Vec::new(),
+        strategy: opts.strategy.name(),
+        steps,
         plant_mismatch: !opts.plant.is_ideal(),
         peak_com_error_m: m.peak_com,
         peak_capture_point_excursion_m: m.peak_xi,

@@ -1,0 +1,194 @@
+//! N-step capturability of the linear inverted pendulum with two finite feet (Koolen et al.,
+//! "Capturability-based analysis and control of legged locomotion, Part 1", IJRR 2012), from
+//! double support, along one push direction.
+//!
+//! With unit push direction `u` and every position measured along it from the standing capture
+//! point, a support's reach is its support function `h(P) = max_{c ∈ P} c·u`. A step of foot f
+//! goes: the unloading ramp (`T_u`, the CoP moving from the double support's edge `h(D)` to the
+//! stance sole's `h(S)`: on average at `p_m = (h(D) + h(S))/2`), then the swing (`T_s`, the CoP at
+//! `h(S)`), then touchdown at the point of its reach ellipse furthest along u (from its home `w₀`
+//! beside the stance foot; semi-axes the step length and the outward or inward lateral room of
+//! [`robots::StepLimits`]). Running `ξ̇ = ω (ξ − p)` backwards over both phases from the largest
+//! capture point the new support can take with `k − 1` more steps gives
+//!
+//! `d_k = max(d_{k,0}, p_m + (p_s + (d'_{k−1} − p_s) e^{−ω T_s} − p_m) e^{−ω T_u})`,
+//!
+//! the later steps alternating feet, the first by either foot (the better). Side by side, along
+//! the feet (`h(S) = h(D)`), this is Koolen's series `d_N = d_0 + l Σ_{i=1..N} e^{−iωΔt_s}` with
+//! `Δt_s = T_u + T_s`; across the feet the stance sole's CoP during the swing is on the far side of
+//! the polygon, and a side step adds little or nothing to the 0-step reach.
+
+use nalgebra::Vector2;
+use robots::StepLimits;
+
+/// Enough steps for N → ∞: each adds `e^{−ωΔt_s}` of the one before (≤ 0.5 for any step that
+/// takes more than 0.2 s at ω ≥ 3.5), so 40 steps leave < 1e-12 of the first.
+pub const UNBOUNDED_STEPS: usize = 40;
+
+/// The two feet at the standing start and what a step can do.
+#[derive(Clone, Debug)]
+pub struct StepCapture<'a> {
+    /// Step limits and timing.
+    pub limits: &'a StepLimits,
+    /// Each stepping sole's corners relative to its centre (world xy).
+    pub shapes: [Vec<Vector2<f64>>; 2],
+    /// The soles' centres at the standing start, relative to the standing capture point.
+    pub centres: [Vector2<f64>; 2],
+    /// The robot's forward axis (unit, world xy): the step length is along it.
+    pub forward: Vector2<f64>,
+    /// `ω = √(g/z)` (1/s).
+    pub omega: f64,
+}
+
+impl StepCapture<'_> {
+    /// The largest capture-point distance along the unit direction `u` from which the robot
+    /// can stop in at most `steps` steps (`None`: N → ∞), given `d0`, its 0-step distance along
+    /// u (the ray to the double support's boundary).
+    pub fn distance(&self, u: &Vector2<f64>, d0: f64, steps: Option<usize>) -> f64 {
+        let n = steps.unwrap_or(UNBOUNDED_STEPS);
+        (0..2)
+            .map(|f| self.recurse(u, n, self.centres, f, Some(d0)))
+            .fold(d0, f64::max)
+    }
+
+    /// `h` of sole k at centre c.
+    fn reach_of(&self, u: &Vector2<f64>, k: usize, c: &Vector2<f64>) -> f64 {
+        self.shapes[k]
+            .iter()
+            .map(|p| (p + c).dot(u))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    fn left(&self) -> Vector2<f64> {
+        Vector2::new(-self.forward.y, self.forward.x)
+    }
+
+    /// The side (+1 left, −1 right) foot k is on, from the standing start.
+    fn side(&self, k: usize) -> f64 {
+        let s = (self.centres[k] - self.centres[1 - k]).dot(&self.left());
+        if s >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+
+    /// `d_k` with `swing` stepping next from `centres`; `d0` overrides the 0-step reach at the
+    /// start (the ray distance).
+    fn recurse(
+        &self,
+        u: &Vector2<f64>,
+        k: usize,
+        centres: [Vector2<f64>; 2],
+        swing: usize,
+        d0: Option<f64>,
+    ) -> f64 {
+        let stance = 1 - swing;
+        let h_s = self.reach_of(u, stance, &centres[stance]);
+        let h_d = h_s.max(self.reach_of(u, swing, &centres[swing]));
+        let here = d0.unwrap_or(h_d);
+        if k == 0 {
+            return here;
+        }
+        let l = self.limits;
+        let (side, left) = (self.side(swing), self.left());
+        let w0 = l.geometry.standing_width;
+        let home = centres[stance] + left * side * w0;
+        let (uf, ul) = (u.dot(&self.forward), u.dot(&left) * side);
+        let a = l.max_step_length.max(0.0);
+        let b = if ul >= 0.0 {
+            (l.max_step_width - w0).max(0.0)
+        } else {
+            (w0 - l.min_step_width).max(0.0)
+        };
+        let norm = ((a * uf).powi(2) + (b * ul).powi(2)).sqrt();
+        let step = if norm > 0.0 {
+            (self.forward * (a * a * uf) + left * (side * b * b * ul)) / norm
+        } else {
+            Vector2::zeros()
+        };
+        let mut landed = centres;
+        landed[swing] = home + step;
+        let next = self.recurse(u, k - 1, landed, stance, None);
+        let p_m = 0.5 * (h_d + h_s);
+        let after_unload = h_s + (next - h_s) * (-self.omega * l.swing_time).exp();
+        let start = p_m + (after_unload - p_m) * (-self.omega * l.unload_time).exp();
+        here.max(start)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use robots::{StepGeometry, SteppingConfig};
+
+    fn sole(l: f64, w: f64) -> Vec<Vector2<f64>> {
+        [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+            .map(|(a, b)| Vector2::new(a * l / 2.0, b * w / 2.0))
+            .to_vec()
+    }
+
+    fn limits(unload: f64) -> StepLimits {
+        SteppingConfig {
+            unload_time: Some(unload),
+            ..Default::default()
+        }
+        .resolve(
+            ["l".into(), "r".into()],
+            StepGeometry {
+                leg_length: 0.8,
+                standing_width: 0.2,
+                sole_width: 0.12,
+                leg_reach: 0.25,
+            },
+        )
+    }
+
+    fn capture(l: &StepLimits) -> StepCapture<'_> {
+        StepCapture {
+            limits: l,
+            shapes: [sole(0.22, 0.12), sole(0.22, 0.12)],
+            centres: [Vector2::new(0.0, 0.1), Vector2::new(0.0, -0.1)],
+            forward: Vector2::x(),
+            omega: 3.6,
+        }
+    }
+
+    #[test]
+    fn along_the_feet_it_is_koolens_series() {
+        // Forward, the stance sole's front edge is the polygon's: h(S) = h(D) = 0.11.
+        let l = limits(0.05);
+        let c = capture(&l);
+        let (d0, len) = (0.11, l.max_step_length);
+        let r = (-c.omega * l.time_to_touchdown()).exp();
+        let u = Vector2::x();
+        for n in 1..=4 {
+            let series: f64 = d0 + len * (1..=n).map(|i| r.powi(i as i32)).sum::<f64>();
+            assert!((c.distance(&u, d0, Some(n)) - series).abs() < 1e-12, "{n}");
+        }
+        let infinite = d0 + len * r / (1.0 - r);
+        assert!((c.distance(&u, d0, None) - infinite).abs() < 1e-12);
+        // One step dominates: it brings more than 60 % of what any number of steps brings.
+        assert!(c.distance(&u, d0, Some(1)) - d0 > 0.6 * (infinite - d0));
+    }
+
+    #[test]
+    fn across_the_feet_the_swing_cop_is_the_stance_soles() {
+        // Sideways (left): the left foot steps out to 0.2 + W from the right one, whose CoP is
+        // at its inner edge −0.04 during the swing: the side step's reach, run back over the
+        // swing and the unloading ramp (CoP at (0.16 − 0.04)/2), falls short of d0 = 0.16.
+        let l = limits(0.05);
+        let c = capture(&l);
+        let u = Vector2::y();
+        let landed = -0.1 + l.max_step_width + 0.06;
+        let after = -0.04 + (landed + 0.04) * (-c.omega * l.swing_time).exp();
+        let start = 0.06 + (after - 0.06) * (-c.omega * l.unload_time).exp();
+        assert!(start < 0.16);
+        assert_eq!(c.distance(&u, 0.16, Some(1)), 0.16);
+        // With no time to lose (instant unloading and swing) the step is worth its full reach.
+        let mut quick = limits(0.0);
+        quick.swing_time = 0.0;
+        let c = capture(&quick);
+        assert!((c.distance(&u, 0.16, Some(1)) - (landed)).abs() < 1e-12);
+    }
+}
