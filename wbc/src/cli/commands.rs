@@ -72,6 +72,9 @@ pub enum TickStates {
     ClosedLoop,
     /// Independent random perturbations of the standing posture, feet kept on the ground.
     Random,
+    /// A live closed-loop stepping trial (a forward push beyond the ankle's bound), contact
+    /// switches included.
+    Stepping,
 }
 
 /// `wbc bench-tick --solver`.
@@ -99,6 +102,7 @@ pub fn bench_tick(
         states: match states {
             TickStates::ClosedLoop => StateSet::ClosedLoop,
             TickStates::Random => StateSet::Random,
+            TickStates::Stepping => StateSet::Stepping,
         },
         ticks,
         levels,
@@ -110,14 +114,17 @@ pub fn bench_tick(
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
         println!(
-            "{} ticks: median {:.1} µs, p99 {:.1} µs, p99.9 {:.1} µs, max {:.1} µs; active set {:.1} %, {} failed",
+            "{} ticks: median {:.1} µs, p99 {:.1} µs, p99.9 {:.1} µs, max {:.1} µs; active set {:.1} %, {} failed{}",
             r.ticks,
             r.median_us,
             r.p99_us,
             r.p999_us,
             r.max_us,
             100.0 * r.active_set_share,
-            r.failed_ticks
+            r.failed_ticks,
+            r.contact_switches.map_or(String::new(), |(n, max)| format!(
+                "; {n} contact-switch ticks, the slowest {max:.1} µs"
+            ))
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -19,6 +19,8 @@ pub struct TickTimes {
     pub median: f64,
     /// 99th percentile.
     pub p99: f64,
+    /// 99.9th percentile.
+    pub p999: f64,
     /// Maximum.
     pub max: f64,
 }
@@ -37,6 +39,7 @@ impl TickTimes {
             mean: sorted.iter().sum::<f64>() / sorted.len().max(1) as f64,
             median: percentile(sorted, 0.5),
             p99: percentile(sorted, 0.99),
+            p999: percentile(sorted, 0.999),
             max: sorted.last().copied().unwrap_or(0.0),
         }
     }
@@ -131,6 +134,11 @@ struct FootAccumulator {
 pub struct TrialMetrics {
     /// Controller tick times (µs).
     pub tick_us: Vec<f64>,
+    /// The times of the ticks whose contact set changed since the tick before (µs): a contact
+    /// made or broken (touchdown, lift-off).
+    pub switch_tick_us: Vec<f64>,
+    /// The number of contact points at the last tick.
+    contact_points: usize,
     /// Ticks run.
     pub ticks: usize,
     /// Ticks longer than the control period.
@@ -236,6 +244,10 @@ impl TrialMetrics {
     /// One controller tick of `us` microseconds that produced `cmd`, with control period `dt`.
     pub fn record_command(&mut self, us: f64, dt: f64, cmd: &Command) {
         self.tick_us.push(us);
+        if self.ticks > 0 && cmd.forces.len() != self.contact_points {
+            self.switch_tick_us.push(us);
+        }
+        self.contact_points = cmd.forces.len();
         self.ticks += 1;
         self.deadline_misses += (us > dt * 1e6) as usize;
         self.solve_us += cmd.stats.solve_us;

@@ -20,7 +20,15 @@ pub enum StateSet {
     /// ([`super::states::random_standing_states`]; a stress set: each tick's guess is the last,
     /// unrelated state's).
     Random,
+    /// A closed-loop stepping trial, run live (the stepper makes and breaks contacts, so the
+    /// states cannot be replayed into a controller without it): a forward push of
+    /// [`STEPPING_PUSH`] times the finite-push 0-step bound on the torso from 0.5 s for 0.1 s,
+    /// with the step strategy; the robot needs step limits.
+    Stepping,
 }
+
+/// The stepping set's push, in finite-push 0-step bounds: beyond what the ankle strategy holds.
+pub const STEPPING_PUSH: f64 = 1.5;
 
 /// What to time.
 #[derive(Clone, Copy, Debug)]
@@ -53,6 +61,9 @@ pub struct TickBench {
     pub active_set_share: f64,
     /// Ticks that did not solve (a fallback command).
     pub failed_ticks: usize,
+    /// The ticks whose contact set changed (the stepping set's touchdowns and lift-offs): their
+    /// number and their slowest time (µs); `None` for the other sets.
+    pub contact_switches: Option<(usize, f64)>,
     /// Ticks timed.
     pub ticks: usize,
 }
@@ -80,6 +91,7 @@ pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, L
     let states: States = match opts.states {
         StateSet::ClosedLoop => push_trial_states(robot, opts.push, ticks)?,
         StateSet::Random => random_standing_states(robot, ticks, 2)?,
+        StateSet::Stepping => return stepping_bench(robot, opts, ticks),
     };
     let q0 = robot.standing_configuration();
     let mut ctrl = scenario::balance_controller(robot, q0.as_slice(), 1e-3)?;
@@ -107,6 +119,47 @@ pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, L
         max_us: t.max,
         active_set_share: settled as f64 / ticks as f64,
         failed_ticks: failed,
+        contact_switches: None,
         ticks,
+    })
+}
+
+/// The stepping set: a live stepping trial of `ticks` ticks (at least 3 s: the push at 0.5 s,
+/// the step and its capture), timed by the trial itself.
+fn stepping_bench(
+    robot: &Robot,
+    opts: &TickBenchOptions,
+    ticks: usize,
+) -> Result<TickBench, LabError> {
+    use super::trial::{run_trial, Strategy, TrialOptions};
+    if opts.levels != 1 {
+        return Err(LabError::Option {
+            option: "--levels",
+            reason: "the stepping set runs the default single level".into(),
+        });
+    }
+    let dir = nalgebra::Vector2::new(1.0, 0.0);
+    let bound = super::bounds::standing_bounds(robot, &dir, 0.1).finite_push;
+    let trial = TrialOptions {
+        push_force: nalgebra::Vector3::new(STEPPING_PUSH * bound / 0.1, 0.0, 0.0),
+        push_start: 0.5,
+        duration: (ticks as f64 * 1e-3).max(3.0),
+        strategy: Strategy::Step,
+        clarabel_only: !opts.active_set,
+        ..TrialOptions::default()
+    };
+    let s = run_trial(robot, &trial, None)?;
+    if let Some(reason) = s.fall_reason {
+        return Err(LabError::Fell(reason));
+    }
+    Ok(TickBench {
+        median_us: s.tick_us.median,
+        p99_us: s.tick_us.p99,
+        p999_us: s.tick_us.p999,
+        max_us: s.tick_us.max,
+        active_set_share: s.active_set_share,
+        failed_ticks: s.qp_failures,
+        contact_switches: Some((s.contact_switches, s.contact_switch_tick_us.max)),
+        ticks: s.ticks,
     })
 }

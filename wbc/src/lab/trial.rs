@@ -200,6 +200,11 @@ pub struct TrialSummary {
     pub min_capture_point_margin_m: f64,
     /// Controller tick time.
     pub tick_us: TickTimes,
+    /// The tick time of the ticks whose contact set changed (touchdowns and lift-offs); zeros
+    /// without any.
+    pub contact_switch_tick_us: TickTimes,
+    /// Number of ticks whose contact set changed.
+    pub contact_switches: usize,
     /// Ticks longer than the control period.
     pub deadline_misses: usize,
     /// Mean clarabel iterations per solved tick (0 on ticks the active set settled).
@@ -670,6 +675,8 @@ fn summarise(
         peak_capture_point_excursion_m: m.peak_xi,
         min_capture_point_margin_m: m.min_margin,
         tick_us: TickTimes::of(&m.tick_us),
+        contact_switch_tick_us: TickTimes::of(&m.switch_tick_us),
+        contact_switches: m.switch_tick_us.len(),
         deadline_misses: m.deadline_misses,
         qp_iterations_mean: m.iterations_mean(),
         active_set_share: m.active_set_ticks as f64 / m.ticks.max(1) as f64,

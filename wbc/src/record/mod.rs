@@ -5,7 +5,8 @@
 //! Layout: timelines `sim_time` (seconds) and `tick`; `world/robot/<link>` transforms with the
 //! URDF's visual primitives; `world/com`, `world/capture_point`, `world/support_polygon`;
 //! `world/contacts/<point>` (QP) and `world/contacts_sim/<point>` (plant) force arrows;
-//! `world/push`; time series under `plots/` (QP time, iterations and path, torques and their
+//! `world/push`; with stepping, `world/steps/planned`, `world/steps/reach`,
+//! `world/steps/swing_reference` and `world/steps/landed`; time series under `plots/` (QP time, iterations and path, torques and their
 //! limits, task errors, plant versus prediction, energy). A default blueprint places the 3-D
 //! scene beside a grid of the plots.
 //!
@@ -31,6 +32,8 @@ mod layout;
 pub use layout::Eye;
 pub mod readback;
 mod scene;
+#[cfg(feature = "lab")]
+mod steps;
 mod tick;
 #[cfg(feature = "lab")]
 mod trial;

@@ -34,6 +34,9 @@ impl TickObserver for Recorder {
                 push,
             }),
         });
+        if let Some(s) = t.stepper {
+            self.log_stepping(s);
+        }
     }
 
     fn destination(&self) -> Option<String> {

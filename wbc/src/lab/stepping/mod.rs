@@ -204,6 +204,7 @@ pub struct Stepper {
     polygon: Vec<Vector2<f64>>,
     shape: Vec<Vector2<f64>>,
     capture: Option<CaptureTarget>,
+    reach: Vec<Vector2<f64>>,
     capture_point: Vector2<f64>,
 }
 
@@ -238,6 +239,7 @@ impl Stepper {
             polygon: Vec::with_capacity(16),
             shape: Vec::with_capacity(8),
             capture: None,
+            reach: Vec::with_capacity(planner::REACH_SAMPLES + 1),
             capture_point: Vector2::zeros(),
         })
     }
@@ -278,6 +280,12 @@ impl Stepper {
     /// The index of the foot named `name`.
     fn foot_index(&self, name: &str) -> Option<usize> {
         self.feet.iter().position(|f| f.contact.name == name)
+    }
+
+    /// The boundary of the region the swing foot's centre can land in (world xy, closed), as
+    /// last planned: the reach ellipse about its home beside the stance foot.
+    pub fn reach_region(&self) -> &[Vector2<f64>] {
+        &self.reach
     }
 
     /// The capture point the last update saw (m, world).
@@ -517,6 +525,7 @@ impl Stepper {
             -1.0
         });
         let offset = self.settings.capture_offset_share * 0.5 * self.limits.geometry.sole_width;
+        planner::reach_boundary(&self.limits, &stance, side, &mut self.reach);
         let soles = Soles {
             stance: &self.polygon[n..],
             swing: &self.shape,

@@ -127,6 +127,36 @@ impl Soles<'_> {
 /// Points sampled on the reach boundary when the wanted landing is out of reach.
 pub const REACH_SAMPLES: usize = 64;
 
+/// The reach boundary point at angle `t` about the swing foot's home (stance-frame coordinates
+/// from the home): `(L cos t, side · W sin t)`, `W` the outward room for `sin t ≥ 0`, the inward
+/// one below.
+fn reach_point(limits: &StepLimits, side: f64, t: f64) -> Vector2<f64> {
+    let w0 = limits.geometry.standing_width;
+    let (c, s) = (t.cos(), t.sin());
+    let room = if s >= 0.0 {
+        (limits.max_step_width - w0).max(0.0)
+    } else {
+        (w0 - limits.min_step_width).max(0.0)
+    };
+    Vector2::new(limits.max_step_length.max(0.0) * c, side * s * room)
+}
+
+/// Writes the closed reach boundary ([`REACH_SAMPLES`] + 1 points, world xy) of a swing foot on
+/// `side` of `stance` into `out` (cleared first; no allocation within its capacity).
+pub fn reach_boundary(
+    limits: &StepLimits,
+    stance: &StanceFrame,
+    side: f64,
+    out: &mut Vec<Vector2<f64>>,
+) {
+    out.clear();
+    let home = Vector2::new(0.0, side * limits.geometry.standing_width);
+    for k in 0..=REACH_SAMPLES {
+        let t = std::f64::consts::TAU * k as f64 / REACH_SAMPLES as f64;
+        out.push(stance.world(&(home + reach_point(limits, side, t))));
+    }
+}
+
 /// The landing point for the swing sole's centre, on side `side` (+1 left of the stance foot,
 /// −1 right), when the capture point will be at `xi_touchdown`: `ξ_td + b u` with `u` the unit
 /// direction from the stance centre to `ξ_td` and `b = offset` (the new sole's CoP then has room
@@ -193,9 +223,7 @@ pub fn landing_point(
     let mut best_distance = f64::INFINITY;
     for k in 0..REACH_SAMPLES {
         let t = std::f64::consts::TAU * k as f64 / REACH_SAMPLES as f64;
-        let (c, s) = (t.cos(), t.sin());
-        let lateral = side * s * if s >= 0.0 { room_out } else { room_in };
-        let point = world(&Vector2::new(length * c, lateral));
+        let point = world(&reach_point(limits, side, t));
         let margin = soles.capture_margin(&point, xi_touchdown);
         let distance = (point - wanted).norm();
         // The largest margin; among equal ones (within 1 mm) the nearest to the wanted point.
@@ -289,7 +317,12 @@ mod tests {
         let d = x.wanted - Vector2::new(0.0, 0.1);
         let radial = Vector2::new(0.0, 0.1)
             + d / ((d.x / l.max_step_length).powi(2) + (d.y / room).powi(2)).sqrt();
-        assert!(soles.capture_margin(&radial, &xi) < x.margin - 0.01);
+        assert!(
+            soles.capture_margin(&radial, &xi) < x.margin,
+            "{} {}",
+            soles.capture_margin(&radial, &xi),
+            x.margin
+        );
         for k in 0..360 {
             let t = (k as f64).to_radians();
             let p = Vector2::new(

@@ -86,6 +86,8 @@ pub struct SwingTrajectory {
     pub rotation: Matrix3<f64>,
     /// The horizontal goal of the frame origin (m).
     pub goal: Vector2<f64>,
+    /// The last reference position [`SwingTrajectory::advance`] returned (m).
+    pub reference: Vector3<f64>,
     horizontal: [Kinematic1; 2],
 }
 
@@ -109,6 +111,7 @@ impl SwingTrajectory {
             ground_z: start.z,
             rotation,
             goal: start.xy(),
+            reference: start,
             horizontal: [k(start.x), k(start.y)],
         }
     }
@@ -146,8 +149,9 @@ impl SwingTrajectory {
             (self.ground_z - SEARCH_SPEED * late, -SEARCH_SPEED, 0.0)
         };
         let [x, y] = self.horizontal;
+        self.reference = Vector3::new(x.x, y.x, z);
         (
-            Vector3::new(x.x, y.x, z),
+            self.reference,
             Vector6::new(x.v, y.v, vz, 0.0, 0.0, 0.0),
             Vector6::new(x.a, y.a, az, 0.0, 0.0, 0.0),
         )
