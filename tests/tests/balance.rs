@@ -81,10 +81,17 @@ fn a_short_sweep_writes_json_csv_and_png() {
         ] {
             assert!(d[key].is_number(), "{key}");
         }
-        // The biped's derived step limits give a 1-step bound above the 0-step one, and the
+        // The biped's derived step limits give a 1-step bound above the 0-step one along the
+        // feet (0° and 180°) and equal to it across them (a side step adds nothing), and the
         // ankle strategy's ratio to it below 1.
         let one_step = d["bound_one_step_ns"].as_f64().unwrap();
-        assert!(one_step > d["bound_ns"].as_f64().unwrap());
+        let bound = d["bound_ns"].as_f64().unwrap();
+        let along = d["angle_deg"].as_f64().unwrap().to_radians().cos().abs() > 0.5;
+        assert!(if along {
+            one_step > 1.5 * bound
+        } else {
+            (one_step - bound).abs() < 1e-9
+        });
         assert!(d["ratio_one_step"].as_f64().unwrap() < 1.0);
         // The finite-push bound is above the impulsive one.
         assert!(d["bound_ns"].as_f64().unwrap() > d["bound_impulsive_ns"].as_f64().unwrap());

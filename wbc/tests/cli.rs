@@ -155,13 +155,15 @@ fn balance_json_reports_a_survived_default_run_and_its_recording_reads_back() {
     let b = &j["bounds_ns"];
     assert_eq!(j["capture_point_bound_ns"], b["finite_push"]);
     assert!(b["finite_push"].as_f64().unwrap() > b["impulsive"].as_f64().unwrap());
-    // The biped's derived step limits: N steps capture more than one, one more than none.
+    // The biped's derived step limits, for this sideways push: one side step adds nothing to
+    // the 0-step bound (the stance sole's CoP is on the far side during the swing), further
+    // steps (a side shuffle) a little.
     let (fp, one, n) = (
         b["finite_push"].as_f64().unwrap(),
         b["one_step"].as_f64().unwrap(),
         b["n_step"].as_f64().unwrap(),
     );
-    assert!(fp < one && one < n, "{b}");
+    assert!((one - fp).abs() < 1e-9 && one < n, "{b}");
     assert_eq!(j["strategy"], "ankle");
     for key in [
         "com_speed_mps",

@@ -1,0 +1,125 @@
+//! Reactive stepping in the closed loop (`wbc::lab::stepping`): pushes beyond the ankle
+//! strategy's reach recovered by a step, on the built-in biped (derived step limits) and on
+//! Talos (its config's `[stepping]` table); a push the ankle holds is not stepped on; every
+//! tick of a stepping trial solves; the recording shows the footsteps.
+
+use nalgebra::{Vector2, Vector3};
+use robots::Robot;
+use wbc::lab::trial::{run_trial, Strategy, TrialOptions, TrialSummary};
+
+/// A 0.1 s push through the CoM at `angle_deg` of `ratio` times the direction's finite-push
+/// 0-step bound, from 0.5 s, judged 3 s after it ends.
+fn push(robot: &Robot, angle_deg: f64, ratio: f64, strategy: Strategy) -> TrialSummary {
+    let a = angle_deg.to_radians();
+    let dir = Vector2::new(a.cos(), a.sin());
+    let bound = wbc::lab::bounds::standing_bounds(robot, &dir, 0.1).finite_push;
+    let f = ratio * bound / 0.1;
+    let opts = TrialOptions {
+        push_force: Vector3::new(f * dir.x, f * dir.y, 0.0),
+        push_start: 0.5,
+        duration: 3.6,
+        strategy,
+        ..TrialOptions::default()
+    };
+    run_trial(robot, &opts, None).unwrap()
+}
+
+/// The step-strategy trial recovered with exactly one step that landed where it was last
+/// planned, within the 1-step bound, with at most `failures` ticks unsolved (fallbacks).
+fn assert_one_step_recovery(s: &TrialSummary, failures: usize) {
+    assert_eq!(
+        s.recovered,
+        Some(true),
+        "{:?} {:?}",
+        s.fall_reason,
+        s.recovery
+    );
+    assert_eq!(s.strategy, "step");
+    assert_eq!(s.steps.len(), 1, "{:?}", s.steps);
+    let st = &s.steps[0];
+    let landed = st.landed_xy.expect("the step landed");
+    let miss = (landed[0] - st.planned_xy[0]).hypot(landed[1] - st.planned_xy[1]);
+    // The swing task tracks its reference within a few centimetres at touchdown.
+    assert!(miss < 0.03, "landed {miss} m from the plan");
+    let swing = st.touchdown_s.unwrap() - st.liftoff_s;
+    assert!((0.2..0.45).contains(&swing), "swing of {swing} s");
+    assert!(s.push.impulse_ns < s.bounds_ns.one_step.unwrap());
+    assert!(
+        s.qp_failures <= failures,
+        "{} unsolved ticks",
+        s.qp_failures
+    );
+    // Recovered means at rest with no stance point slid more than 1 cm (each stretch on the
+    // ground, the stepping foot's after its touchdown).
+    assert!(s.recovery.max_slip_m <= 0.01);
+}
+
+#[test]
+fn beyond_the_ankles_bound_the_biped_recovers_forward_and_backward_by_one_step() {
+    let biped = Robot::builtin("biped").unwrap();
+    for angle in [0.0, 180.0] {
+        let ankle = push(&biped, angle, 1.5, Strategy::Ankle);
+        assert_ne!(
+            ankle.recovered,
+            Some(true),
+            "{angle}°: the ankle holds 1.5 bounds?"
+        );
+        assert!(ankle.steps.is_empty());
+        assert_one_step_recovery(&push(&biped, angle, 1.5, Strategy::Step), 0);
+    }
+}
+
+#[test]
+fn a_side_push_the_ankle_holds_is_not_stepped_on() {
+    // Sideways a side step does worse than the ankle (the stance sole's CoP is on the far side
+    // during the swing): the stepper keeps the feet where they are.
+    let biped = Robot::builtin("biped").unwrap();
+    let s = push(&biped, 90.0, 0.9, Strategy::Step);
+    assert_eq!(s.recovered, Some(true), "{:?}", s.recovery);
+    assert!(s.steps.is_empty(), "{:?}", s.steps);
+}
+
+#[test]
+fn talos_recovers_one_and_a_half_bounds_forward_and_backward_by_stepping() {
+    let talos = Robot::builtin("talos").unwrap();
+    assert_eq!(Strategy::default_for(&talos), Strategy::Step);
+    // Forward, 4 ticks early in the swing are infeasible even relaxed (the single stance sole
+    // rolled on its toe edge at Talos's ankle torque limits) and fall back to the last command;
+    // measured 4 forward, 0 backward.
+    for (angle, failures) in [(0.0, 4), (180.0, 0)] {
+        assert_one_step_recovery(&push(&talos, angle, 1.5, Strategy::Step), failures);
+    }
+}
+
+#[test]
+fn a_stepping_trial_records_its_footsteps() {
+    let biped = Robot::builtin("biped").unwrap();
+    let dir = std::env::temp_dir().join(format!("wbc-steps-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("steps.rrd");
+    let mut rec =
+        wbc::record::Recorder::create(&path.to_string_lossy(), &biped.model, &biped.urdf_text)
+            .unwrap();
+    let bound = wbc::lab::bounds::standing_bounds(&biped, &Vector2::x(), 0.1).finite_push;
+    let opts = TrialOptions {
+        push_force: Vector3::new(15.0 * bound, 0.0, 0.0),
+        push_start: 0.5,
+        duration: 1.5,
+        strategy: Strategy::Step,
+        log_every: 5,
+        ..TrialOptions::default()
+    };
+    let s = run_trial(&biped, &opts, Some(&mut rec)).unwrap();
+    rec.flush().unwrap();
+    drop(rec);
+    assert_eq!(s.steps.len(), 1);
+    let rows = wbc::record::readback::entity_rows(&path.to_string_lossy()).unwrap();
+    let n = |e: &str| rows.get(e).copied().unwrap_or(0);
+    // Logged every 5th tick: the swing lasts about 0.3 s (≈ 60 rows); the landing is planned
+    // from the trigger to touchdown, and the footstep is logged from touchdown to the end.
+    assert!(n("/world/steps/swing_reference") >= 40, "{rows:?}");
+    assert!(n("/world/steps/planned") >= 40);
+    assert!(n("/world/steps/reach") >= 40);
+    assert!(n("/world/steps/landed") >= 100);
+    let _ = std::fs::remove_dir_all(&dir);
+}
