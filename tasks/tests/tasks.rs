@@ -485,3 +485,54 @@ fn a_soles_support_follows_its_bearing_corners() {
         0b00
     );
 }
+
+#[test]
+fn a_frame_tasks_feed_forward_enters_its_desired_acceleration() {
+    // With a moving reference `(p, θ; v; a)` set through `set_reference`, the frame task's
+    // right-hand side is `a + K_p e + K_d (v_ref − v_frame) − J̇v`: the same task with a zero
+    // feed-forward plus exactly `a + K_d v_ref`.
+    let robot = biped();
+    let model = &robot.model;
+    let q0 = robot.standing_configuration();
+    let (q, v) = perturbed_state(&robot, &q0, 9, 0.05);
+    let mut data = Data::new(model);
+    dynamics::compute_all_terms(model, &mut data, q.as_slice(), v.as_slice()).unwrap();
+    let ctx = tasks::TaskContext {
+        model,
+        data: &data,
+        q: q.as_slice(),
+        v: v.as_slice(),
+        time: 0.0,
+    };
+    let foot = model.frame_id("l_sole").unwrap();
+    let (p, theta) = (Vector3::new(0.1, 0.2, 0.05), Vector3::new(0.02, -0.03, 0.1));
+    let make = || {
+        FrameTask::new(
+            "swing",
+            model,
+            foot,
+            [true; 6],
+            p,
+            dynamics::spatial::exp3(&theta),
+            400.0,
+        )
+    };
+    let (mut still, mut moving) = (make(), make());
+    let vel = [0.3, -0.2, 0.5, 0.1, 0.0, -0.4];
+    let acc = [2.0, 1.0, -3.0, 0.5, -0.5, 1.5];
+    let reference = tasks::VectorReference {
+        position: DVector::from_column_slice(&[p.x, p.y, p.z, theta.x, theta.y, theta.z]),
+        velocity: DVector::from_column_slice(&vel),
+        acceleration: DVector::from_column_slice(&acc),
+    };
+    use tasks::Task;
+    assert!(moving.set_reference(&reference));
+    assert!(!moving.set_reference(&tasks::VectorReference::constant(DVector::zeros(4))));
+    still.update(&ctx);
+    moving.update(&ctx);
+    for k in 0..6 {
+        let expected = still.vector()[k] + acc[k] + moving.kd * vel[k];
+        assert!((moving.vector()[k] - expected).abs() < 1e-9, "row {k}");
+    }
+    assert_eq!(still.matrix(), moving.matrix());
+}

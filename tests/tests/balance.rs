@@ -247,10 +247,11 @@ fn a_min_jerk_com_reference_is_tracked_in_closed_loop() {
         across < 0.2 * shift.norm(),
         "off the commanded direction by {across}"
     );
-    // Errors: unknown task, wrong dimension, a task without a vector reference.
+    // Errors: unknown task, wrong dimension (a frame task takes 3 or 6), a task without a
+    // vector reference.
+    let two = tasks::VectorReference::constant(DVector::zeros(2));
     assert!(ctrl.set_reference("nope", &r).is_err());
-    assert!(ctrl
-        .set_reference("com", &tasks::VectorReference::constant(DVector::zeros(2)))
-        .is_err());
-    assert!(ctrl.set_reference("torso", &r).is_err());
+    assert!(ctrl.set_reference("com", &two).is_err());
+    assert!(ctrl.set_reference("torso", &two).is_err());
+    assert!(ctrl.set_reference("angular_momentum", &r).is_err());
 }
