@@ -160,6 +160,31 @@ fn commanded_cop(ctrl: &Controller) -> Option<Vector2<f64>> {
     (total > 1e-6).then(|| moment / total)
 }
 
+/// How a plan runs the capture point forward: from `xi` for `horizon` seconds with the CoP at
+/// `cop` (default: the stance sole's point nearest to it) and the CoP shift `shift` of an
+/// external force, `ω` the pendulum's.
+#[derive(Clone, Copy, Debug)]
+struct Prediction {
+    xi: Vector2<f64>,
+    shift: Vector2<f64>,
+    omega: f64,
+    horizon: f64,
+    cop: Option<Vector2<f64>>,
+}
+
+impl Prediction {
+    /// No external force, the CoP at its best in the stance sole.
+    fn pushless(xi: Vector2<f64>, omega: f64, horizon: f64) -> Self {
+        Prediction {
+            xi,
+            shift: Vector2::zeros(),
+            omega,
+            horizon,
+            cop: None,
+        }
+    }
+}
+
 /// What the CoM reference does after a touchdown: first the capture point is brought onto the
 /// landed sole's centre (the CoP then stays inside that sole, instead of at its edge), then the
 /// CoM moves to the middle of the new support along a minimum-jerk curve.
@@ -496,18 +521,21 @@ impl Stepper {
     }
 
     /// The landing for a step of `foot` (on `side` of the stance foot; `None`: the side it is on
-    /// now) when the capture point `xi` runs for `horizon` seconds with the CoP at the stance
-    /// sole and the CoP shift `shift` of an external force.
+    /// now) when the capture point runs forward as `run` says.
     fn plan(
         &mut self,
         ctrl: &Controller,
         foot: usize,
         side: Option<f64>,
-        (xi, shift): (&Vector2<f64>, &Vector2<f64>),
-        omega: f64,
-        horizon: f64,
-        cop: Option<Vector2<f64>>,
+        run: Prediction,
     ) -> Landing {
+        let Prediction {
+            xi,
+            shift,
+            omega,
+            horizon,
+            cop,
+        } = run;
         self.polygon.clear();
         let (c_swing, _) = self.sole(ctrl, foot);
         let n = self.polygon.len();
@@ -516,8 +544,8 @@ impl Stepper {
         self.shape
             .extend(self.polygon[..n].iter().map(|p| p - c_swing.xy()));
         let stance_hull = super::bounds::convex_hull(&self.polygon[n..]);
-        let cop = cop.unwrap_or_else(|| nearest_point(&stance_hull, xi));
-        let xi_td = predicted_capture_point(xi, &cop, shift, omega, horizon);
+        let cop = cop.unwrap_or_else(|| nearest_point(&stance_hull, &xi));
+        let xi_td = predicted_capture_point(&xi, &cop, &shift, omega, horizon);
         let stance = StanceFrame::new(c_stance, x_stance);
         let side = side.unwrap_or(if stance.local(&c_swing.xy()).y >= 0.0 {
             1.0
@@ -544,7 +572,7 @@ impl Stepper {
         omega: f64,
     ) -> f64 {
         let t = self.limits.time_to_touchdown();
-        let landing = self.plan(ctrl, foot, None, (xi, &Vector2::zeros()), omega, t, None);
+        let landing = self.plan(ctrl, foot, None, Prediction::pushless(*xi, omega, t));
         landing.margin * (-omega * t).exp()
     }
 
@@ -620,7 +648,14 @@ impl Stepper {
         if remaining > self.settings.freeze_share * duration {
             // The stance CoP the controller commands (its CoM task may not put it at the edge).
             let cop = commanded_cop(ctrl);
-            let landing = self.plan(ctrl, foot, Some(side), (xi, shift), omega, remaining, cop);
+            let run = Prediction {
+                xi: *xi,
+                shift: *shift,
+                omega,
+                horizon: remaining,
+                cop,
+            };
+            let landing = self.plan(ctrl, foot, Some(side), run);
             let goal = landing.point - (rotation * self.feet[foot].centre).xy();
             if let (Some(s), Some(r)) = (self.swing.as_mut(), self.steps.last_mut()) {
                 s.goal = goal;
