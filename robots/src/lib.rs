@@ -451,8 +451,8 @@ impl Robot {
     /// standing height: `r = √(ℓ² − h²)`, `ℓ` the hip-to-sole distance with the leg's joints at
     /// zero clamped into their limits (straight, for the usual URDF convention), `h` the
     /// hip-to-sole height standing (`data` holds the standing placements at `q0`). The hip is the
-    /// joint of the sole's chain attached to the floating base. 0 when the leg is straight
-    /// standing.
+    /// joint of the sole's chain attached to the floating base. At least [`Robot::MIN_LEAN`] ℓ (a
+    /// straight leg leaning 11.5°), so that a robot standing on straight legs can step.
     fn leg_reach(&self, frame: usize, q0: &[f64], data: &dynamics::Data) -> Option<f64> {
         let model = &self.model;
         let mut chain = Vec::new();
@@ -483,8 +483,12 @@ impl Robot {
         let mut straight = dynamics::Data::new(model);
         dynamics::update_placements(model, &mut straight, &q).ok()?;
         let l = height(&straight).norm();
-        Some((l * l - h * h).max(0.0).sqrt())
+        Some((l * l - h * h).max(0.0).sqrt().max(Self::MIN_LEAN * l))
     }
+
+    /// The least leg reach, as a share of the straight leg's length: the reach of a leg standing
+    /// straight and leaning by 11.5° (its hip 2 % lower).
+    pub const MIN_LEAN: f64 = 0.2;
 
     /// The lowest contact point's height in the placements of `data`.
     fn lowest_contact_point(&self, data: &dynamics::Data) -> f64 {

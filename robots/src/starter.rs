@@ -508,6 +508,21 @@ fn write_derived_gains(s: &mut String, urdf: &str, urdf_key: &str) {
     for (key, v) in robot.gains().entries() {
         let _ = writeln!(s, "# {key} = {}", four_digits(v));
     }
+    if let Some(l) = robot.step_limits() {
+        let g = l.geometry;
+        let _ = writeln!(
+            s,
+            "\n# The step limits, derived from the legs (reach {:.3} m from under the hips, feet {:.3} m\n\
+             # apart, soles {:.3} m wide; `robots::stepping`). A `[stepping]` table makes `step` the\n\
+             # default strategy of `wbc balance` and `wbc push-sweep`. Uncomment a key to override it.\n\
+             # [stepping]",
+            g.leg_reach, g.standing_width, g.sole_width
+        );
+        for (key, v) in l.entries() {
+            let _ = writeln!(s, "# {key} = {}", four_digits(v));
+        }
+        let _ = writeln!(s, "# feet = [\"{}\", \"{}\"]", l.feet[0], l.feet[1]);
+    }
 }
 
 #[cfg(test)]

@@ -125,6 +125,19 @@ impl SteppingConfig {
 }
 
 impl StepLimits {
+    /// The numeric limits by key, in the table's order.
+    pub fn entries(&self) -> [(&'static str, f64); 7] {
+        [
+            ("max_step_length", self.max_step_length),
+            ("max_step_width", self.max_step_width),
+            ("min_step_width", self.min_step_width),
+            ("swing_time", self.swing_time),
+            ("lift_height", self.lift_height),
+            ("unload_time", self.unload_time),
+            ("load_time", self.load_time),
+        ]
+    }
+
     /// The shortest time from a push to the swing foot's touchdown, `Δt_s` = unloading ramp +
     /// swing (s).
     pub fn time_to_touchdown(&self) -> f64 {

@@ -134,3 +134,39 @@ fn the_reach_is_the_ellipse_of_the_step_limits() {
     assert_eq!(narrow.reach([h, h]), 0.0);
     assert!((narrow.reach([1.0, 0.0]) - 1.6 * 0.25).abs() < 1e-12);
 }
+
+#[test]
+fn a_starter_config_lists_the_derived_step_limits_commented_out() {
+    use robots::starter::{starter_config, StarterOptions};
+    let urdf = std::fs::read_to_string(robots::robot_file("biped", "urdf")).unwrap();
+    let text = starter_config(&urdf, "biped.urdf", &StarterOptions::default()).unwrap();
+    let cfg = parse_config(&text, "starter").unwrap();
+    assert!(cfg.stepping.is_none(), "commented out: no table");
+    // Uncommented, the table states what was derived: the same limits.
+    let path = std::env::temp_dir().join(format!("wbc-starter-{}.toml", std::process::id()));
+    std::fs::write(&path, &text).unwrap();
+    let urdf_path = robots::robot_file("biped", "urdf");
+    let robot = Robot::from_files(&path, Some(urdf_path.as_path())).unwrap();
+    let _ = std::fs::remove_file(&path);
+    let derived = robot.step_limits().expect("two feet");
+    let mut table = String::new();
+    let mut inside = false;
+    for line in text.lines() {
+        if line == "# [stepping]" {
+            inside = true;
+        }
+        if inside {
+            table.push_str(line.strip_prefix("# ").unwrap_or(line));
+            table.push('\n');
+        }
+    }
+    let stated: SteppingConfig = toml::from_str(table.trim_start_matches("[stepping]\n")).unwrap();
+    let resolved = stated.resolve(derived.feet.clone(), derived.geometry);
+    for ((key, a), (_, b)) in resolved.entries().iter().zip(derived.entries()) {
+        assert!(
+            (a - b).abs() <= 1e-3 * b.abs().max(1e-3),
+            "{key}: {a} vs {b}"
+        );
+    }
+    assert_eq!(resolved.feet, derived.feet);
+}

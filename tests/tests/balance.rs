@@ -62,7 +62,12 @@ fn a_short_sweep_writes_json_csv_and_png() {
     let result = wbc::lab::sweep::run_sweep(&robot, &opts, &()).unwrap();
     assert_eq!(result.directions.len(), 4);
     let dir = std::env::temp_dir().join(format!("wbc-sweep-{}", std::process::id()));
-    wbc::lab::sweep::write_outputs(&result, &dir).unwrap();
+    wbc::lab::sweep::write_outputs(&result, None, &dir).unwrap();
+    // The written JSON reads back, and a map with another sweep's curve beside it draws.
+    let back = wbc::lab::sweep::read_result(&dir.join("sweep.json")).unwrap();
+    assert_eq!(back.directions.len(), 4);
+    assert_eq!(back.strategy, "ankle");
+    wbc::lab::sweep::write_outputs(&result, Some(&back), &dir).unwrap();
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
     assert_eq!(json["directions"].as_array().unwrap().len(), 4);

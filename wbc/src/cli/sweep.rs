@@ -53,6 +53,10 @@ pub struct SweepArgs {
     /// robot whose config has a `[stepping]` table, else ankle.
     #[arg(long, value_enum)]
     strategy: Option<Strategy>,
+    /// Another sweep's `sweep.json` (e.g. the other strategy's) whose recovered curve the
+    /// recovery map draws beside this one's.
+    #[arg(long, value_name = "SWEEP.json")]
+    compare: Option<PathBuf>,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -119,7 +123,12 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
     );
     let result = run_sweep(&robot, &opts, &Bar(bar.clone()))?;
     bar.finish_and_clear();
-    write_outputs(&result, &a.out)?;
+    let compare = a
+        .compare
+        .as_deref()
+        .map(crate::lab::sweep::read_result)
+        .transpose()?;
+    write_outputs(&result, compare.as_ref(), &a.out)?;
     if a.record_worst {
         record_worst(&robot, &opts, &result, &a.out.join("recordings"))?;
     }

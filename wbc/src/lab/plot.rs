@@ -10,12 +10,21 @@ static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 /// The polar recovery map: recovered impulse per direction (blue) beside the finite-push bound
 /// (red), the torque-limited bound (magenta), the impulsive bound (thin orange) and the 1-step
-/// bound where there is one (green), closed curves in the (x, y) impulse plane.
-pub fn recovery_map(result: &SweepResult, path: &Path) -> Result<(), LabError> {
-    draw(result, path).map_err(|e| LabError::Plot(format!("{}: {e}", path.display())))
+/// bound where there is one (green), closed curves in the (x, y) impulse plane; with `compare`,
+/// that sweep's recovered curve too (cyan, labelled by its strategy).
+pub fn recovery_map(
+    result: &SweepResult,
+    compare: Option<&SweepResult>,
+    path: &Path,
+) -> Result<(), LabError> {
+    draw(result, compare, path).map_err(|e| LabError::Plot(format!("{}: {e}", path.display())))
 }
 
-fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
+fn draw(
+    result: &SweepResult,
+    compare: Option<&SweepResult>,
+    path: &Path,
+) -> Result<(), Box<dyn std::error::Error>> {
     use plotters::prelude::*;
     const ORANGE: RGBColor = RGBColor(230, 140, 0);
     let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
@@ -55,7 +64,7 @@ fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Err
         .x_desc("impulse x (N·s)")
         .y_desc("impulse y (N·s)")
         .draw()?;
-    let curve = |f: &dyn Fn(&DirectionResult) -> f64| -> Vec<(f64, f64)> {
+    let curve_of = |result: &SweepResult, f: &dyn Fn(&DirectionResult) -> f64| -> Vec<(f64, f64)> {
         let mut pts: Vec<(f64, f64)> = result
             .directions
             .iter()
@@ -69,6 +78,7 @@ fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Err
         }
         pts
     };
+    let curve = |f: &dyn Fn(&DirectionResult) -> f64| curve_of(result, f);
     chart
         .draw_series(LineSeries::new(curve(&|d| d.bound_ns), RED.stroke_width(2)))?
         .label("finite-push 0-step bound (LIP, CoP at the edge during the push)")
@@ -94,12 +104,25 @@ fn draw(result: &SweepResult, path: &Path) -> Result<(), Box<dyn std::error::Err
             .label("1-step capture bound (LIP, step limits, finite push)")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREEN));
     }
+    if let Some(other) = compare {
+        const CYAN: RGBColor = RGBColor(0, 170, 200);
+        chart
+            .draw_series(LineSeries::new(
+                curve_of(other, &|d| d.survived_ns),
+                CYAN.stroke_width(2),
+            ))?
+            .label(format!("recovered, {} strategy", other.strategy))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], CYAN));
+    }
     chart
         .draw_series(LineSeries::new(
             curve(&|d| d.survived_ns),
             BLUE.stroke_width(3),
         ))?
-        .label("recovered (wbc, bisection)")
+        .label(format!(
+            "recovered, {} strategy (wbc, bisection)",
+            result.strategy
+        ))
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
     chart.draw_series(
         curve(&|d| d.survived_ns)

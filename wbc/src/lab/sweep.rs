@@ -12,7 +12,7 @@ use super::LabError;
 use nalgebra::{Vector2, Vector3};
 use rayon::prelude::*;
 use robots::Robot;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Options of a sweep.
@@ -75,7 +75,7 @@ pub trait Progress: Sync {
 impl Progress for () {}
 
 /// One direction's result (a row of `sweep.json` / `sweep.csv`).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct DirectionResult {
     /// Push direction (degrees from +x, counter-clockwise).
     pub angle_deg: f64,
@@ -104,12 +104,12 @@ pub struct DirectionResult {
 }
 
 /// A sweep's result (`sweep.json`).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SweepResult {
     /// Robot name.
     pub robot: String,
     /// "ankle" or "step".
-    pub strategy: &'static str,
+    pub strategy: String,
     /// Push duration (s).
     pub push_duration_s: f64,
     /// Whether the plant differed from the model.
@@ -227,15 +227,26 @@ pub fn run_sweep(
     results.sort_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg));
     Ok(SweepResult {
         robot: robot.name.clone(),
-        strategy: opts.strategy.name(),
+        strategy: opts.strategy.name().to_string(),
         push_duration_s: opts.push_duration,
         plant_mismatch: !opts.plant.is_ideal(),
         directions: results,
     })
 }
 
-/// Writes `sweep.json`, `sweep.csv` and `recovery_map.png` into `dir`.
-pub fn write_outputs(result: &SweepResult, dir: &Path) -> Result<(), LabError> {
+/// Reads a `sweep.json` written by [`write_outputs`].
+pub fn read_result(path: &Path) -> Result<SweepResult, LabError> {
+    let text = std::fs::read_to_string(path).map_err(|e| LabError::io(path, e))?;
+    serde_json::from_str(&text).map_err(|e| LabError::io(path, e))
+}
+
+/// Writes `sweep.json`, `sweep.csv` and `recovery_map.png` into `dir`; the map also draws the
+/// recovered curve of `compare` (another sweep of the same robot, e.g. the other strategy).
+pub fn write_outputs(
+    result: &SweepResult,
+    compare: Option<&SweepResult>,
+    dir: &Path,
+) -> Result<(), LabError> {
     std::fs::create_dir_all(dir).map_err(|e| LabError::io(dir, e))?;
     let json = serde_json::to_string_pretty(result).map_err(|e| LabError::io(dir, e))?;
     let path = dir.join("sweep.json");
@@ -264,5 +275,5 @@ pub fn write_outputs(result: &SweepResult, dir: &Path) -> Result<(), LabError> {
     }
     let path = dir.join("sweep.csv");
     std::fs::write(&path, csv).map_err(|e| LabError::io(&path, e))?;
-    super::plot::recovery_map(result, &dir.join("recovery_map.png"))
+    super::plot::recovery_map(result, compare, &dir.join("recovery_map.png"))
 }
