@@ -93,6 +93,12 @@ fn parse_shard(s: &str) -> Result<(usize, usize), CliError> {
 pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
     let robot = a.robot.load()?;
     let shard = parse_shard(&a.shard)?;
+    // Read before the sweep runs: a bad path fails at once.
+    let compare = a
+        .compare
+        .as_deref()
+        .map(crate::lab::sweep::read_result)
+        .transpose()?;
     if let Some(j) = a.jobs {
         rayon::ThreadPoolBuilder::new()
             .num_threads(j.max(1))
@@ -123,11 +129,6 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
     );
     let result = run_sweep(&robot, &opts, &Bar(bar.clone()))?;
     bar.finish_and_clear();
-    let compare = a
-        .compare
-        .as_deref()
-        .map(crate::lab::sweep::read_result)
-        .transpose()?;
     write_outputs(&result, compare.as_ref(), &a.out)?;
     if a.record_worst {
         record_worst(&robot, &opts, &result, &a.out.join("recordings"))?;

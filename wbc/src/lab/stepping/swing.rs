@@ -57,6 +57,10 @@ pub fn lift_profile(s: f64) -> (f64, f64, f64) {
     (b, db, ddb)
 }
 
+/// The swing reference ends this far below the lift-off height (m): a sole that tracks it a few
+/// millimetres high still touches down on time instead of searching for the ground.
+pub const TOUCHDOWN_DEPTH: f64 = 0.005;
+
 /// Speed at which a late foot keeps descending after its planned touchdown until the ground is
 /// sensed (m/s).
 pub const SEARCH_SPEED: f64 = 0.15;
@@ -138,15 +142,30 @@ impl SwingTrajectory {
         let s = (tn - self.t0) / self.duration;
         let (z, vz, az) = if s <= 1.0 {
             let (b, db, ddb) = lift_profile(s.max(0.0));
+            // Over the second half, a minimum-jerk descent to TOUCHDOWN_DEPTH below the ground.
+            let (m, dm, ddm) = if s > 0.5 {
+                let u = 2.0 * s - 1.0;
+                (
+                    10.0 * u.powi(3) - 15.0 * u.powi(4) + 6.0 * u.powi(5),
+                    2.0 * (30.0 * u * u - 60.0 * u.powi(3) + 30.0 * u.powi(4)),
+                    4.0 * (60.0 * u - 180.0 * u * u + 120.0 * u.powi(3)),
+                )
+            } else {
+                (0.0, 0.0, 0.0)
+            };
             let d = self.duration;
             (
-                self.ground_z + self.lift * b,
-                self.lift * db / d,
-                self.lift * ddb / (d * d),
+                self.ground_z + self.lift * b - TOUCHDOWN_DEPTH * m,
+                (self.lift * db - TOUCHDOWN_DEPTH * dm) / d,
+                (self.lift * ddb - TOUCHDOWN_DEPTH * ddm) / (d * d),
             )
         } else {
             let late = tn - self.touchdown_time();
-            (self.ground_z - SEARCH_SPEED * late, -SEARCH_SPEED, 0.0)
+            (
+                self.ground_z - TOUCHDOWN_DEPTH - SEARCH_SPEED * late,
+                -SEARCH_SPEED,
+                0.0,
+            )
         };
         let [x, y] = self.horizontal;
         self.reference = Vector3::new(x.x, y.x, z);
