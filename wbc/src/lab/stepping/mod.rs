@@ -8,19 +8,24 @@
 //!
 //! 1. **Standing** (double support): each tick the capture point is predicted
 //!    [`StepperSettings::trigger_horizon`] ahead with the CoP at its best place in the polygon and
-//!    the disturbance observer's force ([`planner::predicted_capture_point`]); when it leaves the
-//!    polygon by more than the trigger margin, the foot on the side it is heading to is chosen
-//!    and its contact is broken with the `unload_time` ramp.
+//!    the disturbance observer's force ([`planner::predicted_capture_point`]). When it leaves the
+//!    polygon by more than the trigger margin and a step does better than staying (the step's
+//!    capture margin at touchdown times `e^{−ωΔt_s}` against the prediction's margin in the
+//!    polygon: a side step usually does worse, [`super::capturability`]), the foot on the side it
+//!    is heading to (later: the other foot) has its contact broken with the `unload_time` ramp.
 //! 2. **Unloading**: the ramp takes the foot's force bound to zero; the contact is then gone.
 //! 3. **Swinging**: the swing task ([`SWING_TASK`]) follows a [`swing::SwingTrajectory`] to the
 //!    landing point, re-planned every tick from the measured capture point predicted at touchdown
-//!    ([`planner::landing_point`], step adjustment) until [`StepperSettings::freeze_share`] of
-//!    the swing is left; touchdown is detected from the plant's sensed normal force on the
-//!    foot (after half the swing), and a late foot keeps descending until it is sensed.
-//! 4. **Loading**: the contact is made again where the foot landed (zero relative velocity: the
-//!    swing reference ends at rest) with the `load_time` ramp, and the CoM reference moves to the
-//!    middle of the new support. Back in standing, a second step follows when the capture point
-//!    is still leaving (N-step), up to [`StepperSettings::max_steps`].
+//!    with the commanded stance CoP ([`planner::landing_point`], step adjustment) until
+//!    [`StepperSettings::freeze_share`] of the swing is left; touchdown is detected from the
+//!    plant's sensed normal force on the foot (after half the swing), and a late foot keeps
+//!    descending until it is sensed.
+//! 4. **Loading**: the contact is made again where the foot landed, its sole held flat (zero
+//!    relative velocity: the swing reference ends at rest), with the `load_time` ramp; the CoM
+//!    task brings the capture point onto the landed sole ([`StepperSettings::capture_gain`]),
+//!    then shifts the CoM to the middle of the new support ([`WEIGHT_SHIFT_TIME`]). Back in
+//!    standing, a second step follows when the capture point is still leaving (N-step), up to
+//!    [`StepperSettings::max_steps`].
 //!
 //! [`Controller::step`]: crate::Controller::step
 
