@@ -145,13 +145,34 @@ impl StepLimits {
     }
 
     /// How far the swing foot can land from its standing place along the horizontal unit
-    /// direction `u = (forward, left)`: the radius along u of the ellipse whose semi-axes are the
-    /// step length and the lateral room `max_step_width − w₀`,
+    /// direction `u = (forward, outward)`: the radius along u of the ellipse whose semi-axes are
+    /// the step length and the lateral room ([`StepLimits::lateral_room`]),
     /// `r(u) = 1 / √((u_x/L)² + (u_y/W)²)` (0 where an axis has no room and u has a component
     /// along it).
     pub fn reach(&self, u: [f64; 2]) -> f64 {
-        let lx = self.max_step_length;
-        let ly = (self.max_step_width - self.geometry.standing_width).max(0.0);
+        let s = self.ellipse_norm(u);
+        if s == 0.0 || !s.is_finite() {
+            0.0
+        } else {
+            1.0 / s
+        }
+    }
+
+    /// The lateral room of the reach ellipse from the swing foot's home `w₀` beside the stance
+    /// foot: outward `max_step_width − w₀`, inward `w₀ − min_step_width` (no crossing), ≥ 0.
+    pub fn lateral_room(&self, outward: bool) -> f64 {
+        let w0 = self.geometry.standing_width;
+        if outward {
+            (self.max_step_width - w0).max(0.0)
+        } else {
+            (w0 - self.min_step_width).max(0.0)
+        }
+    }
+
+    /// The reach ellipse's norm of a step `d = (forward, outward)` from the home,
+    /// `√((d_f/L)² + (d_o/W)²)` with `W` the outward or inward [`StepLimits::lateral_room`] by the
+    /// sign of `d_o`: ≤ 1 inside the reach; ∞ where an axis without room has a component.
+    pub fn ellipse_norm(&self, d: [f64; 2]) -> f64 {
         let term = |c: f64, l: f64| {
             if c == 0.0 {
                 0.0
@@ -161,11 +182,6 @@ impl StepLimits {
                 (c / l).powi(2)
             }
         };
-        let s = term(u[0], lx) + term(u[1], ly);
-        if s == 0.0 || !s.is_finite() {
-            0.0
-        } else {
-            1.0 / s.sqrt()
-        }
+        (term(d[0], self.max_step_length) + term(d[1], self.lateral_room(d[1] >= 0.0))).sqrt()
     }
 }

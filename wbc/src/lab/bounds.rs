@@ -33,32 +33,45 @@ use robots::Robot;
 
 /// Convex hull (counter-clockwise, Andrew's monotone chain) of points in the plane.
 pub fn convex_hull(points: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
-    let mut p: Vec<Vector2<f64>> = points.to_vec();
-    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    p.dedup_by(|a, b| (*a - *b).norm() < 1e-12);
-    if p.len() < 3 {
-        return p;
+    let (mut work, mut hull) = (Vec::new(), Vec::with_capacity(2 * points.len()));
+    convex_hull_into(points, &mut work, &mut hull);
+    hull
+}
+
+/// [`convex_hull`] into `hull`, sorting in `work` (both cleared first): no allocation once their
+/// capacities hold `points.len()` and `2 points.len()` points.
+pub fn convex_hull_into(
+    points: &[Vector2<f64>],
+    work: &mut Vec<Vector2<f64>>,
+    hull: &mut Vec<Vector2<f64>>,
+) {
+    work.clear();
+    work.extend_from_slice(points);
+    work.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    work.dedup_by(|a, b| (*a - *b).norm() < 1e-12);
+    hull.clear();
+    if work.len() < 3 {
+        hull.extend_from_slice(work);
+        return;
     }
     let cross = |o: &Vector2<f64>, a: &Vector2<f64>, b: &Vector2<f64>| (a - o).perp(&(b - o));
-    let mut hull: Vec<Vector2<f64>> = Vec::with_capacity(2 * p.len());
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &Vector2<f64>>> = if pass == 0 {
-            Box::new(p.iter())
-        } else {
-            Box::new(p.iter().rev())
-        };
-        for q in iter {
-            while hull.len() >= start + 2
-                && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], q) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(*q);
+    let chain = |hull: &mut Vec<Vector2<f64>>, q: &Vector2<f64>, start: usize| {
+        while hull.len() >= start + 2
+            && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], q) <= 0.0
+        {
+            hull.pop();
         }
-        hull.pop();
+        hull.push(*q);
+    };
+    for q in work.iter() {
+        chain(hull, q, 0);
     }
-    hull
+    hull.pop();
+    let start = hull.len();
+    for q in work.iter().rev() {
+        chain(hull, q, start);
+    }
+    hull.pop();
 }
 
 /// Distance from `origin` (inside the convex polygon) to its boundary along unit direction `u`;

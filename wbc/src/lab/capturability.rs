@@ -96,11 +96,7 @@ impl StepCapture<'_> {
         let home = centres[stance] + left * side * w0;
         let (uf, ul) = (u.dot(&self.forward), u.dot(&left) * side);
         let a = l.max_step_length.max(0.0);
-        let b = if ul >= 0.0 {
-            (l.max_step_width - w0).max(0.0)
-        } else {
-            (w0 - l.min_step_width).max(0.0)
-        };
+        let b = l.lateral_room(ul >= 0.0);
         let norm = ((a * uf).powi(2) + (b * ul).powi(2)).sqrt();
         let step = if norm > 0.0 {
             (self.forward * (a * a * uf) + left * (side * b * b * ul)) / norm

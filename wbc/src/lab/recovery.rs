@@ -128,11 +128,15 @@ impl RecoveryWatch {
     }
 
     /// After the push start: a point that left the ground ends its stretch (its slide so far
-    /// kept), one that touches the ground again is anchored where it is.
+    /// kept), one that touches the ground again is anchored where it is. Reads the plant's own
+    /// placements of its last substep (no kinematics of its own, no allocation: this runs every
+    /// tick).
     fn follow_steps(&mut self, plant: &Simulator) {
         let ground = plant.config.ground;
-        let pts = self.point_positions(plant);
-        for (i, (a, w)) in self.anchors.iter_mut().zip(pts).enumerate() {
+        let d = plant.data();
+        let points = plant.contact_points();
+        for (i, (a, cp)) in self.anchors.iter_mut().zip(points).enumerate() {
+            let w = d.o_m_i[cp.body].act_point(&cp.point);
             let h = ground.distance(&w);
             match a {
                 Some(p) if h > LIFTED_HEIGHT => {

@@ -34,7 +34,9 @@ pub mod swing;
 
 use crate::{ControlError, Controller};
 use nalgebra::{DVector, Vector2, Vector3};
-use planner::{landing_point, nearest_point, predicted_capture_point, Landing, Soles, StanceFrame};
+use planner::{
+    landing_point, nearest_point, predicted_capture_point, HullScratch, Landing, Soles, StanceFrame,
+};
 use robots::StepLimits;
 use serde::Serialize;
 use swing::SwingTrajectory;
@@ -233,6 +235,7 @@ pub struct Stepper {
     com_reference: VectorReference,
     polygon: Vec<Vector2<f64>>,
     shape: Vec<Vector2<f64>>,
+    hulls: HullScratch,
     capture: Option<CaptureTarget>,
     reach: Vec<Vector2<f64>>,
     capture_point: Vector2<f64>,
@@ -268,6 +271,7 @@ impl Stepper {
             com_reference: VectorReference::constant(DVector::zeros(3)),
             polygon: Vec::with_capacity(16),
             shape: Vec::with_capacity(8),
+            hulls: HullScratch::with_capacity(16),
             capture: None,
             reach: Vec::with_capacity(planner::REACH_SAMPLES + 1),
             capture_point: Vector2::zeros(),
@@ -483,13 +487,14 @@ impl Stepper {
         self.polygon.clear();
         let (c0, _) = self.sole(ctrl, 0);
         let (c1, _) = self.sole(ctrl, 1);
-        let hull = super::bounds::convex_hull(&self.polygon);
+        let hull = self.hulls.hull_of(&self.polygon);
         if hull.len() < 3 {
             return Ok(());
         }
-        let cop = nearest_point(&hull, xi);
+        let cop = nearest_point(hull, xi);
         let ahead = predicted_capture_point(xi, &cop, shift, omega, self.settings.trigger_horizon);
-        if super::bounds::margin(&hull, &ahead) >= -self.settings.trigger_margin {
+        let ankle = super::bounds::margin(hull, &ahead);
+        if ankle >= -self.settings.trigger_margin {
             return Ok(());
         }
         // The first step: the foot on the side the capture point heads to; the next ones
@@ -511,7 +516,6 @@ impl Stepper {
         // the step), against the margin of the predicted capture point in the polygon. A side
         // step, whose stance CoP during the swing is on the far foot, often does worse (see
         // [`super::capturability`]).
-        let ankle = super::bounds::margin(&hull, &ahead);
         if self.step_margin(ctrl, foot, &ahead, omega) < ankle {
             return Ok(());
         }
@@ -548,8 +552,8 @@ impl Stepper {
         self.shape.clear();
         self.shape
             .extend(self.polygon[..n].iter().map(|p| p - c_swing.xy()));
-        let stance_hull = super::bounds::convex_hull(&self.polygon[n..]);
-        let cop = cop.unwrap_or_else(|| nearest_point(&stance_hull, &xi));
+        let stance_hull = self.hulls.hull_of(&self.polygon[n..]);
+        let cop = cop.unwrap_or_else(|| nearest_point(stance_hull, &xi));
         let xi_td = predicted_capture_point(&xi, &cop, &shift, omega, horizon);
         let stance = StanceFrame::new(c_stance, x_stance);
         let side = side.unwrap_or(if stance.local(&c_swing.xy()).y >= 0.0 {
@@ -559,11 +563,12 @@ impl Stepper {
         });
         let offset = self.settings.capture_offset_share * 0.5 * self.limits.geometry.sole_width;
         planner::reach_boundary(&self.limits, &stance, side, &mut self.reach);
-        let soles = Soles {
+        let mut soles = Soles {
             stance: &self.polygon[n..],
             swing: &self.shape,
+            scratch: &mut self.hulls,
         };
-        landing_point(&self.limits, &stance, side, &xi_td, offset, &soles)
+        landing_point(&self.limits, &stance, side, &xi_td, offset, &mut soles)
     }
 
     /// The capture margin of a step of `foot` starting now, in present-time units: the margin

@@ -100,27 +100,57 @@ pub struct Landing {
     pub margin: f64,
 }
 
+/// Buffers for convex hulls computed every tick (no allocation once they have grown to the
+/// soles' corner count).
+#[derive(Clone, Debug, Default)]
+pub struct HullScratch {
+    points: Vec<Vector2<f64>>,
+    work: Vec<Vector2<f64>>,
+    /// The last hull computed.
+    pub hull: Vec<Vector2<f64>>,
+}
+
+impl HullScratch {
+    /// Buffers for hulls of up to `n` points.
+    pub fn with_capacity(n: usize) -> Self {
+        HullScratch {
+            points: Vec::with_capacity(n),
+            work: Vec::with_capacity(n),
+            hull: Vec::with_capacity(2 * n),
+        }
+    }
+
+    /// The convex hull of `points` into [`HullScratch::hull`].
+    pub fn hull_of(&mut self, points: &[Vector2<f64>]) -> &[Vector2<f64>] {
+        super::super::bounds::convex_hull_into(points, &mut self.work, &mut self.hull);
+        &self.hull
+    }
+}
+
 /// The soles the landing is judged with: the stance sole's corners (world xy) and the swing
-/// sole's corners about its centre.
-#[derive(Clone, Copy, Debug)]
+/// sole's corners about its centre, with the buffers their hulls are computed in.
+#[derive(Debug)]
 pub struct Soles<'a> {
     /// The stance sole's corners (world xy).
     pub stance: &'a [Vector2<f64>],
     /// The swing sole's corners relative to its centre (world axes).
     pub swing: &'a [Vector2<f64>],
+    /// Hull buffers.
+    pub scratch: &'a mut HullScratch,
 }
 
 impl Soles<'_> {
     /// The margin of `xi` inside the hull of the stance sole and the swing sole centred at `c`.
-    pub fn capture_margin(&self, c: &Vector2<f64>, xi: &Vector2<f64>) -> f64 {
-        let mut pts = Vec::with_capacity(self.stance.len() + self.swing.len());
-        pts.extend_from_slice(self.stance);
-        pts.extend(self.swing.iter().map(|p| p + c));
-        let hull = super::super::bounds::convex_hull(&pts);
-        if hull.len() < 3 {
+    pub fn capture_margin(&mut self, c: &Vector2<f64>, xi: &Vector2<f64>) -> f64 {
+        let s = &mut *self.scratch;
+        s.points.clear();
+        s.points.extend_from_slice(self.stance);
+        s.points.extend(self.swing.iter().map(|p| p + c));
+        super::super::bounds::convex_hull_into(&s.points, &mut s.work, &mut s.hull);
+        if s.hull.len() < 3 {
             return f64::NEG_INFINITY;
         }
-        super::super::bounds::margin(&hull, xi)
+        super::super::bounds::margin(&s.hull, xi)
     }
 }
 
@@ -131,13 +161,8 @@ pub const REACH_SAMPLES: usize = 64;
 /// from the home): `(L cos t, side · W sin t)`, `W` the outward room for `sin t ≥ 0`, the inward
 /// one below.
 fn reach_point(limits: &StepLimits, side: f64, t: f64) -> Vector2<f64> {
-    let w0 = limits.geometry.standing_width;
     let (c, s) = (t.cos(), t.sin());
-    let room = if s >= 0.0 {
-        (limits.max_step_width - w0).max(0.0)
-    } else {
-        (w0 - limits.min_step_width).max(0.0)
-    };
+    let room = limits.lateral_room(s >= 0.0);
     Vector2::new(limits.max_step_length.max(0.0) * c, side * s * room)
 }
 
@@ -173,7 +198,7 @@ pub fn landing_point(
     side: f64,
     xi_touchdown: &Vector2<f64>,
     offset: f64,
-    soles: &Soles,
+    soles: &mut Soles,
 ) -> Landing {
     let u = (xi_touchdown - stance.centre)
         .try_normalize(1e-9)
@@ -188,22 +213,7 @@ pub fn landing_point(
     if d.y * side < 0.0 {
         d.y = 0.0;
     }
-    let length = limits.max_step_length.max(0.0);
-    let room_out = (limits.max_step_width - w0).max(0.0);
-    let room_in = (w0 - limits.min_step_width).max(0.0);
-    let inside = {
-        let room = if d.y * side >= 0.0 { room_out } else { room_in };
-        let axis = |c: f64, r: f64| {
-            if c == 0.0 {
-                0.0
-            } else if r <= 0.0 {
-                f64::INFINITY
-            } else {
-                (c / r).powi(2)
-            }
-        };
-        axis(d.x, length) + axis(d.y, room) <= 1.0
-    };
+    let inside = limits.ellipse_norm([d.x, d.y * side]) <= 1.0;
     let world = |d: &Vector2<f64>| stance.world(&(home + d));
     if inside {
         let point = world(&d);
@@ -248,8 +258,12 @@ mod tests {
             .to_vec()
     }
 
-    fn soles_at(stance: Vector2<f64>, shape: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
-        shape.iter().map(|p| p + stance).collect()
+    /// The right foot standing at (0, −0.1), the left one swinging: the stance frame, the swing
+    /// sole's shape and the stance sole's corners.
+    fn right_stance() -> (StanceFrame, Vec<Vector2<f64>>, Vec<Vector2<f64>>) {
+        let stance = StanceFrame::new(Vector3::new(0.0, -0.1, 0.0), Vector3::x());
+        let corners = sole().iter().map(|p| p + stance.centre).collect();
+        (stance, sole(), corners)
     }
 
     fn limits() -> StepLimits {
@@ -278,21 +292,22 @@ mod tests {
     #[test]
     fn a_reachable_landing_is_kept_and_a_far_one_goes_to_the_reach_boundary() {
         let l = limits();
-        let stance = StanceFrame::new(Vector3::new(0.0, -0.1, 0.0), Vector3::x());
-        let (shape, corners) = (sole(), soles_at(Vector2::new(0.0, -0.1), &sole()));
-        let soles = Soles {
+        let (stance, shape, corners) = right_stance();
+        let mut scratch = HullScratch::default();
+        let mut soles = Soles {
             stance: &corners,
             swing: &shape,
+            scratch: &mut scratch,
         };
-        let near = landing_point(&l, &stance, 1.0, &Vector2::new(0.1, 0.1), 0.0, &soles);
+        let near = landing_point(&l, &stance, 1.0, &Vector2::new(0.1, 0.1), 0.0, &mut soles);
         assert!(!near.clipped && (near.point - Vector2::new(0.1, 0.1)).norm() < 1e-12);
         assert!(near.margin > 0.0);
         // Far forward: the full step length ahead of home (the boundary sample on the axis).
-        let far = landing_point(&l, &stance, 1.0, &Vector2::new(2.0, 0.1), 0.0, &soles);
+        let far = landing_point(&l, &stance, 1.0, &Vector2::new(2.0, 0.1), 0.0, &mut soles);
         assert!(far.clipped && far.margin < 0.0);
         assert!((far.point - Vector2::new(l.max_step_length, 0.1)).norm() < 1e-12);
         // Every landing is reachable: on or inside the ellipse.
-        let diag = landing_point(&l, &stance, 1.0, &Vector2::new(0.6, 0.7), 0.0, &soles);
+        let diag = landing_point(&l, &stance, 1.0, &Vector2::new(0.6, 0.7), 0.0, &mut soles);
         let d = diag.point - Vector2::new(0.0, 0.1);
         let room = l.max_step_width - l.geometry.standing_width;
         assert!((d.x / l.max_step_length).powi(2) + (d.y / room).powi(2) <= 1.0 + 1e-9);
@@ -303,14 +318,15 @@ mod tests {
         // Diagonal: radial scaling toward the wanted point would leave the capture point
         // outside; the chosen boundary point holds it with a margin no sample beats.
         let l = limits();
-        let stance = StanceFrame::new(Vector3::new(0.0, -0.1, 0.0), Vector3::x());
-        let (shape, corners) = (sole(), soles_at(Vector2::new(0.0, -0.1), &sole()));
-        let soles = Soles {
+        let (stance, shape, corners) = right_stance();
+        let mut scratch = HullScratch::default();
+        let mut soles = Soles {
             stance: &corners,
             swing: &shape,
+            scratch: &mut scratch,
         };
         let xi = Vector2::new(0.3, 0.3);
-        let x = landing_point(&l, &stance, 1.0, &xi, 0.03, &soles);
+        let x = landing_point(&l, &stance, 1.0, &xi, 0.03, &mut soles);
         assert!(x.clipped && x.margin > 0.0, "{x:?}");
         let room = l.max_step_width - l.geometry.standing_width;
         // Radial scaling of the wanted step onto the ellipse does worse.
@@ -337,18 +353,19 @@ mod tests {
     #[test]
     fn the_swing_foot_never_crosses_the_stance_foot() {
         let l = limits();
-        let stance = StanceFrame::new(Vector3::new(0.0, -0.1, 0.0), Vector3::x());
-        let (shape, corners) = (sole(), soles_at(Vector2::new(0.0, -0.1), &sole()));
-        let soles = Soles {
+        let (stance, shape, corners) = right_stance();
+        let mut scratch = HullScratch::default();
+        let mut soles = Soles {
             stance: &corners,
             swing: &shape,
+            scratch: &mut scratch,
         };
         // The capture point to the right of the right (stance) foot, the left foot swinging: it
         // keeps its standing width.
-        let x = landing_point(&l, &stance, 1.0, &Vector2::new(0.0, -0.5), 0.0, &soles);
+        let x = landing_point(&l, &stance, 1.0, &Vector2::new(0.0, -0.5), 0.0, &mut soles);
         assert!(stance.local(&x.point).y >= l.min_step_width - 1e-12);
         // Backward and a little inward: the whole length goes back, the width stays.
-        let back = landing_point(&l, &stance, 1.0, &Vector2::new(-1.0, 0.05), 0.0, &soles);
+        let back = landing_point(&l, &stance, 1.0, &Vector2::new(-1.0, 0.05), 0.0, &mut soles);
         assert!(
             (back.point - Vector2::new(-l.max_step_length, 0.1)).norm() < 1e-9,
             "{back:?}"
