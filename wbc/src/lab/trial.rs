@@ -267,8 +267,15 @@ pub trait TickObserver {
 }
 
 /// The plant of a trial: the model perturbed and the simulator configured by the options'
-/// [`PlantConfig`], standing, with its friction patches and its push.
-fn plant(robot: &Robot, q0: &[f64], opts: &TrialOptions, dt: f64) -> Result<Simulator, LabError> {
+/// [`PlantConfig`], standing at `q0`, with its friction patches and its push (control period
+/// `dt`). [`run_trial`] runs on it; a control loop of one's own (the Python bindings') gets the
+/// same plant from it.
+pub fn trial_plant(
+    robot: &Robot,
+    q0: &[f64],
+    opts: &TrialOptions,
+    dt: f64,
+) -> Result<Simulator, LabError> {
     let p = &opts.plant;
     p.validate()?;
     let model = p.perturbed_model(&robot.model, opts.seed)?;
@@ -335,7 +342,7 @@ pub fn run_trial(
     let mut ctrl = scenario::balance_controller(robot, q0.as_slice(), dt)?;
     ctrl.settings.active_set = !opts.clarabel_only;
     ctrl.settings.tick_budget = opts.tick_budget;
-    let mut plant = plant(robot, q0.as_slice(), opts, dt)?;
+    let mut plant = trial_plant(robot, q0.as_slice(), opts, dt)?;
     let mut disturbance = opts
         .observer_gain
         .map(|k| PlantObserver::new(&ctrl, k, &robot.config.torso_frame))
@@ -555,8 +562,35 @@ impl PlantObserver {
         for (f, m) in self.forces.iter_mut().zip(&self.map) {
             *f = m.map_or(Vector3::zeros(), |i| states[i].force);
         }
-        ctrl.known_generalized_force(ctrl.command().tau.as_slice(), &self.forces, &mut self.known);
-        let dt = plant.config.control_period;
+        let forces = std::mem::take(&mut self.forces);
+        let done = self.update_with_forces(ctrl, v, &forces, plant.config.control_period);
+        self.forces = forces;
+        done
+    }
+
+    /// One period from sensed forces of one's own: `forces` are the world contact forces at the
+    /// controller's contact points, in its contact then point order (a foot's force/torque
+    /// sensor distributed over its corners, or another simulator's contacts), `v` the sensed
+    /// velocity before [`Controller::step`], `dt` the period (s). Sets the controller's external
+    /// force to the new estimate.
+    pub fn update_with_forces(
+        &mut self,
+        ctrl: &mut Controller,
+        v: &[f64],
+        forces: &[Vector3<f64>],
+        dt: f64,
+    ) -> Result<(), LabError> {
+        let n: usize = ctrl.contacts().iter().map(|c| c.n_points()).sum();
+        if forces.len() != n {
+            return Err(LabError::Option {
+                option: "forces",
+                reason: format!(
+                    "{} contact forces given, the controller has {n} contact points",
+                    forces.len()
+                ),
+            });
+        }
+        ctrl.known_generalized_force(ctrl.command().tau.as_slice(), forces, &mut self.known);
         let estimate = self
             .observer
             .update(ctrl.data(), v, self.known.as_slice(), dt)?;
