@@ -171,13 +171,18 @@ impl PyCommand {
         self.inner.status.is_solved()
     }
 
-    /// Solver statistics: path ("active set" or "clarabel"), times (µs), rounds, iterations,
+    /// Solver statistics: path ("active_set", "clarabel", or "none" for a fallback), times (µs), rounds, iterations,
     /// residuals, objective.
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = &self.inner.stats;
         let d = PyDict::new(py);
-        d.set_item("path", format!("{:?}", s.path))?;
+        let path = match s.path {
+            wbc::SolvePath::ActiveSet => "active_set",
+            wbc::SolvePath::Clarabel => "clarabel",
+            wbc::SolvePath::None => "none",
+        };
+        d.set_item("path", path)?;
         d.set_item("assemble_us", s.assemble_us)?;
         d.set_item("solve_us", s.solve_us)?;
         d.set_item("active_set_rounds", s.active_set_rounds)?;

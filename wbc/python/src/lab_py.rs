@@ -244,12 +244,32 @@ fn convex_hull<'py>(
     Ok(convert::array2(py, h.len(), 2, |i, j| h[i][j]))
 }
 
+/// Writes a sweep's outputs as `wbc push-sweep` does: `out_dir/sweep.json`, `sweep.csv` and
+/// `recovery_map.png`, the map with the bounds, `result`'s recovered curve and `compare`'s (a
+/// sweep of another strategy or plant, the same dict shape as `push_sweep`'s).
+#[pyfunction]
+#[pyo3(signature = (result, out_dir, compare = None))]
+fn write_sweep(
+    result: &Bound<'_, PyAny>,
+    out_dir: std::path::PathBuf,
+    compare: Option<&Bound<'_, PyAny>>,
+) -> PyResult<()> {
+    let parse = |x: &Bound<'_, PyAny>| -> PyResult<wbc::lab::sweep::SweepResult> {
+        pythonize::depythonize(x)
+            .map_err(|e| LabError::new_err(format!("not a sweep result: {e}")))
+    };
+    let result = parse(result)?;
+    let compare = compare.map(parse).transpose()?;
+    wbc::lab::sweep::write_outputs(&result, compare.as_ref(), &out_dir).map_err(errors::lab)
+}
+
 /// Adds the lab functions and the recorder.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(balance, m)?)?;
     m.add_function(wrap_pyfunction!(push_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(bounds, m)?)?;
     m.add_function(wrap_pyfunction!(convex_hull, m)?)?;
+    m.add_function(wrap_pyfunction!(write_sweep, m)?)?;
     m.add_class::<PyRecorder>()?;
     Ok(())
 }

@@ -111,7 +111,7 @@ fn draw(
                 curve_of(other, &|d| d.survived_ns),
                 CYAN.stroke_width(2),
             ))?
-            .label(format!("recovered, {} strategy", other.strategy))
+            .label(format!("recovered, {}", other.curve_name()))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], CYAN));
     }
     chart
@@ -119,10 +119,7 @@ fn draw(
             curve(&|d| d.survived_ns),
             BLUE.stroke_width(3),
         ))?
-        .label(format!(
-            "recovered, {} strategy (wbc, bisection)",
-            result.strategy
-        ))
+        .label(format!("recovered, {} (wbc, bisection)", result.curve_name()))
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
     chart.draw_series(
         curve(&|d| d.survived_ns)

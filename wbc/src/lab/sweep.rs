@@ -116,6 +116,21 @@ pub struct SweepResult {
     pub plant_mismatch: bool,
     /// Per direction.
     pub directions: Vec<DirectionResult>,
+    /// The plant the trials ran on when it is not the built-in simulator (e.g. "MuJoCo 3.3.7":
+    /// the Python package's `wbc.mujoco_sweep`); absent for the built-in plant.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plant: Option<String>,
+}
+
+impl SweepResult {
+    /// The name of the recovered curve on a recovery map: the strategy, and the plant when it
+    /// is not the built-in one.
+    pub fn curve_name(&self) -> String {
+        match &self.plant {
+            Some(p) => format!("{} strategy, {p} plant", self.strategy),
+            None => format!("{} strategy", self.strategy),
+        }
+    }
 }
 
 /// The trial of a sweep: a push of `impulse` N·s at `angle_deg` on the torso at 0.5 s.
@@ -231,6 +246,7 @@ pub fn run_sweep(
         push_duration_s: opts.push_duration,
         plant_mismatch: !opts.plant.is_ideal(),
         directions: results,
+        plant: None,
     })
 }
 

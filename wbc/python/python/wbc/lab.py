@@ -6,6 +6,6 @@ direction)`` gives the capture bounds a push is measured against. Each trial is 
 deterministic in its arguments, so a study is a loop (or a Ray/Dask map) over calls.
 """
 
-from ._wbc import Recorder, balance, bounds, convex_hull, push_sweep
+from ._wbc import Recorder, balance, bounds, convex_hull, push_sweep, write_sweep
 
-__all__ = ["Recorder", "balance", "bounds", "convex_hull", "push_sweep"]
+__all__ = ["Recorder", "balance", "bounds", "convex_hull", "push_sweep", "write_sweep"]
