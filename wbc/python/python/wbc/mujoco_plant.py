@@ -51,6 +51,25 @@ def _rotation_of_wxyz(q):
     return m.reshape(3, 3)
 
 
+def _without_missing_meshes(urdf: str, folder) -> str:
+    """The URDF without the visual and collision elements whose mesh file is not on disk (the
+    built-in robots ship without meshes): MuJoCo's compiler would stop at the first one, and
+    neither takes part in this plant's contacts (the inertias come from ``<inertial>``)."""
+    from pathlib import Path
+
+    def missing(block: str) -> bool:
+        m = re.search(r'<mesh[^>]*filename="([^"]+)"', block)
+        if not m:
+            return False
+        name = m.group(1)
+        if name.startswith("package://") or folder is None:
+            return True
+        return not (Path(folder) / name).is_file()
+
+    return re.sub(r"<(visual|collision)\b.*?</\1>",
+                  lambda m: "" if missing(m.group(0)) else m.group(0), urdf, flags=re.S)
+
+
 class MujocoPlant:
     """The robot in MuJoCo, standing at ``robot.q0``.
 
@@ -62,7 +81,7 @@ class MujocoPlant:
     def __init__(self, robot: Robot, friction: float | None = None):
         self.robot = robot
         self.wbc_model = robot.model
-        urdf = robot.urdf
+        urdf = _without_missing_meshes(robot.urdf, robot.urdf_dir)
         tag = ('<mujoco><compiler discardvisual="false" fusestatic="false" '
                'balanceinertia="false" strippath="true"/></mujoco>')
         urdf = re.sub(r"(<robot[^>]*>)", r"\1" + tag, urdf, count=1)
