@@ -464,7 +464,9 @@ impl PyController {
             None => ContactShape::Point,
         };
         let c = Contact::new(m, name, id, shape, friction, min_force, max_force);
-        self.inner.add_contact(c, ramp_time).map_err(errors::control)
+        self.inner
+            .add_contact(c, ramp_time)
+            .map_err(errors::control)
     }
 
     /// Breaks a contact by name, its force bound ramping down over `ramp_time` seconds.
@@ -478,7 +480,11 @@ impl PyController {
     /// The contacts' names.
     #[getter]
     fn contact_names(&self) -> Vec<String> {
-        self.inner.contacts().iter().map(|c| c.name.clone()).collect()
+        self.inner
+            .contacts()
+            .iter()
+            .map(|c| c.name.clone())
+            .collect()
     }
 
     /// Sets the known external generalised force τ_ext (nv), e.g. a disturbance estimate.

@@ -207,8 +207,13 @@ impl PyModel {
         v: Vector<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let mut out = vec![0.0; self.inner.nq];
-        rb::integrate(&self.inner, &convert::to_vec(&q), &convert::to_vec(&v), &mut out)
-            .map_err(errors::model)?;
+        rb::integrate(
+            &self.inner,
+            &convert::to_vec(&q),
+            &convert::to_vec(&v),
+            &mut out,
+        )
+        .map_err(errors::model)?;
         Ok(convert::array1(py, &out))
     }
 
@@ -266,7 +271,9 @@ impl PyData {
     /// The workspace, after checking that it was made for `model` (a workspace of another model
     /// would index out of bounds).
     pub fn for_model(&mut self, model: &rb::Model) -> PyResult<&mut rb::Data> {
-        if self.nv != model.nv || self.njoints != model.njoints() || self.nframes != model.frames.len()
+        if self.nv != model.nv
+            || self.njoints != model.njoints()
+            || self.nframes != model.frames.len()
         {
             return Err(ModelError::new_err(format!(
                 "this Data was made for another model (nv {} vs {}): use model.data()",
@@ -361,7 +368,8 @@ fn rnea<'py>(
     a: Vector<'py>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let d = data.for_model(&model.inner)?;
-    rb::rnea(&model.inner, d, &vec_of(&q), &vec_of(&v), &vec_of(&a), None).map_err(errors::model)?;
+    rb::rnea(&model.inner, d, &vec_of(&q), &vec_of(&v), &vec_of(&a), None)
+        .map_err(errors::model)?;
     Ok(convert::array1(py, d.tau.as_slice()))
 }
 
@@ -389,8 +397,15 @@ fn aba<'py>(
     tau: Vector<'py>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let d = data.for_model(&model.inner)?;
-    rb::aba(&model.inner, d, &vec_of(&q), &vec_of(&v), &vec_of(&tau), None)
-        .map_err(errors::model)?;
+    rb::aba(
+        &model.inner,
+        d,
+        &vec_of(&q),
+        &vec_of(&v),
+        &vec_of(&tau),
+        None,
+    )
+    .map_err(errors::model)?;
     Ok(convert::array1(py, d.ddq.as_slice()))
 }
 

@@ -138,9 +138,7 @@ fn push_sweep<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let r = &robot.inner;
     if directions == 0 || steps == 0 {
-        return Err(LabError::new_err(
-            "directions and steps must be at least 1",
-        ));
+        return Err(LabError::new_err("directions and steps must be at least 1"));
     }
     let opts = wbc::lab::sweep::SweepOptions {
         directions,
@@ -178,7 +176,7 @@ fn bounds<'py>(
         return Err(LabError::new_err("direction: expected 2 or 3 values"));
     }
     let dir = Vector2::new(d[0], d[1]);
-    if !(dir.norm() > 0.0) || !dir.iter().all(|x| x.is_finite()) {
+    if !dir.iter().all(|x| x.is_finite()) || dir.norm() == 0.0 {
         return Err(LabError::new_err(
             "direction: a finite, non-zero horizontal vector",
         ));
@@ -190,7 +188,7 @@ fn bounds<'py>(
 /// A Rerun recording of one's own control loop, written by the Rust recorder (the entity layout
 /// of `wbc balance`'s recordings: the robot's links, CoM, contact forces, plots of torques,
 /// solver and task errors). `Recorder(path, robot)`, then `log(controller, tick, time)` after
-/// each `controller.step`, `flush()` at the end (also on garbage collection).
+/// each `controller.step`, `flush()` at the end.
 #[pyclass(name = "Recorder", module = "wbc", unsendable)]
 pub struct PyRecorder {
     inner: Recorder,
@@ -255,8 +253,7 @@ fn write_sweep(
     compare: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<()> {
     let parse = |x: &Bound<'_, PyAny>| -> PyResult<wbc::lab::sweep::SweepResult> {
-        pythonize::depythonize(x)
-            .map_err(|e| LabError::new_err(format!("not a sweep result: {e}")))
+        pythonize::depythonize(x).map_err(|e| LabError::new_err(format!("not a sweep result: {e}")))
     };
     let result = parse(result)?;
     let compare = compare.map(parse).transpose()?;

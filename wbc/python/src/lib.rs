@@ -7,6 +7,8 @@
 //! `rnea`, `crba`, `aba`, …), [`control_py`] (robots and the controller), [`plant_py`] (the built-in
 //! simulator and the recovery judge for any plant), [`lab_py`] (trials, sweeps, bounds, recordings).
 
+#![warn(missing_docs)]
+
 use pyo3::prelude::*;
 
 pub mod control_py;

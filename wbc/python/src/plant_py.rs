@@ -112,7 +112,12 @@ impl PySimulator {
 
     /// The contact points' forces (world, n × 3) at the end of the last period.
     fn contact_forces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let f: Vec<_> = self.inner.contact_states().iter().map(|s| s.force).collect();
+        let f: Vec<_> = self
+            .inner
+            .contact_states()
+            .iter()
+            .map(|s| s.force)
+            .collect();
         convert::points(py, &f)
     }
 

@@ -119,7 +119,10 @@ fn draw(
             curve(&|d| d.survived_ns),
             BLUE.stroke_width(3),
         ))?
-        .label(format!("recovered, {} (wbc, bisection)", result.curve_name()))
+        .label(format!(
+            "recovered, {} (wbc, bisection)",
+            result.curve_name()
+        ))
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
     chart.draw_series(
         curve(&|d| d.survived_ns)

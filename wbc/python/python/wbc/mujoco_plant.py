@@ -13,7 +13,13 @@ fusestatic="false"``, so every link stays a body and a sole frame stays addressa
   corners with its bottom face on the contact plane (a sphere for a point contact): the URDF's
   own collision geometry takes no part;
 - one torque ``motor`` per actuated joint, its control range the wbc model's effort limit;
-- elliptic friction cones, μ from the robot config (or ``friction``), a 1 ms time step.
+- elliptic friction cones, μ from the robot config (or ``friction``), a 1 ms time step;
+- MuJoCo's no-slip solver (``noslip_iterations``, default 10). MuJoCo's contacts are soft: a
+  loaded sole creeps under tangential force well inside its friction cone. Measured on Talos
+  pushed at 135°: the left sole crept 1.0 cm at |f_t|/f_n = 0.15–0.19 with μ = 0.8, which the
+  recovery criteria count as slip (a rigid Coulomb contact sticks there). The no-slip pass
+  removes the creep (1.8 mm, as on the built-in plant); ``noslip_iterations=0`` is MuJoCo's
+  default contact, and the README gives the figures of both.
 
 Conventions. MuJoCo's free-joint ``qpos`` is [x y z qw qx qy qz] (w first) and its ``qvel``
 [v_world, ω_body]; wbc's q is [x y z qx qy qz qw] and its base twist [v; ω] is in the base
@@ -37,6 +43,8 @@ from . import dynamics as _dyn
 TIMESTEP = 1e-3
 #: Half-thickness of the sole boxes (m).
 SOLE_HALF_THICKNESS = 0.005
+#: MuJoCo's no-slip solver iterations (0: MuJoCo's default soft contacts, which creep).
+NOSLIP_ITERATIONS = 10
 #: Radius of a point contact's sphere (m).
 POINT_RADIUS = 0.01
 
@@ -78,7 +86,8 @@ class MujocoPlant:
     ``push(force, point_world)`` an external force on the torso for the coming steps.
     """
 
-    def __init__(self, robot: Robot, friction: float | None = None):
+    def __init__(self, robot: Robot, friction: float | None = None,
+                 noslip_iterations: int = NOSLIP_ITERATIONS):
         self.robot = robot
         self.wbc_model = robot.model
         urdf = _without_missing_meshes(robot.urdf, robot.urdf_dir)
@@ -89,6 +98,7 @@ class MujocoPlant:
         spec.option.timestep = TIMESTEP
         spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
         spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        spec.option.noslip_iterations = noslip_iterations
         for g in spec.geoms:
             g.contype = 0
             g.conaffinity = 0
@@ -315,16 +325,18 @@ def standing_com_in_torso(robot: Robot):
 
 def run_trial(robot: Robot, push_force=(0.0, 0.0, 0.0), push_start=0.5, push_duration=0.1,
               duration=3.6, friction=None, observer=True, strategy="ankle",
-              plant: MujocoPlant | None = None) -> TrialResult:
+              plant: MujocoPlant | None = None,
+              noslip_iterations: int = NOSLIP_ITERATIONS) -> TrialResult:
     """A push-recovery trial of wbc's balance controller on MuJoCo, as ``wbc push-sweep`` runs
     one on the built-in plant: the push through the standing CoM on the torso at ``push_start``
     for ``push_duration`` s, judged by ``wbc.RecoveryJudge`` (the criteria of ``wbc balance``)
     ``duration`` seconds after the start. ``observer`` runs the disturbance observer on the
     plant's sensed foot forces. Only the ankle strategy runs here (the stepper needs the
-    built-in trial loop)."""
+    built-in trial loop); ``plant`` a fresh ``MujocoPlant`` of one's own (else one is made with
+    ``friction`` and ``noslip_iterations``)."""
     if strategy != "ankle":
         raise ValueError("MuJoCo trials run the ankle strategy (the stepper is not bound yet)")
-    plant = plant or MujocoPlant(robot, friction)
+    plant = plant or MujocoPlant(robot, friction, noslip_iterations)
     ctrl = Controller(robot, TIMESTEP)
     obs = DisturbanceObserver(ctrl, robot.torso_frame) if observer else None
     judge = RecoveryJudge(robot)

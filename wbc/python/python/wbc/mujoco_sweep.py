@@ -24,7 +24,7 @@ import mujoco
 
 from . import lab
 from ._wbc import Robot
-from .mujoco_plant import run_trial
+from .mujoco_plant import NOSLIP_ITERATIONS, run_trial
 
 PUSH_START = 0.5
 TRIAL_DURATION = 3.6
@@ -37,7 +37,7 @@ def load_robot(name: str | None, config: str | None) -> Robot:
 
 def bisect_direction(args) -> dict:
     """One direction's bisection on MuJoCo: (robot name, config, angle, steps, push duration)."""
-    name, config, angle, steps, duration = args
+    name, config, angle, steps, duration, noslip = args
     robot = load_robot(name, config)
     a = math.radians(angle)
     b = lab.bounds(robot, [math.cos(a), math.sin(a)], duration)
@@ -46,7 +46,8 @@ def bisect_direction(args) -> dict:
     def recovers(impulse: float) -> bool:
         f = impulse / duration
         r = run_trial(robot, push_force=(f * math.cos(a), f * math.sin(a), 0.0),
-                      push_start=PUSH_START, push_duration=duration, duration=TRIAL_DURATION)
+                      push_start=PUSH_START, push_duration=duration, duration=TRIAL_DURATION,
+                      noslip_iterations=noslip)
         return r.recovered
 
     # The schedule of `wbc push-sweep` (wbc::lab::sweep::bisect), trial for trial.
@@ -81,11 +82,12 @@ def bisect_direction(args) -> dict:
 
 
 def mujoco_sweep(robot_name: str | None, config: str | None, directions: int, steps: int,
-                 duration: float = 0.1, jobs: int | None = None) -> dict:
+                 duration: float = 0.1, jobs: int | None = None,
+                 noslip_iterations: int = NOSLIP_ITERATIONS) -> dict:
     """The MuJoCo sweep as a ``sweep.json`` dict (``plant`` names MuJoCo)."""
     robot = load_robot(robot_name, config)
     angles = [360.0 * k / directions for k in range(directions)]
-    work = [(robot_name, config, a, steps, duration) for a in angles]
+    work = [(robot_name, config, a, steps, duration, noslip_iterations) for a in angles]
     jobs = jobs or os.cpu_count() or 1
     if jobs > 1:
         with ProcessPoolExecutor(jobs) as pool:
@@ -98,7 +100,8 @@ def mujoco_sweep(robot_name: str | None, config: str | None, directions: int, st
         "push_duration_s": duration,
         "plant_mismatch": True,
         "directions": rows,
-        "plant": f"MuJoCo {mujoco.__version__}",
+        "plant": f"MuJoCo {mujoco.__version__}"
+                 + ("" if noslip_iterations else ", soft contacts without no-slip"),
     }
 
 
@@ -126,6 +129,8 @@ def main(argv=None) -> int:
     p.add_argument("--steps", type=int, default=8, help="trials per direction")
     p.add_argument("--push-duration", type=float, default=0.1)
     p.add_argument("--jobs", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--noslip-iterations", type=int, default=NOSLIP_ITERATIONS,
+                   help="MuJoCo's no-slip solver iterations (0: its default soft contacts)")
     p.add_argument("--out", default="mujoco_sweep", help="output folder")
     a = p.parse_args(argv)
     if a.directions < 1 or a.steps < 1:
@@ -134,7 +139,9 @@ def main(argv=None) -> int:
     builtin = lab.push_sweep(robot, directions=a.directions, steps=a.steps,
                              push_duration=a.push_duration, trial_duration=TRIAL_DURATION,
                              strategy="ankle")
-    mj = mujoco_sweep(a.robot, a.robot_config, a.directions, a.steps, a.push_duration, a.jobs)
+    builtin["plant"] = "built-in"
+    mj = mujoco_sweep(a.robot, a.robot_config, a.directions, a.steps, a.push_duration, a.jobs,
+                      a.noslip_iterations)
     rows = compare(mj, builtin)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
