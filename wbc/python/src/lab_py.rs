@@ -242,7 +242,7 @@ fn convex_hull<'py>(
     Ok(convert::array2(py, h.len(), 2, |i, j| h[i][j]))
 }
 
-/// Writes a sweep's outputs as `wbc push-sweep` does: `out_dir/sweep.json`, `sweep.csv` and
+/// Writes a sweep's outputs as `wbc push-sweep` does: `OUT_DIR/sweep.json`, `sweep.csv` and
 /// `recovery_map.png`, the map with the bounds, `result`'s recovered curve and `compare`'s (a
 /// sweep of another strategy or plant, the same dict shape as `push_sweep`'s).
 #[pyfunction]

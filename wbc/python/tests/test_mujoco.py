@@ -80,3 +80,20 @@ def test_biped_recovers_six_tenths_of_the_builtin_impulse_in_eight_directions(bi
         if not r.recovered:
             failed.append((d["angle_deg"], r.fell, r.recovery["failed"]))
     assert not failed, failed
+
+
+@pytest.mark.parametrize("angle", [0.0, 180.0])
+def test_biped_steps_out_of_pushes_beyond_the_ankle_in_mujoco(biped, angle):
+    """1.5 × the finite-push 0-step bound forward and backward: past what the ankle strategy can
+    hold, caught by one step (wbc.Stepper on MuJoCo's sensed foot loads)."""
+    a = math.radians(angle)
+    bound = wbc.lab.bounds(biped, [math.cos(a), math.sin(a)], 0.1)["finite_push"]
+    f = 1.5 * bound / 0.1
+    push = dict(push_force=(f * math.cos(a), f * math.sin(a), 0.0), push_start=0.5,
+                push_duration=0.1, duration=3.6)
+    ankle = run_trial(biped, strategy="ankle", **push)
+    assert not ankle.recovered
+    step = run_trial(biped, strategy="step", **push)
+    assert step.recovered, (step.fell, step.recovery)
+    assert len(step.steps) >= 1 and all(s["touchdown_s"] is not None for s in step.steps)
+    assert step.solved_share == 1.0

@@ -6,7 +6,8 @@ active set or by clarabel. The package is the Rust library's bindings:
 
 - ``wbc.dynamics``: the rigid-body model and Pinocchio's algorithms (``rnea``, ``crba``, ``aba``,
   ``nle``, ``compute_all_terms``, frame placements and Jacobians, the CoM, statics, ellipsoids);
-- ``wbc.Robot``, ``wbc.Controller`` (``cmd = ctrl.step(q, v)``), ``wbc.DisturbanceObserver``;
+- ``wbc.Robot``, ``wbc.Controller`` (``cmd = ctrl.step(q, v)``), ``wbc.DisturbanceObserver``,
+  ``wbc.Stepper`` (reactive stepping before each tick);
 - ``wbc.Simulator`` (the built-in plant) and ``wbc.RecoveryJudge`` (the recovery criteria of
   ``wbc balance`` for any plant's states);
 - ``wbc.lab``: ``balance``, ``push_sweep``, ``bounds`` as plain dicts; ``wbc.Recorder`` for Rerun
@@ -31,6 +32,7 @@ from ._wbc import (
     Robot,
     SimError,
     Simulator,
+    Stepper,
     WbcError,
     __version__,
 )
@@ -49,6 +51,7 @@ __all__ = [
     "Robot",
     "SimError",
     "Simulator",
+    "Stepper",
     "WbcError",
     "dynamics",
     "lab",

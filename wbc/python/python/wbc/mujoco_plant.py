@@ -36,7 +36,7 @@ import numpy as np
 
 import mujoco
 
-from ._wbc import Controller, DisturbanceObserver, RecoveryJudge, Robot
+from ._wbc import Controller, DisturbanceObserver, RecoveryJudge, Robot, Stepper
 from . import dynamics as _dyn
 
 #: The control period and MuJoCo time step (s).
@@ -273,14 +273,26 @@ class MujocoPlant:
             out[k, 5] = (rk[:, 0] * fk[:, 1] - rk[:, 1] * fk[:, 0]).sum()
         return out
 
-    def contact_forces(self):
-        """The sensed contact forces at the controller's contact points (world, n × 3): each
+    def foot_loads(self, names):
+        """The sensed normal forces (N) of the contacts ``names`` (the stepper's feet)."""
+        w = self.foot_wrenches()
+        index = {c["name"]: k for k, c in enumerate(self.contacts)}
+        return [float(w[index[n], 2]) for n in names]
+
+    def contact_forces(self, names=None):
+        """The sensed contact forces at the contact points of ``names`` (default: every
+        contact), in that order (world, n × 3) — pass ``controller.contact_names`` while the
+        controller's contacts change (stepping). Each
         foot's measured wrench distributed over its corners (the minimum-norm normal forces with
         the foot's total normal force and tilting moments, the tangential force shared evenly) —
         what a six-axis foot sensor gives a real robot's estimator."""
         d = self.data
         rows = []
-        for k, w in enumerate(self.foot_wrenches()):
+        wrenches = self.foot_wrenches()
+        index = {c["name"]: k for k, c in enumerate(self.contacts)}
+        ks = range(len(self.contacts)) if names is None else [index[n] for n in names]
+        for k in ks:
+            w = wrenches[k]
             pts = self._points[k]
             gid = self.geom_ids[k]
             if len(pts) == 1:
@@ -307,6 +319,8 @@ class TrialResult:
     ticks: int
     solved_share: float
     com_drift_m: float
+    #: The steps taken (the step strategy), as in ``wbc balance --json``.
+    steps: list = field(default_factory=list)
     #: Wall-clock time of each ``Controller.step`` call from Python (µs).
     tick_us: list = field(default_factory=list, repr=False)
 
@@ -331,13 +345,14 @@ def run_trial(robot: Robot, push_force=(0.0, 0.0, 0.0), push_start=0.5, push_dur
     one on the built-in plant: the push through the standing CoM on the torso at ``push_start``
     for ``push_duration`` s, judged by ``wbc.RecoveryJudge`` (the criteria of ``wbc balance``)
     ``duration`` seconds after the start. ``observer`` runs the disturbance observer on the
-    plant's sensed foot forces. Only the ankle strategy runs here (the stepper needs the
-    built-in trial loop); ``plant`` a fresh ``MujocoPlant`` of one's own (else one is made with
+    plant's sensed foot forces; ``strategy="step"`` runs ``wbc.Stepper`` before each tick on the
+    feet's sensed loads, as ``wbc balance --strategy step`` does; ``plant`` a fresh ``MujocoPlant`` of one's own (else one is made with
     ``friction`` and ``noslip_iterations``)."""
-    if strategy != "ankle":
-        raise ValueError("MuJoCo trials run the ankle strategy (the stepper is not bound yet)")
+    if strategy not in ("ankle", "step"):
+        raise ValueError(f"strategy: '{strategy}' is not one of ankle, step")
     plant = plant or MujocoPlant(robot, friction, noslip_iterations)
     ctrl = Controller(robot, TIMESTEP)
+    stepper = Stepper(ctrl, robot) if strategy == "step" else None
     obs = DisturbanceObserver(ctrl, robot.torso_frame) if observer else None
     judge = RecoveryJudge(robot)
     p_push = standing_com_in_torso(robot)
@@ -358,8 +373,10 @@ def run_trial(robot: Robot, push_force=(0.0, 0.0, 0.0), push_start=0.5, push_dur
             plant.push(force, plant.torso_point(p_push))
         elif tick == end:
             plant.push(np.zeros(3))
+        if stepper is not None:
+            stepper.update(ctrl, plant.foot_loads(stepper.feet))
         if obs is not None:
-            obs.update(ctrl, v, plant.contact_forces(), TIMESTEP)
+            obs.update(ctrl, v, plant.contact_forces(ctrl.contact_names), TIMESTEP)
         t0 = time.perf_counter()
         cmd = ctrl.step(q, v)
         times.append((time.perf_counter() - t0) * 1e6)
@@ -379,5 +396,6 @@ def run_trial(robot: Robot, push_force=(0.0, 0.0, 0.0), push_start=0.5, push_dur
         ticks=done,
         solved_share=solved / max(done, 1),
         com_drift_m=drift,
+        steps=stepper.steps() if stepper is not None else [],
         tick_us=times,
     )

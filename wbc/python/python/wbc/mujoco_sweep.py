@@ -5,7 +5,8 @@
 Per push direction, the largest impulse wbc's balance controller recovers from, bisected the
 way ``wbc push-sweep`` does (0.1 s pushes through the CoM on the torso at 0.5 s, 3.6 s trials,
 the first trial at 1.5 × the finite-push 0-step bound, growing by 1.5 while it recovers, then
-halving), on MuJoCo and on the built-in plant, beside the bounds. Writes ``DIR/mujoco_sweep.json``
+halving), on MuJoCo and on the built-in plant, beside the bounds; ``--strategy step`` steps
+(``wbc.Stepper``) on both. Writes ``DIR/mujoco_sweep.json``
 (both curves and their ratio per direction), and ``DIR/sweep.json``, ``sweep.csv`` and
 ``recovery_map.png`` for the MuJoCo sweep with the built-in plant's curve drawn beside it.
 """
@@ -37,7 +38,7 @@ def load_robot(name: str | None, config: str | None) -> Robot:
 
 def bisect_direction(args) -> dict:
     """One direction's bisection on MuJoCo: (robot name, config, angle, steps, push duration)."""
-    name, config, angle, steps, duration, noslip = args
+    name, config, angle, steps, duration, noslip, strategy = args
     robot = load_robot(name, config)
     a = math.radians(angle)
     b = lab.bounds(robot, [math.cos(a), math.sin(a)], duration)
@@ -47,17 +48,19 @@ def bisect_direction(args) -> dict:
         f = impulse / duration
         r = run_trial(robot, push_force=(f * math.cos(a), f * math.sin(a), 0.0),
                       push_start=PUSH_START, push_duration=duration, duration=TRIAL_DURATION,
-                      noslip_iterations=noslip)
+                      noslip_iterations=noslip, strategy=strategy)
+        taken[0] = len(r.steps)
         return r.recovered
 
     # The schedule of `wbc push-sweep` (wbc::lab::sweep::bisect), trial for trial.
+    taken, steps_at_lo = [0], 0
     lo, hi, done = 0.0, 1.5 * max(bound, 1.0), 0
     while done < steps and recovers(hi):
-        lo, hi, done = hi, hi * 1.5, done + 1
+        lo, hi, done, steps_at_lo = hi, hi * 1.5, done + 1, taken[0]
     while done < steps:
         mid = 0.5 * (lo + hi)
         if recovers(mid):
-            lo = mid
+            lo, steps_at_lo = mid, taken[0]
         else:
             hi = mid
         done += 1
@@ -75,19 +78,19 @@ def bisect_direction(args) -> dict:
         "ratio_impulsive": ratio(b["impulsive"]),
         "bound_torque_limited_ns": b["torque_limited"],
         "ratio_torque_limited": ratio(b["torque_limited"]),
-        "bound_one_step_ns": None,
-        "ratio_one_step": None,
-        "steps": 0,
+        "bound_one_step_ns": b["one_step"] if strategy == "step" else None,
+        "ratio_one_step": ratio(b["one_step"]) if strategy == "step" and b["one_step"] else None,
+        "steps": steps_at_lo,
     }
 
 
 def mujoco_sweep(robot_name: str | None, config: str | None, directions: int, steps: int,
                  duration: float = 0.1, jobs: int | None = None,
-                 noslip_iterations: int = NOSLIP_ITERATIONS) -> dict:
+                 noslip_iterations: int = NOSLIP_ITERATIONS, strategy: str = "ankle") -> dict:
     """The MuJoCo sweep as a ``sweep.json`` dict (``plant`` names MuJoCo)."""
     robot = load_robot(robot_name, config)
     angles = [360.0 * k / directions for k in range(directions)]
-    work = [(robot_name, config, a, steps, duration, noslip_iterations) for a in angles]
+    work = [(robot_name, config, a, steps, duration, noslip_iterations, strategy) for a in angles]
     jobs = jobs or os.cpu_count() or 1
     if jobs > 1:
         with ProcessPoolExecutor(jobs) as pool:
@@ -96,7 +99,7 @@ def mujoco_sweep(robot_name: str | None, config: str | None, directions: int, st
         rows = [bisect_direction(w) for w in work]
     return {
         "robot": robot.name,
-        "strategy": "ankle",
+        "strategy": strategy,
         "push_duration_s": duration,
         "plant_mismatch": True,
         "directions": rows,
@@ -128,6 +131,7 @@ def main(argv=None) -> int:
     p.add_argument("--directions", type=int, default=8)
     p.add_argument("--steps", type=int, default=8, help="trials per direction")
     p.add_argument("--push-duration", type=float, default=0.1)
+    p.add_argument("--strategy", choices=["ankle", "step"], default="ankle")
     p.add_argument("--jobs", type=int, default=None, help="processes (default: all cores)")
     p.add_argument("--noslip-iterations", type=int, default=NOSLIP_ITERATIONS,
                    help="MuJoCo's no-slip solver iterations (0: its default soft contacts)")
@@ -138,17 +142,18 @@ def main(argv=None) -> int:
     robot = load_robot(a.robot, a.robot_config)
     builtin = lab.push_sweep(robot, directions=a.directions, steps=a.steps,
                              push_duration=a.push_duration, trial_duration=TRIAL_DURATION,
-                             strategy="ankle")
+                             strategy=a.strategy)
     builtin["plant"] = "built-in"
     mj = mujoco_sweep(a.robot, a.robot_config, a.directions, a.steps, a.push_duration, a.jobs,
-                      a.noslip_iterations)
+                      a.noslip_iterations, a.strategy)
     rows = compare(mj, builtin)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     lab.write_sweep(mj, str(out), compare=builtin)
     (out / "mujoco_sweep.json").write_text(json.dumps(
         {"robot": robot.name, "mujoco": mj, "builtin": builtin, "directions": rows}, indent=2))
-    print(f"{robot.name}: recovered impulse (N·s), 0.1 s pushes through the CoM, ankle strategy")
+    print(f"{robot.name}: recovered impulse (N·s), {a.push_duration} s pushes through the CoM, "
+          f"{a.strategy} strategy")
     print(f"{'angle':>6} {'MuJoCo':>8} {'built-in':>9} {'MuJoCo/built-in':>16} {'bound':>7}")
     for r in rows:
         print(f"{r['angle_deg']:6.1f} {r['mujoco_ns']:8.2f} {r['builtin_ns']:9.2f} "
