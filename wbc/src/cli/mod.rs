@@ -4,6 +4,7 @@
 mod balance;
 mod commands;
 pub mod info;
+mod study;
 mod sweep;
 
 use clap::{Parser, Subcommand};
@@ -104,6 +105,11 @@ enum Command {
     /// Largest recovered impulse per push direction (bisection, parallel), with CSV, JSON and a
     /// polar recovery map beside the 0-step bounds.
     PushSweep(Box<sweep::SweepArgs>),
+    /// Studies: a grid of sweeps (robots × strategies × parameters × directions) from a TOML
+    /// file, in shards that resume (`run`), merged into one table with plots (`merge`), planned
+    /// with a time estimate (`plan`).
+    #[command(subcommand)]
+    Study(study::StudyCommand),
     /// Median nanoseconds per dynamics algorithm over random states.
     BenchDynamics {
         /// The URDF file.
@@ -225,6 +231,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         Command::Balance(a) => balance::run(*a),
         Command::Init(a) => commands::init(&a),
         Command::PushSweep(a) => sweep::run(*a),
+        Command::Study(c) => study::run(c),
         Command::CheckDynamics { files, tol } => Ok(commands::check_dynamics(&files, tol)),
         Command::BenchDynamics {
             urdf,

@@ -2,8 +2,10 @@
 //! the largest recovered and the first not-recovered trial of each direction.
 
 use super::{CliError, RobotArgs};
+use crate::lab::study::{CellResult, Study};
 use crate::lab::sweep::{
-    direction_trial, run_sweep, write_outputs, Progress, SweepOptions, SweepResult,
+    direction_trial, run_sweep_with_stats, write_outputs, BisectionStats, Progress, SweepOptions,
+    SweepResult,
 };
 use crate::lab::trial::{run_trial, PushPoint, Strategy};
 use crate::record::Recorder;
@@ -67,7 +69,7 @@ pub struct SweepArgs {
 }
 
 /// An indicatif bar as the sweep's progress.
-struct Bar(ProgressBar);
+pub(super) struct Bar(pub(super) ProgressBar);
 
 impl Progress for Bar {
     fn start(&self, trials: u64) {
@@ -79,7 +81,7 @@ impl Progress for Bar {
 }
 
 /// `I/N` with `0 ≤ I < N`.
-fn parse_shard(s: &str) -> Result<(usize, usize), CliError> {
+pub(super) fn parse_shard(s: &str) -> Result<(usize, usize), CliError> {
     s.split_once('/')
         .and_then(|(i, n)| Some((i.parse::<usize>().ok()?, n.parse::<usize>().ok()?)))
         .filter(|(i, n)| *n > 0 && i < n)
@@ -87,6 +89,95 @@ fn parse_shard(s: &str) -> Result<(usize, usize), CliError> {
             flag: "--shard",
             reason: format!("must be I/N with 0 ≤ I < N, got '{s}'"),
         })
+}
+
+/// Sets the number of worker threads (`--jobs`; default: all cores).
+pub(super) fn set_jobs(jobs: Option<usize>) -> Result<(), CliError> {
+    if let Some(j) = jobs {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(j.max(1))
+            .build_global()
+            .map_err(|e| CliError::Usage {
+                flag: "--jobs",
+                reason: e.to_string(),
+            })?;
+    }
+    Ok(())
+}
+
+/// The one-line study a push-sweep is: its flags as a study file ([`crate::lab::study`]), so
+/// that its shards merge with `wbc study merge` like a study's.
+fn as_study(a: &SweepArgs, opts: &SweepOptions) -> Result<String, CliError> {
+    let abs = |p: &Path| -> Result<String, CliError> {
+        let p = std::fs::canonicalize(p).map_err(|e| crate::lab::LabError::io(p, e))?;
+        Ok(format!("{:?}", p.display().to_string()))
+    };
+    if a.robot.urdf.is_some() {
+        return Err(CliError::Usage {
+            flag: "--urdf",
+            reason: "push-sweep's shards are a study, whose robots are configs: set `urdf` in \
+                     the robot config instead"
+                .into(),
+        });
+    }
+    let robot = match &a.robot.robot_config {
+        Some(c) => abs(c)?,
+        None => format!("{:?}", a.robot.robot),
+    };
+    let mut text = format!(
+        "# `wbc push-sweep` as a one-line study (written by push-sweep; merge shards with \
+         `wbc study merge`).\nname = \"push-sweep\"\nrobots = [{robot}]\nstrategy = [\"{}\"]\n\
+         directions = {}\nbisection_steps = {}\nduration_s = {}\nseed = {}\npush_point = \"{}\"\n\
+         observer = {}\n\n[grid]\npush_duration_s = [{}]\n",
+        opts.strategy.name(),
+        opts.directions,
+        opts.steps,
+        opts.trial_duration,
+        opts.seed,
+        match opts.push_point {
+            PushPoint::Com => "com",
+            PushPoint::Frame => "frame",
+        },
+        opts.observer_gain.is_some(),
+        opts.push_duration,
+    );
+    if let Some(mu) = opts.friction {
+        text.push_str(&format!("friction = [{mu}]\n"));
+    }
+    if let Some(p) = &a.plant {
+        text.push_str(&format!("plant = [{}]\n", abs(p)?));
+    }
+    Ok(text)
+}
+
+/// Writes the sweep's shard as a study's: `OUT/study.toml` and `OUT/results/shard-I.jsonl`
+/// (replaced: a push-sweep does not resume).
+fn write_shard(
+    a: &SweepArgs,
+    opts: &SweepOptions,
+    result: &SweepResult,
+    stats: &[BisectionStats],
+) -> Result<(), CliError> {
+    let text = as_study(a, opts)?;
+    let study = Study::parse_cells(&text)?;
+    let cells = study.shard_cells(opts.shard);
+    let mut lines = String::new();
+    for ((cell, d), st) in cells.into_iter().zip(&result.directions).zip(stats) {
+        let row = CellResult {
+            cell,
+            result: d.clone(),
+            stats: *st,
+        };
+        lines.push_str(&serde_json::to_string(&row)?);
+        lines.push('\n');
+    }
+    let results = a.out.join("results");
+    std::fs::create_dir_all(&results).map_err(|e| crate::lab::LabError::io(&results, e))?;
+    let path = crate::lab::study::shard_file(&a.out, opts.shard.0);
+    std::fs::write(&path, lines).map_err(|e| crate::lab::LabError::io(&path, e))?;
+    let copy = a.out.join("study.toml");
+    std::fs::write(&copy, text).map_err(|e| crate::lab::LabError::io(&copy, e))?;
+    Ok(())
 }
 
 /// Runs `wbc push-sweep`.
@@ -99,15 +190,7 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
         .as_deref()
         .map(crate::lab::sweep::read_result)
         .transpose()?;
-    if let Some(j) = a.jobs {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(j.max(1))
-            .build_global()
-            .map_err(|e| CliError::Usage {
-                flag: "--jobs",
-                reason: e.to_string(),
-            })?;
-    }
+    set_jobs(a.jobs)?;
     let opts = SweepOptions {
         directions: a.directions.max(1),
         push_duration: a.push_duration,
@@ -127,9 +210,10 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
         ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let result = run_sweep(&robot, &opts, &Bar(bar.clone()))?;
+    let (result, stats) = run_sweep_with_stats(&robot, &opts, &Bar(bar.clone()))?;
     bar.finish_and_clear();
     write_outputs(&result, compare.as_ref(), &a.out)?;
+    write_shard(&a, &opts, &result, &stats)?;
     if a.record_worst {
         record_worst(&robot, &opts, &result, &a.out.join("recordings"))?;
     }

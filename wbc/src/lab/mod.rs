@@ -28,6 +28,7 @@ pub mod scenario;
 pub mod soak;
 pub mod states;
 pub mod stepping;
+pub mod study;
 pub mod sweep;
 pub mod tick_bench;
 pub mod trial;

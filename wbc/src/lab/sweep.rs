@@ -43,6 +43,8 @@ pub struct SweepOptions {
     pub strategy: Strategy,
     /// The stepper's settings (with the step strategy).
     pub stepper: StepperSettings,
+    /// The seed of every trial (the plant's random draws: mass perturbations, sensor noise).
+    pub seed: u64,
 }
 
 impl Default for SweepOptions {
@@ -59,6 +61,7 @@ impl Default for SweepOptions {
             push_point: PushPoint::Com,
             strategy: Strategy::Ankle,
             stepper: StepperSettings::default(),
+            seed: 0,
         }
     }
 }
@@ -75,7 +78,7 @@ pub trait Progress: Sync {
 impl Progress for () {}
 
 /// One direction's result (a row of `sweep.json` / `sweep.csv`).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct DirectionResult {
     /// Push direction (degrees from +x, counter-clockwise).
     pub angle_deg: f64,
@@ -147,45 +150,69 @@ pub fn direction_trial(angle_deg: f64, impulse: f64, opts: &SweepOptions) -> Tri
         push_point: opts.push_point,
         strategy: opts.strategy,
         stepper: opts.stepper,
+        seed: opts.seed,
         ..TrialOptions::default()
     }
 }
 
-/// Whether the trial recovers, and then the number of steps it took.
+/// What the trials of one direction's bisection did besides recovering or not: solver figures
+/// that depend only on the trial (deterministic) and wall-clock tick times (not).
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct BisectionStats {
+    /// Trials run (the counted bisection steps and the first failed bracket trial).
+    pub trials: usize,
+    /// Mean over the trials of the share of ticks the active set settled.
+    pub active_set_share: f64,
+    /// QP failures (fallback ticks) over all trials.
+    pub qp_failures: usize,
+    /// Median over the trials of each trial's median tick (µs, wall clock).
+    pub tick_median_us: f64,
+    /// Largest p99 tick of the trials (µs, wall clock).
+    pub tick_p99_us: f64,
+}
+
+/// Runs one trial of a bisection: whether it recovered, and then the number of steps it took.
 fn recovers(
     robot: &Robot,
     angle_deg: f64,
     impulse: f64,
     opts: &SweepOptions,
+    stats: &mut (BisectionStats, Vec<f64>),
 ) -> Result<Option<usize>, LabError> {
     let s = run_trial(robot, &direction_trial(angle_deg, impulse, opts), None)?;
     if s.interrupted_at_s.is_some() {
         return Err(LabError::Interrupted);
     }
+    let (st, medians) = stats;
+    st.trials += 1;
+    st.active_set_share += s.active_set_share;
+    st.qp_failures += s.qp_failures;
+    st.tick_p99_us = st.tick_p99_us.max(s.tick_us.p99);
+    medians.push(s.tick_us.median);
     Ok((s.recovered == Some(true)).then_some(s.steps.len()))
 }
 
 /// The bisection of one direction: bracket `[recovered, not recovered]`, starting at 1.5 × the
 /// finite-push bound (beyond what a robot recovers from without stepping) and growing by 1.5
-/// while it recovers, then halving, `opts.steps` trials in all.
-fn bisect(
+/// while it recovers, then halving, `opts.steps` trials in all (the bracket's first failed trial
+/// is not counted). Also returns what its trials did ([`BisectionStats`]).
+pub fn bisect(
     robot: &Robot,
     angle_deg: f64,
     opts: &SweepOptions,
     progress: &dyn Progress,
-) -> Result<DirectionResult, LabError> {
+) -> Result<(DirectionResult, BisectionStats), LabError> {
     let a = angle_deg.to_radians();
     // The yardstick is the plant's physics: its (perturbed) mass and CoM, with the trials' seed.
-    let model = opts
-        .plant
-        .perturbed_model(&robot.model, TrialOptions::default().seed)?;
+    let model = opts.plant.perturbed_model(&robot.model, opts.seed)?;
     let dir = Vector2::new(a.cos(), a.sin());
     let bounds = standing_bounds_of(robot, &model, &dir, opts.push_duration);
     let bound = bounds.finite_push;
     let (mut lo, mut hi) = (0.0, 1.5 * bound.max(1.0));
     let (mut steps, mut taken) = (0, 0);
+    let mut stats = (BisectionStats::default(), Vec::new());
     while steps < opts.steps {
-        let Some(n) = recovers(robot, angle_deg, hi, opts)? else {
+        let Some(n) = recovers(robot, angle_deg, hi, opts, &mut stats)? else {
             break;
         };
         (lo, taken) = (hi, n);
@@ -195,7 +222,7 @@ fn bisect(
     }
     while steps < opts.steps {
         let mid = 0.5 * (lo + hi);
-        match recovers(robot, angle_deg, mid, opts)? {
+        match recovers(robot, angle_deg, mid, opts, &mut stats)? {
             Some(n) => (lo, taken) = (mid, n),
             None => hi = mid,
         }
@@ -203,7 +230,11 @@ fn bisect(
         progress.advance();
     }
     let ratio = |b: f64| if b > 0.0 { lo / b } else { f64::INFINITY };
-    Ok(DirectionResult {
+    let (mut st, mut medians) = stats;
+    st.active_set_share /= st.trials.max(1) as f64;
+    medians.sort_by(f64::total_cmp);
+    st.tick_median_us = medians.get(medians.len() / 2).copied().unwrap_or(0.0);
+    let result = DirectionResult {
         angle_deg,
         survived_ns: lo,
         fell_ns: hi,
@@ -216,7 +247,8 @@ fn bisect(
         bound_one_step_ns: bounds.one_step,
         ratio_one_step: bounds.one_step.map(ratio),
         steps: taken,
-    })
+    };
+    Ok((result, st))
 }
 
 /// Runs the sweep (this shard's directions); a trial that cannot run is an error of the sweep.
@@ -225,6 +257,15 @@ pub fn run_sweep(
     opts: &SweepOptions,
     progress: &dyn Progress,
 ) -> Result<SweepResult, LabError> {
+    run_sweep_with_stats(robot, opts, progress).map(|(r, _)| r)
+}
+
+/// [`run_sweep`], with each direction's [`BisectionStats`] (in the result's direction order).
+pub fn run_sweep_with_stats(
+    robot: &Robot,
+    opts: &SweepOptions,
+    progress: &dyn Progress,
+) -> Result<(SweepResult, Vec<BisectionStats>), LabError> {
     let (i, n) = opts.shard;
     let ks: Vec<usize> = (0..opts.directions).filter(|k| k % n.max(1) == i).collect();
     progress.start((ks.len() * opts.steps) as u64);
@@ -239,15 +280,19 @@ pub fn run_sweep(
             )
         })
         .collect::<Result<Vec<_>, _>>()?;
-    results.sort_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg));
-    Ok(SweepResult {
-        robot: robot.name.clone(),
-        strategy: opts.strategy.name().to_string(),
-        push_duration_s: opts.push_duration,
-        plant_mismatch: !opts.plant.is_ideal(),
-        directions: results,
-        plant: None,
-    })
+    results.sort_by(|a, b| a.0.angle_deg.total_cmp(&b.0.angle_deg));
+    let (directions, stats) = results.into_iter().unzip();
+    Ok((
+        SweepResult {
+            robot: robot.name.clone(),
+            strategy: opts.strategy.name().to_string(),
+            push_duration_s: opts.push_duration,
+            plant_mismatch: !opts.plant.is_ideal(),
+            directions,
+            plant: None,
+        },
+        stats,
+    ))
 }
 
 /// Reads a `sweep.json` written by [`write_outputs`].
