@@ -1,7 +1,8 @@
 //! Experiments as a library (feature `lab`): a robot and a plant set up from a robot config
 //! ([`scenario`]), the closed-loop push-recovery trial with its metrics ([`trial`],
 //! [`metrics`]), the capture-point bounds it is judged against ([`bounds`]), direction sweeps
-//! ([`sweep`]), fault campaigns ([`faults`]), the soak ([`soak`]), the state sets that time the
+//! ([`sweep`]), studies over grids of sweeps in shards ([`study`]), fault campaigns ([`faults`]),
+//! the soak ([`soak`]), the state sets that time the
 //! tick ([`states`]) and the dynamics timings ([`bench`]). The CLI, the tests, the benches and
 //! any script call the same functions.
 //!

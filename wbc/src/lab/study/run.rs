@@ -75,7 +75,7 @@ pub fn run(
     // the next result), then append.
     let done: Vec<CellResult> = read_results(&path)?
         .into_iter()
-        .filter(|r| cells.iter().any(|c| *c == r.cell))
+        .filter(|r| cells.contains(&r.cell))
         .collect();
     let mut text = String::new();
     for r in &done {
