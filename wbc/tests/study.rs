@@ -170,12 +170,13 @@ fn sharded_and_merged_equals_unsharded_and_a_killed_shard_resumes() {
     let out = ok(wbc().args(["study", "merge"]).arg(&killed));
     assert!(out.contains("16 of 16 cells"), "{out}");
     assert_eq!(rows(&killed), expected, "resumed = uninterrupted");
+    let map = merged.join("maps").join("biped_step_mu0.5_T0.1.png");
     for f in [
-        "study.csv",
-        "summary_friction.png",
-        "maps/biped_step_mu0.5_T0.1.png",
+        merged.join("study.csv"),
+        merged.join("summary_friction.png"),
+        map,
     ] {
-        assert!(merged.join(f).exists(), "{f}");
+        assert!(f.exists(), "{}", f.display());
     }
 }
 

@@ -216,9 +216,9 @@ fn file_safe(s: &str) -> String {
         .collect()
 }
 
-/// One recovery map per sweep of the study (`maps/KEY.png`) and, per parameter with more than
+/// One recovery map per sweep of the study (`OUT/maps/KEY.png`) and, per parameter with more than
 /// one value, the mean ratio to the finite-push bound against it, one line per robot and
-/// strategy (`summary_PARAM.png`).
+/// strategy (`OUT/summary_PARAM.png`).
 fn plots(study: &Study, rows: &[&CellResult], out: &Path) -> Result<Vec<PathBuf>, LabError> {
     let mut sweeps: BTreeMap<String, SweepResult> = BTreeMap::new();
     for r in rows {
