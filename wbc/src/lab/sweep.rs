@@ -106,6 +106,35 @@ pub struct DirectionResult {
     pub steps: usize,
 }
 
+impl DirectionResult {
+    /// The columns of [`DirectionResult::csv_fields`] (`sweep.csv`'s header; `study.csv` adds
+    /// the cell before them and the trials' figures after).
+    pub const CSV_HEADER: &'static str = "angle_deg,survived_ns,fell_ns,bound_ns,ratio,\
+bound_impulsive_ns,ratio_impulsive,bound_torque_limited_ns,ratio_torque_limited,\
+bound_one_step_ns,ratio_one_step,steps";
+
+    /// The result as comma-separated fields, in [`DirectionResult::CSV_HEADER`]'s order (an
+    /// absent 1-step bound is an empty field).
+    pub fn csv_fields(&self) -> String {
+        let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
+        format!(
+            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{}",
+            self.angle_deg,
+            self.survived_ns,
+            self.fell_ns,
+            self.bound_ns,
+            self.ratio,
+            self.bound_impulsive_ns,
+            self.ratio_impulsive,
+            self.bound_torque_limited_ns,
+            self.ratio_torque_limited,
+            opt(self.bound_one_step_ns),
+            opt(self.ratio_one_step),
+            self.steps
+        )
+    }
+}
+
 /// A sweep's result (`sweep.json`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SweepResult {
@@ -312,27 +341,10 @@ pub fn write_outputs(
     let json = serde_json::to_string_pretty(result).map_err(|e| LabError::io(dir, e))?;
     let path = dir.join("sweep.json");
     std::fs::write(&path, json).map_err(|e| LabError::io(&path, e))?;
-    let mut csv = String::from(
-        "angle_deg,survived_ns,fell_ns,bound_ns,ratio,bound_impulsive_ns,ratio_impulsive,\
-         bound_torque_limited_ns,ratio_torque_limited,bound_one_step_ns,ratio_one_step,steps\n",
-    );
-    let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
+    let mut csv = format!("{}\n", DirectionResult::CSV_HEADER);
     for d in &result.directions {
-        csv.push_str(&format!(
-            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{}\n",
-            d.angle_deg,
-            d.survived_ns,
-            d.fell_ns,
-            d.bound_ns,
-            d.ratio,
-            d.bound_impulsive_ns,
-            d.ratio_impulsive,
-            d.bound_torque_limited_ns,
-            d.ratio_torque_limited,
-            opt(d.bound_one_step_ns),
-            opt(d.ratio_one_step),
-            d.steps
-        ));
+        csv.push_str(&d.csv_fields());
+        csv.push('\n');
     }
     let path = dir.join("sweep.csv");
     std::fs::write(&path, csv).map_err(|e| LabError::io(&path, e))?;

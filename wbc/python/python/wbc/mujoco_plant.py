@@ -14,6 +14,10 @@ fusestatic="false"``, so every link stays a body and a sole frame stays addressa
   own collision geometry takes no part;
 - one torque ``motor`` per actuated joint, its control range the wbc model's effort limit;
 - elliptic friction cones, μ from the robot config (or ``friction``), a 1 ms time step;
+- ``balanceinertia="true"``: MuJoCo refuses a body inertia that violates the triangle inequality
+  (A + B ≥ C), which some vendor URDFs have (Romeo's ``RShoulderYawLink``) and wbc, like
+  Pinocchio, accepts; MuJoCo then adjusts only those inertias, and the plant differs from the
+  model there;
 - MuJoCo's no-slip solver (``noslip_iterations``, default 10). MuJoCo's contacts are soft: a
   loaded sole creeps under tangential force well inside its friction cone. Measured on Talos
   pushed at 135°: the left sole crept 1.0 cm at |f_t|/f_n = 0.15–0.19 with μ = 0.8, which the
@@ -92,7 +96,7 @@ class MujocoPlant:
         self.wbc_model = robot.model
         urdf = _without_missing_meshes(robot.urdf, robot.urdf_dir)
         tag = ('<mujoco><compiler discardvisual="false" fusestatic="false" '
-               'balanceinertia="false" strippath="true"/></mujoco>')
+               'balanceinertia="true" strippath="true"/></mujoco>')
         urdf = re.sub(r"(<robot[^>]*>)", r"\1" + tag, urdf, count=1)
         spec = mujoco.MjSpec.from_string(urdf)
         spec.option.timestep = TIMESTEP

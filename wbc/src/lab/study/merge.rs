@@ -4,7 +4,7 @@
 
 use super::run::read_results;
 use super::{Cell, CellResult, Study};
-use crate::lab::sweep::SweepResult;
+use crate::lab::sweep::{DirectionResult, SweepResult};
 use crate::lab::LabError;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -146,38 +146,26 @@ fn write_json(
     std::fs::write(path, text).map_err(|e| LabError::io(path, e))
 }
 
-/// The CSV header of `study.csv`.
-pub const CSV_HEADER: &str = "cell,robot,strategy,friction,push_duration_s,plant,angle_deg,\
-survived_ns,fell_ns,bound_ns,ratio,bound_impulsive_ns,ratio_impulsive,bound_torque_limited_ns,\
-ratio_torque_limited,bound_one_step_ns,ratio_one_step,steps,trials,active_set_share,qp_failures,\
-tick_median_us,tick_p99_us";
+/// The columns of `study.csv` around a direction's ([`DirectionResult::CSV_HEADER`]).
+const CELL_COLUMNS: &str = "cell,robot,strategy,friction,push_duration_s,plant";
+const STATS_COLUMNS: &str = "trials,active_set_share,qp_failures,tick_median_us,tick_p99_us";
 
 fn write_csv(rows: &[&CellResult], path: &Path) -> Result<(), LabError> {
-    let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
-    let mut csv = String::from(CSV_HEADER);
-    csv.push('\n');
+    let mut csv = format!(
+        "{CELL_COLUMNS},{},{STATS_COLUMNS}\n",
+        DirectionResult::CSV_HEADER
+    );
     for r in rows {
-        let (c, d, s) = (&r.cell, &r.result, &r.stats);
+        let (c, s) = (&r.cell, &r.stats);
         csv.push_str(&format!(
-            "{},{},{},{},{:.4},{},{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{:.6},{},{:.2},{:.2}\n",
+            "{},{},{},{},{:.4},{},{},{},{:.6},{},{:.2},{:.2}\n",
             c.index,
             c.robot,
             c.strategy,
-            opt(c.friction),
+            c.friction.map_or(String::new(), |f| format!("{f:.6}")),
             c.push_duration_s,
             c.plant.as_deref().unwrap_or(""),
-            c.angle_deg,
-            d.survived_ns,
-            d.fell_ns,
-            d.bound_ns,
-            d.ratio,
-            d.bound_impulsive_ns,
-            d.ratio_impulsive,
-            d.bound_torque_limited_ns,
-            d.ratio_torque_limited,
-            opt(d.bound_one_step_ns),
-            opt(d.ratio_one_step),
-            d.steps,
+            r.result.csv_fields(),
             s.trials,
             s.active_set_share,
             s.qp_failures,

@@ -166,7 +166,7 @@ pub struct Study {
     pub push_durations: Vec<f64>,
     /// Plants: the name as written and its configuration (`None`: the robot config's own
     /// `[plant]`, the model's twin when it has none).
-    pub plants: Vec<(Option<String>, Option<PlantConfig>)>,
+    pub plants: Plants,
     /// Where pushes act.
     pub push_point: PushPoint,
 }
@@ -277,50 +277,12 @@ impl Study {
                 .collect::<Result<Vec<_>, _>>()?,
             None => Vec::new(),
         };
-        let strategies = file
-            .strategy
-            .iter()
-            .map(|s| match s.as_str() {
-                "ankle" => Ok(Strategy::Ankle),
-                "step" => Ok(Strategy::Step),
-                other => Err(bad(
-                    "strategy",
-                    format!("'{other}' is not one of ankle, step"),
-                )),
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        if strategies.contains(&Strategy::Step) {
-            if let Some(r) = robots.iter().find(|r| r.step_limits().is_none()) {
-                return Err(bad(
-                    "strategy",
-                    format!("robot '{}' has no step limits to step with", r.name),
-                ));
-            }
-        }
-        let g = &file.grid;
-        let frictions = match &g.friction {
-            Some(v) => v.expand("grid.friction")?.into_iter().map(Some).collect(),
-            None => vec![None],
-        };
-        let push_durations = match &g.push_duration_s {
-            Some(v) => v.expand("grid.push_duration_s")?,
-            None => vec![0.1],
-        };
-        let plants = match &g.plant {
-            Some(list) if list.is_empty() => {
-                return Err(bad("grid.plant", "an empty list".into()));
-            }
-            Some(list) => list
-                .iter()
-                .map(|p| match dir {
-                    Some(dir) if p != "ideal" => {
-                        PlantConfig::from_file(&dir.join(p)).map(|c| (Some(p.clone()), Some(c)))
-                    }
-                    _ => Ok((Some(p.clone()), Some(PlantConfig::ideal()))),
-                })
-                .collect::<Result<Vec<_>, _>>()?,
-            None => vec![(None, None)],
-        };
+        let strategies = strategies_of(&file.strategy, &robots)?;
+        let GridValues {
+            frictions,
+            push_durations,
+            plants,
+        } = file.grid.expand(dir)?;
         let push_point = match file.push_point.as_str() {
             "com" => PushPoint::Com,
             "frame" => PushPoint::Frame,
@@ -413,6 +375,75 @@ impl Study {
             ..SweepOptions::default()
         };
         Ok((robot, opts))
+    }
+}
+
+/// The strategies by name; stepping needs every robot to have step limits.
+fn strategies_of(names: &[String], robots: &[Robot]) -> Result<Vec<Strategy>, LabError> {
+    let strategies = names
+        .iter()
+        .map(|s| match s.as_str() {
+            "ankle" => Ok(Strategy::Ankle),
+            "step" => Ok(Strategy::Step),
+            other => Err(bad(
+                "strategy",
+                format!("'{other}' is not one of ankle, step"),
+            )),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    if strategies.contains(&Strategy::Step) {
+        if let Some(r) = robots.iter().find(|r| r.step_limits().is_none()) {
+            return Err(bad(
+                "strategy",
+                format!("robot '{}' has no step limits to step with", r.name),
+            ));
+        }
+    }
+    Ok(strategies)
+}
+
+/// A study's plants: the name as written and its configuration (see [`Study::plants`]).
+type Plants = Vec<(Option<String>, Option<PlantConfig>)>;
+
+/// The grid's values per parameter (see [`Study`]'s fields of the same names).
+struct GridValues {
+    frictions: Vec<Option<f64>>,
+    push_durations: Vec<f64>,
+    plants: Plants,
+}
+
+impl GridFile {
+    /// The frictions, push durations and plants of the grid (a parameter left out: its one
+    /// default value); the plant tables are read from `dir` when given.
+    fn expand(&self, dir: Option<&Path>) -> Result<GridValues, LabError> {
+        let frictions = match &self.friction {
+            Some(v) => v.expand("grid.friction")?.into_iter().map(Some).collect(),
+            None => vec![None],
+        };
+        let push_durations = match &self.push_duration_s {
+            Some(v) => v.expand("grid.push_duration_s")?,
+            None => vec![0.1],
+        };
+        let plants = match &self.plant {
+            Some(list) if list.is_empty() => {
+                return Err(bad("grid.plant", "an empty list".into()));
+            }
+            Some(list) => list
+                .iter()
+                .map(|p| match dir {
+                    Some(dir) if p != "ideal" => {
+                        PlantConfig::from_file(&dir.join(p)).map(|c| (Some(p.clone()), Some(c)))
+                    }
+                    _ => Ok((Some(p.clone()), Some(PlantConfig::ideal()))),
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+            None => vec![(None, None)],
+        };
+        Ok(GridValues {
+            frictions,
+            push_durations,
+            plants,
+        })
     }
 }
 
