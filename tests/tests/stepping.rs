@@ -25,7 +25,10 @@ fn push(robot: &Robot, angle_deg: f64, ratio: f64, strategy: Strategy) -> TrialS
 }
 
 /// The step-strategy trial recovered with exactly one step that landed where it was last
-/// planned, within the 1-step bound, with at most `failures` ticks unsolved (fallbacks).
+/// planned, within the 1-step bound, with at most `failures` ticks unsolved (fallbacks), and the
+/// tick stayed an active-set tick through the contact switches: #16's floor of 98 % of the ticks
+/// settled (measured 99.6–99.9 % on these four trials; 93 % and 26 % on the biped's and Talos's
+/// forward trials before a collapsed point's apex was taken as always dual-feasible).
 fn assert_one_step_recovery(s: &TrialSummary, failures: usize) {
     assert_eq!(
         s.recovered,
@@ -52,6 +55,11 @@ fn assert_one_step_recovery(s: &TrialSummary, failures: usize) {
     // Recovered means at rest with no stance point slid more than 1 cm (each stretch on the
     // ground, the stepping foot's after its touchdown).
     assert!(s.recovery.max_slip_m <= 0.01);
+    assert!(
+        s.active_set_share >= 0.98,
+        "{:.4} of the ticks settled by the active set",
+        s.active_set_share
+    );
 }
 
 #[test]

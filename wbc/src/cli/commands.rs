@@ -114,13 +114,14 @@ pub fn bench_tick(
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
         println!(
-            "{} ticks: median {:.1} µs, p99 {:.1} µs, p99.9 {:.1} µs, max {:.1} µs; active set {:.1} %, {} failed{}",
+            "{} ticks: median {:.1} µs, p99 {:.1} µs, p99.9 {:.1} µs, max {:.1} µs; active set {:.1} %, {:.2} rounds per tick, {} failed{}",
             r.ticks,
             r.median_us,
             r.p99_us,
             r.p999_us,
             r.max_us,
             100.0 * r.active_set_share,
+            r.rounds_mean,
             r.failed_ticks,
             r.contact_switches.map_or(String::new(), |(n, max)| format!(
                 "; {n} contact-switch ticks, the slowest {max:.1} µs"

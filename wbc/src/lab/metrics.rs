@@ -153,6 +153,8 @@ pub struct TrialMetrics {
     pub over_budget_ticks: usize,
     /// Ticks the active set settled.
     pub active_set_ticks: usize,
+    /// Active-set rounds (KKT solves) over all ticks, settled or not.
+    pub active_set_rounds: u64,
     /// Ticks whose joint bounds had a velocity/position conflict.
     pub joint_bound_conflict_ticks: usize,
     iterations: f64,
@@ -253,6 +255,7 @@ impl TrialMetrics {
         self.solve_us += cmd.stats.solve_us;
         self.assemble_us += cmd.stats.assemble_us;
         self.active_set_ticks += (cmd.stats.path == crate::SolvePath::ActiveSet) as usize;
+        self.active_set_rounds += u64::from(cmd.stats.active_set_rounds);
         self.joint_bound_conflict_ticks += (cmd.stats.joint_bound_conflicts > 0) as usize;
         self.level_failures += matches!(cmd.status, crate::Status::LevelFailed { .. }) as usize;
         self.relaxed_ticks += matches!(cmd.status, crate::Status::Relaxed { .. }) as usize;

@@ -59,6 +59,9 @@ pub struct TickBench {
     pub max_us: f64,
     /// Share of the ticks the active set settled.
     pub active_set_share: f64,
+    /// Mean active-set rounds (KKT solves, over all levels) per tick, settled or not: the part
+    /// of the cost that does not depend on the machine's speed.
+    pub rounds_mean: f64,
     /// Ticks that did not solve (a fallback command).
     pub failed_ticks: usize,
     /// The ticks whose contact set changed (the stepping set's touchdowns and lift-offs): their
@@ -101,7 +104,7 @@ pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, L
     }
     ctrl.step(states[0].0.as_slice(), states[0].1.as_slice())?;
     let mut times = Vec::with_capacity(ticks);
-    let (mut settled, mut failed) = (0, 0);
+    let (mut settled, mut failed, mut rounds) = (0, 0, 0u64);
     for k in 0..ticks {
         let (q, v) = &states[k % states.len()];
         let t = Instant::now();
@@ -109,6 +112,7 @@ pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, L
         times.push(t.elapsed().as_secs_f64() * 1e6);
         settled += (cmd.stats.path == SolvePath::ActiveSet) as usize;
         failed += (!cmd.status.is_solved()) as usize;
+        rounds += u64::from(cmd.stats.active_set_rounds);
     }
     times.sort_by(f64::total_cmp);
     let t = TickTimes::of_sorted(&times);
@@ -118,6 +122,7 @@ pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, L
         p999_us: percentile(&times, 0.999),
         max_us: t.max,
         active_set_share: settled as f64 / ticks as f64,
+        rounds_mean: rounds as f64 / ticks as f64,
         failed_ticks: failed,
         contact_switches: None,
         ticks,
@@ -158,6 +163,7 @@ fn stepping_bench(
         p999_us: s.tick_us.p999,
         max_us: s.tick_us.max,
         active_set_share: s.active_set_share,
+        rounds_mean: s.active_set_rounds_mean,
         failed_ticks: s.qp_failures,
         contact_switches: Some((s.contact_switches, s.contact_switch_tick_us.max)),
         ticks: s.ticks,

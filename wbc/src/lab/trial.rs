@@ -211,6 +211,9 @@ pub struct TrialSummary {
     pub qp_iterations_mean: f64,
     /// Share of ticks the exact active-set solve settled (the rest went to clarabel).
     pub active_set_share: f64,
+    /// Mean active-set rounds (KKT solves, over all levels) per tick, settled or not: the
+    /// machine-independent part of the tick's cost.
+    pub active_set_rounds_mean: f64,
     /// Mean time in the solvers per tick (µs).
     pub qp_solve_us_mean: f64,
     /// Mean time filling dynamics, tasks and the QP per tick (µs).
@@ -714,6 +717,7 @@ fn summarise(
         deadline_misses: m.deadline_misses,
         qp_iterations_mean: m.iterations_mean(),
         active_set_share: m.active_set_ticks as f64 / m.ticks.max(1) as f64,
+        active_set_rounds_mean: m.active_set_rounds as f64 / m.ticks.max(1) as f64,
         qp_solve_us_mean: solve,
         assemble_us_mean: assemble,
         log_us_mean: log,

@@ -14,6 +14,13 @@ fn components(frame: &[Vector3<f64>; 3], f: &[f64]) -> (f64, [f64; 2]) {
     (dot(&frame[0]), [dot(&frame[1]), dot(&frame[2])])
 }
 
+/// Whether point p's normal-force bounds leave it no room, `f_max ≤ f_min` (a lifted point of a
+/// rolling foot, or a contact whose break ramp has ended: both 0): its cone and bounds then admit
+/// the apex `f = f_min n` only.
+fn collapsed(stack: &StackedProblem, p: usize) -> bool {
+    stack.fmax[p] <= stack.fmin[p]
+}
+
 fn side(upper: bool, lower: bool) -> Bound {
     if upper {
         Bound::Upper
@@ -134,6 +141,7 @@ impl ActiveSet {
         let lmax = self.lambda[..m].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
         let dual_ok = |l: f64| l >= -DUAL_TOL * lmax;
         let mut ok = true;
+        let mut worst_apex: Option<(usize, f64, [f64; 3])> = None;
         let mut j = 0;
         while j < m {
             let lambda = self.lambda[j];
@@ -149,8 +157,16 @@ impl ActiveSet {
                     continue;
                 }
                 Row::Apex(p) => {
+                    // A collapsed point's feasible set is the apex alone, whose normal cone is
+                    // all of R³: every multiplier is valid there.
                     let z = [-lambda, -self.lambda[j + 1], -self.lambda[j + 2]];
-                    ok &= self.check_apex_dual(p, stack.mu[p], z, DUAL_TOL * lmax);
+                    if !collapsed(stack, p) {
+                        let excess = stack.mu[p] * z[1].hypot(z[2]) - z[0];
+                        if excess > DUAL_TOL * lmax && worst_apex.is_none_or(|(_, e, _)| excess > e)
+                        {
+                            worst_apex = Some((p, excess, z));
+                        }
+                    }
                     j += 3;
                     continue;
                 }
@@ -166,17 +182,20 @@ impl ActiveSet {
             }
             j += 1;
         }
+        if let Some((p, _, z)) = worst_apex {
+            self.leave_apex(p, stack.mu[p], z);
+            ok = false;
+        }
         ok
     }
 
-    /// At an apex, `z = −λ` (normal, t₁, t₂) must lie in the dual cone `z_n ≥ μ ‖z_t‖`; if not,
-    /// the force leaves the apex along −z projected on the cone: inside it when −z is, else on
-    /// its boundary in the direction −z_t.
-    fn check_apex_dual(&mut self, p: usize, mu: f64, z: [f64; 3], tol: f64) -> bool {
+    /// At an apex, `z = −λ` (normal, t₁, t₂) must lie in the dual cone `z_n ≥ μ ‖z_t‖`. The
+    /// apex that misses it by most leaves (one per round, as one inequality enters per round:
+    /// releasing every such apex at once swung a single-support biped's stance sole through
+    /// 10-round cycles of boundary forces of ±3 kN), along −z projected on the cone: inside it
+    /// when −z is, else on its boundary in the direction −z_t.
+    fn leave_apex(&mut self, p: usize, mu: f64, z: [f64; 3]) {
         let zt = z[1].hypot(z[2]);
-        if z[0] >= mu * zt - tol {
-            return true;
-        }
         self.released[p] = true;
         self.cone[p] = if -z[0] * mu >= zt || zt == 0.0 {
             ConeState::Interior
@@ -184,7 +203,6 @@ impl ActiveSet {
             ConeState::Boundary([-z[1] / zt, -z[2] / zt])
         };
         self.curvature[p] = ENTRY_CURVATURE;
-        false
     }
 
     /// Primal feasibility of the torque and acceleration bounds: a violated inactive one is a
@@ -267,6 +285,15 @@ impl ActiveSet {
         let mut ok = true;
         for p in 0..d.np {
             if self.released[p] {
+                continue;
+            }
+            if collapsed(stack, p) {
+                // Its force is pinned at the apex, whatever the solution did (a new point starts
+                // in the interior).
+                if self.cone[p] != ConeState::Apex {
+                    self.apply_entering(Entering::Cone(p, ConeState::Apex));
+                    ok = false;
+                }
                 continue;
             }
             let (fn_, ft) = components(&stack.point_frames[p], &self.y[d.force(p)]);
