@@ -399,14 +399,17 @@ fn three_level_closed_loop(name: &str, push: f64, seconds: f64) -> LevelTally {
 /// solved every tick). Under the old second-order-cone epigraph clarabel's posture residual was
 /// 1.6 % below the linear rows' on Talos (the epigraph admits task values O(√ε) off the
 /// optimum; `wbc::formulation::StackedProblem`), and clarabel at 1e-10 failed 568 of 1,000
-/// standing ticks (a 0.6 N push). Settled on every level, measured: Talos 971 of 1,000 ticks, the biped 1,042 of
-/// 1,200. The biped's hierarchy is degenerate: its two fixed feet and its CoM and
-/// angular-momentum level pin q̈, so its later levels only split the forces, their apex cones'
-/// multipliers are not unique, and the guess cycles on some ticks (clarabel then solves them).
+/// standing ticks (a 0.6 N push). Settled on every level, measured: Talos 996 of 1,000 ticks, the
+/// biped 1,111 of 1,200 (978 and 1,052 before the earlier levels' rows were reduced by the
+/// unactuated dynamics and the multipliers of dependent rows searched for valid signs,
+/// `wbc::solvers::active_set`'s `dual` module). The hierarchies are degenerate: the CoM and
+/// angular-momentum level pins the total contact wrench, so the later levels' apex rows depend
+/// on its rows and their multipliers are not unique; on the biped, whose two fixed feet pin q̈
+/// too, the guess still cycles on some ticks (clarabel then solves them).
 #[test]
 fn a_three_level_hierarchy_by_the_active_set_equals_clarabel_s_along_push_recoveries() {
     for (name, push, seconds, min_settled) in
-        [("talos", 100.0, 1.0, 0.95), ("biped", 120.0, 1.2, 0.85)]
+        [("talos", 100.0, 1.0, 0.99), ("biped", 120.0, 1.2, 0.9)]
     {
         let t = three_level_closed_loop(name, push, seconds);
         assert!(

@@ -48,12 +48,14 @@ pub fn cholesky(a: &mut [f64], n: usize) -> bool {
 /// its column below zero, so that the solve `L Lᵀ x = b` gives `x_j` = the part of `b_j` the
 /// earlier rows do not explain (zero for a consistent right-hand side) and the other rows ignore
 /// it. The caller checks the solution's residuals. Sets `dependent[j]` for each row so marked
-/// (the others false) and returns their number, or `None` on a non-finite pivot.
+/// (the others false), each row's pivot relative to its diagonal entry in `pivot_ratio`, and
+/// returns their number, or `None` on a non-finite pivot.
 pub fn cholesky_semidefinite(
     a: &mut [f64],
     n: usize,
     rel_tol: f64,
     dependent: &mut [bool],
+    pivot_ratio: &mut [f64],
 ) -> Option<usize> {
     dependent[..n].fill(false);
     let mut count = 0;
@@ -63,6 +65,7 @@ pub fn cholesky_semidefinite(
         if !d.is_finite() {
             return None;
         }
+        pivot_ratio[j] = d / diag.abs();
         if d <= rel_tol * diag.abs() {
             dependent[j] = true;
             count += 1;

@@ -80,6 +80,7 @@ impl ActiveSet {
         // Before the multipliers update the curvatures for the next round.
         let curvature = self.curvature_vanishes(d);
         self.released[..d.np].fill(false);
+        self.repair_multipliers(d, stack);
         let dual = self.check_multipliers(stack);
         let bounds = self.check_joint_bounds(d, stack);
         let points = self.check_points(d, stack);

@@ -62,6 +62,7 @@ impl ActiveSet {
             m,
             DEPENDENT_PIVOT,
             &mut self.dependent,
+            &mut self.pivot_ratio,
         )
         .is_some()
     }

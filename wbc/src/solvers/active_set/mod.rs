@@ -36,6 +36,7 @@
 //! task residual is strictly convex in it — the rows the conic program holds too.
 
 mod cones;
+mod dual;
 mod guess;
 mod kkt;
 mod rows;
@@ -150,6 +151,14 @@ pub struct ActiveSet {
     res_p: Vec<f64>,
     /// The rows the last factorisation found dependent on the rows before them.
     dependent: Vec<bool>,
+    /// Each row's Schur-complement pivot relative to its diagonal entry (last factorisation).
+    pivot_ratio: Vec<f64>,
+    /// Null directions of the active rows (`dual::MAX_NULL_DIRECTIONS` × rows).
+    null: Vec<f64>,
+    /// `M_b M_bᵀ` of the unactuated dynamics rows' q̈ part, factorised, and a fit's coefficients
+    /// (see `reduce_level_rows`).
+    base_gram: Vec<f64>,
+    base_coef: Vec<f64>,
     tmp: Vec<f64>,
     tau: Vec<f64>,
 }
@@ -222,6 +231,14 @@ impl ActiveSet {
             grow(v, max_rows, 0.0);
         }
         grow(&mut self.dependent, max_rows, false);
+        grow(&mut self.pivot_ratio, max_rows, 1.0);
+        grow(
+            &mut self.base_gram,
+            d.actuated_offset * d.actuated_offset,
+            0.0,
+        );
+        grow(&mut self.base_coef, d.actuated_offset, 0.0);
+        grow(&mut self.null, dual::MAX_NULL_DIRECTIONS * max_rows, 0.0);
         for v in [
             &mut self.c,
             &mut self.w,

@@ -7,6 +7,7 @@
 
 use super::{ActiveSet, Bound, ConeState, Row};
 use crate::formulation::{DecisionLayout, StackedProblem};
+use crate::solvers::linalg::{axpy, backward, cholesky, dot, forward};
 
 impl ActiveSet {
     /// Writes the rows every guess shares, the unactuated dynamics, the contact motion and each
@@ -26,6 +27,7 @@ impl ActiveSet {
             let (a, b) = (stack.motion_jacobian.row(k), stack.motion_rhs[k]);
             self.push_qdd_row(d, &mut r, |col| a[col], b, Row::Motion);
         }
+        let first_level = r;
         for level in stack.earlier_levels() {
             for k in 0..level.a.nrows() {
                 let (a, b) = (level.a.row(k), level.value[k]);
@@ -33,6 +35,46 @@ impl ActiveSet {
             }
         }
         self.n_fixed = r;
+        self.reduce_level_rows(d, first_level);
+    }
+
+    /// Takes from each earlier level's row its part along the unactuated dynamics rows:
+    /// `e ← e − Σ_k c_k e_k`, `b ← b − Σ_k c_k b_k`, with `c` the least-squares fit of the
+    /// row's q̈ part by theirs (`(M_b M_bᵀ) c = M_b a`, M_b the unactuated rows of M). With the
+    /// dynamics rows held this is the same constraint. A CoM or centroidal-momentum row is
+    /// such a combination (`A_G = X M_b`: measured, its q̈ part falls from 1 to 1e-16), so it
+    /// becomes the total contact wrench it pins, a row on the forces alone, instead of a q̈ row
+    /// that equals that wrench only through cancellations in `H⁻¹`, whose q̈ block spans the
+    /// 1e-6 regularisation's 1e6.
+    fn reduce_level_rows(&mut self, d: DecisionLayout, first_level: usize) {
+        let (nb, nv, ny) = (d.actuated_offset, d.nv, d.ny());
+        if nb == 0 || first_level == self.n_fixed {
+            return;
+        }
+        let g = &mut self.base_gram[..nb * nb];
+        for i in 0..nb {
+            for j in 0..=i {
+                g[i * nb + j] = dot(&self.e[i * ny..i * ny + nv], &self.e[j * ny..j * ny + nv]);
+            }
+        }
+        if !cholesky(g, nb) {
+            return;
+        }
+        for r in first_level..self.n_fixed {
+            let c = &mut self.base_coef[..nb];
+            for (k, ck) in c.iter_mut().enumerate() {
+                *ck = dot(&self.e[k * ny..k * ny + nv], &self.e[r * ny..r * ny + nv]);
+            }
+            forward(&self.base_gram[..nb * nb], nb, c);
+            backward(&self.base_gram[..nb * nb], nb, c);
+            let (base, level) = self.e.split_at_mut(r * ny);
+            let row = &mut level[..ny];
+            for k in 0..nb {
+                let ck = self.base_coef[k];
+                axpy(-ck, &base[k * ny..(k + 1) * ny], row);
+                self.b[r] -= ck * self.b[k];
+            }
+        }
     }
 
     /// Writes row `r` over q̈ alone, `aᵀq̈ = b` (`a(col)` its entries, zero on the forces), and

@@ -1,0 +1,216 @@
+//! Multipliers of a degenerate guess. When the active rows `E` are linearly dependent, the KKT
+//! system fixes `y` but not `λ`: every `λ + Σ t_k n_k` with `Eᵀn_k = 0` satisfies stationarity
+//! `H y + c + Eᵀλ = 0` as well, and the guess is optimal when *one* of them has the right signs
+//! (an inequality's `λ ≥ 0`, an apex's `−λ_p` in the dual cone). The factorisation picks one
+//! member of the family, and checking that one alone rejects optimal guesses. On a strict
+//! hierarchy's later levels the earlier levels pin the centroidal momentum rate, and with it
+//! the total contact wrench (through the unactuated dynamics); the points at their apex and the
+//! two loaded corners of one of Talos's soles then leave the moment about the line through
+//! those two unproduced, the apex rows depend on the earlier levels' rows, and the dual check
+//! released an apex that the optimum keeps, then cycled (1.1 % of Talos's three-level
+//! closed-loop ticks, each then paying clarabel's 1.7 ms per level).
+//!
+//! So before the dual check, the directions `n` of the active rows the factorisation found
+//! dependent or nearly so (a pivot below [`WEAK_PIVOT`] of its diagonal: with `H⁻¹` spanning
+//! 1e5–1e6, rounding leaves exactly dependent rows pivots of 1e-7–1e-6 rather than zero) are
+//! computed from the factor (`Lᵀ n = e_j` over rows 0..=j) and kept only when `Eᵀn` vanishes to
+//! rounding on the rows themselves ([`NULL_TOL`]). Along each in turn, the smallest shift `t`
+//! that makes the smallest dual slack non-negative is found (the slack, a minimum of linear
+//! functions and of `z_n − μ‖z_t‖`, is concave in `t`: golden section for its maximum, then
+//! bisection to the crossing). The moved multipliers are kept only when the signs then hold and
+//! stationarity, recomputed on the rows, still does to [`KKT_TOL`]; the full KKT check that
+//! follows decides on them, as on any.
+
+// The kernels index rows as the formulas do.
+#![allow(clippy::needless_range_loop)]
+
+use super::{ActiveSet, Row, DUAL_TOL, KKT_TOL};
+use crate::formulation::{DecisionLayout, StackedProblem};
+
+/// A Schur-complement pivot below this share of its diagonal entry makes its row a candidate
+/// dependency (its null direction is then checked on the rows themselves, [`NULL_TOL`]).
+pub const WEAK_PIVOT: f64 = 1e-4;
+/// `n` is a null direction of `Eᵀ` when `‖Eᵀn‖∞ ≤ NULL_TOL Σ_j |n_j| ‖E_j‖∞` (rounding: the
+/// dependent apex rows of Talos's hierarchy measured 1e-12–1e-11, the weak but independent
+/// rows beside them 1e-7 and more).
+pub const NULL_TOL: f64 = 1e-10;
+/// Most null directions searched per round.
+pub const MAX_NULL_DIRECTIONS: usize = 4;
+/// Golden-section and bisection steps per direction (0.618 and 0.5 per step: 1e-13 and 1e-19
+/// of the bracket).
+const SEARCH_STEPS: usize = 64;
+/// Sweeps over the directions (block-coordinate ascent of the concave slack).
+const SWEEPS: usize = 2;
+
+impl ActiveSet {
+    /// Moves the multipliers along the null directions of the active rows so that their signs
+    /// hold, when some member of the family has them (see the module documentation); leaves
+    /// them as they are when the signs already hold or no such member is found.
+    pub(super) fn repair_multipliers(&mut self, d: DecisionLayout, stack: &StackedProblem) {
+        let m = self.rows.len();
+        let lmax = self.lambda[..m].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+        let tol = DUAL_TOL * lmax;
+        if self.dual_slack(stack, None, 0.0) >= -tol {
+            return;
+        }
+        let directions = self.null_directions(d, m);
+        if directions == 0 {
+            return;
+        }
+        // The factorisation's λ, kept in the solve's scratch (rewritten by the next solve).
+        self.dlambda[..m].copy_from_slice(&self.lambda[..m]);
+        for _ in 0..SWEEPS {
+            for k in 0..directions {
+                let t = self.best_shift(stack, k, m);
+                let n = &self.null[k * m..(k + 1) * m];
+                for (l, nj) in self.lambda[..m].iter_mut().zip(n) {
+                    *l += t * nj;
+                }
+            }
+            if self.dual_slack(stack, None, 0.0) >= -tol {
+                let (c, b) = (std::mem::take(&mut self.c), std::mem::take(&mut self.b));
+                let (_, rd) = self.residuals(d, stack, &c, &b[..m]);
+                (self.c, self.b) = (c, b);
+                if rd <= KKT_TOL {
+                    return;
+                }
+                break;
+            }
+        }
+        // No member found: the dual check releases as before, from the factorisation's λ.
+        self.lambda[..m].copy_from_slice(&self.dlambda[..m]);
+    }
+
+    /// Fills `null` with up to [`MAX_NULL_DIRECTIONS`] null directions of `Eᵀ`, one per
+    /// dependent or weak active row of the factor (a fixed row's direction moves only fixed
+    /// rows' multipliers, which have no sign), each checked on the rows; returns their number.
+    fn null_directions(&mut self, d: DecisionLayout, m: usize) -> usize {
+        let ny = d.ny();
+        let mut count = 0;
+        for j in self.n_fixed..m {
+            if count == MAX_NULL_DIRECTIONS {
+                break;
+            }
+            if !(self.dependent[j] || self.pivot_ratio[j] < WEAK_PIVOT) {
+                continue;
+            }
+            let mut n = std::mem::take(&mut self.null);
+            let nk = &mut n[count * m..(count + 1) * m];
+            self.dependency(j, nk);
+            // Eᵀn = 0 to rounding, on the rows themselves.
+            let r = &mut self.tmp[..ny];
+            r.fill(0.0);
+            let mut scale = 0.0;
+            for i in 0..=j {
+                if nk[i] != 0.0 {
+                    let row = &self.e[i * ny..(i + 1) * ny];
+                    let emax = row.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+                    scale += nk[i].abs() * emax;
+                    for (rk, ek) in r.iter_mut().zip(row) {
+                        *rk += nk[i] * ek;
+                    }
+                }
+            }
+            self.null = n;
+            let residual = self.tmp[..ny].iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            if residual <= NULL_TOL * scale {
+                count += 1;
+            }
+        }
+        count
+    }
+
+    /// The combination `n` of rows 0..=j that (nearly) vanishes, `n_j = 1`, from the last factor
+    /// `S = L Lᵀ`: `Lᵀ n = L_jj e_j` (a dependent row's pivot is 1 and its column zero, so it
+    /// takes no part in a later row's combination). Entries past j are 0.
+    fn dependency(&self, j: usize, n: &mut [f64]) {
+        let m = self.rows.len();
+        n.fill(0.0);
+        n[j] = 1.0;
+        for k in (0..j).rev() {
+            let mut s = 0.0;
+            for i in k + 1..=j {
+                s += self.s[i * m + k] * n[i];
+            }
+            n[k] = -s / self.s[k * m + k];
+        }
+    }
+
+    /// The shift `t` along null direction k: the smallest that makes the smallest dual slack
+    /// non-negative when one does, else the one that maximises it (golden section on a bracket
+    /// of 100 times the multipliers' size), else 0.
+    fn best_shift(&self, stack: &StackedProblem, k: usize, m: usize) -> f64 {
+        let n = &self.null[k * m..(k + 1) * m];
+        let nmax = n.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        let lmax = self.lambda[..m].iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        if nmax == 0.0 || lmax == 0.0 {
+            return 0.0;
+        }
+        let slack = |t: f64| self.dual_slack(stack, Some(n), t);
+        let phi = 0.5 * (5.0_f64.sqrt() - 1.0);
+        let (mut a, mut b) = (-100.0 * lmax / nmax, 100.0 * lmax / nmax);
+        let (mut x1, mut x2) = (b - phi * (b - a), a + phi * (b - a));
+        let (mut f1, mut f2) = (slack(x1), slack(x2));
+        for _ in 0..SEARCH_STEPS {
+            if f1 < f2 {
+                a = x1;
+                (x1, f1) = (x2, f2);
+                x2 = a + phi * (b - a);
+                f2 = slack(x2);
+            } else {
+                b = x2;
+                (x2, f2) = (x1, f1);
+                x1 = b - phi * (b - a);
+                f1 = slack(x1);
+            }
+        }
+        let t = 0.5 * (a + b);
+        let (f0, ft) = (slack(0.0), slack(t));
+        if ft <= f0 {
+            return 0.0;
+        }
+        if ft < 0.0 {
+            return t;
+        }
+        // The slack, concave, crosses zero between 0 and t: the smallest shift that makes the
+        // signs hold (stationarity moves by t Eᵀn, which rounding leaves nonzero), by bisection.
+        let (mut lo, mut hi) = (0.0, t);
+        for _ in 0..SEARCH_STEPS {
+            let mid = 0.5 * (lo + hi);
+            if slack(mid) >= 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        hi
+    }
+
+    /// The smallest dual slack of the active inequality rows at the multipliers `λ + t n`: an
+    /// inequality's `λ_j`, an apex's `z_n − μ‖z_t‖` with `z = −λ_p` (a collapsed point's apex
+    /// admits every multiplier and is skipped).
+    fn dual_slack(&self, stack: &StackedProblem, n: Option<&[f64]>, t: f64) -> f64 {
+        let m = self.rows.len();
+        let lambda = |j: usize| self.lambda[j] + n.map_or(0.0, |n| t * n[j]);
+        let mut slack = f64::INFINITY;
+        let mut j = 0;
+        while j < m {
+            match self.rows[j] {
+                Row::Base | Row::Motion | Row::Level => {}
+                Row::Torque(..) | Row::Qdd(..) | Row::Normal(..) | Row::Boundary(_) => {
+                    slack = slack.min(lambda(j));
+                }
+                Row::Apex(p) => {
+                    if stack.fmax[p] > stack.fmin[p] {
+                        let z = [-lambda(j), -lambda(j + 1), -lambda(j + 2)];
+                        slack = slack.min(z[0] - stack.mu[p] * z[1].hypot(z[2]));
+                    }
+                    j += 3;
+                    continue;
+                }
+            }
+            j += 1;
+        }
+        slack
+    }
+}
