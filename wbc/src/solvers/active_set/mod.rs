@@ -48,8 +48,13 @@ use super::{HqpSolver, SolveError, SolvePath, SolveReport};
 use crate::formulation::{DecisionLayout, StackedProblem};
 use dynamics::Model;
 
-/// Largest number of corrected guesses before giving up (then clarabel decides).
-pub const MAX_ROUNDS: usize = 10;
+/// Largest number of corrected guesses before giving up (then clarabel decides). A guess that
+/// repeats one of the same solve's earlier guesses ends the solve at once (a cycle: see
+/// `guess_signature`), so this bounds the converging solves only. Measured on the stepping
+/// trials (`wbc bench-tick --states stepping`): the biped's lift-off tick, whose guess changes
+/// most, settles in 12 rounds and Talos's touchdown in 20, where at 10 they went to clarabel
+/// (1.0 and 2.1 ms with its set-up for the new contact set).
+pub const MAX_ROUNDS: usize = 24;
 /// Most inequalities that become active in one round (the most violated first; see
 /// `admit_entering` for the measurement behind 1).
 pub const MAX_ENTERING: usize = 1;
@@ -317,6 +322,7 @@ impl ActiveSet {
             return Err(SolveError::NotApplicable);
         }
         self.build_fixed_rows(d, stack);
+        let mut seen = [0u64; MAX_ROUNDS];
         for round in 1..=MAX_ROUNDS {
             self.rounds = round as u32;
             self.build_active_rows(d, stack);
@@ -343,10 +349,48 @@ impl ActiveSet {
                     r_dual: rd,
                 });
             }
+            let signature = self.guess_signature(d);
+            if seen[..round - 1].contains(&signature) {
+                break;
+            }
+            seen[round - 1] = signature;
         }
         Err(SolveError::NotSettled {
             rounds: self.rounds,
         })
+    }
+
+    /// A hash (FNV-1a) of the whole guess: every bound's side, every cone's state with its
+    /// boundary direction and curvature to the bit. A round's guess is a function of the one
+    /// before (the same rows, the same arithmetic), so a repeated signature is a cycle that no
+    /// further round leaves, while a converging Newton iteration on a boundary cone changes
+    /// its direction's bits every round.
+    fn guess_signature(&self, d: DecisionLayout) -> u64 {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut eat = |x: u64| {
+            h ^= x;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        };
+        for b in self.torque[..d.na]
+            .iter()
+            .chain(&self.qdd[..d.na])
+            .chain(&self.normal[..d.np])
+        {
+            eat(*b as u64);
+        }
+        for p in 0..d.np {
+            match self.cone[p] {
+                ConeState::Interior => eat(1),
+                ConeState::Apex => eat(2),
+                ConeState::Boundary(u) => {
+                    eat(3);
+                    eat(u[0].to_bits());
+                    eat(u[1].to_bits());
+                }
+            }
+            eat(self.curvature[p].to_bits());
+        }
+        h
     }
 
     /// One KKT solve of the current guess, refined once when the residual asks for it; returns
