@@ -353,6 +353,30 @@ impl Contact {
         }
     }
 
+    /// Makes a broken contact again (the state a new contact starts from, without allocating):
+    /// holding `reference` (`None`: the frame's placement at the next [`Contact::update`]), its
+    /// force bounds ramping up from zero over `ramp_time` (at once when `ramp_time ≤ 0`), every
+    /// point bearing and the sole flat.
+    pub fn remake(&mut self, reference: Option<(Vector3<f64>, Matrix3<f64>)>, ramp_time: f64) {
+        self.reference = reference;
+        self.ramp = if ramp_time > 0.0 {
+            Ramp {
+                scale: 0.0,
+                rate: 1.0 / ramp_time,
+            }
+        } else {
+            Ramp {
+                scale: 1.0,
+                rate: 0.0,
+            }
+        };
+        self.ramp_from.clear();
+        self.lifted = 0;
+        self.free_axes = [None, None];
+        self.free_targets = [0.0; 2];
+        self.support = Support::Flat;
+    }
+
     /// Advances the ramp by dt; returns true when a breaking contact has reached zero.
     pub fn advance_ramp(&mut self, dt: f64) -> bool {
         self.ramp.scale = (self.ramp.scale + self.ramp.rate * dt).clamp(0.0, 1.0);

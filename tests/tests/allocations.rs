@@ -1,5 +1,7 @@
-//! The control tick allocates nothing after the first tick with a given contact set (a counting
-//! global allocator; this file is its own test binary so nothing else runs concurrently in it).
+//! The control tick allocates nothing after the first tick (a counting global allocator; this
+//! file is its own test binary so nothing else runs concurrently in it): with a fixed contact
+//! set, on a strict hierarchy, and through a stepping trial's contact switches (the stepper's
+//! tick included).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -28,6 +30,11 @@ unsafe impl GlobalAlloc for Counting {
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         if ARMED.load(Ordering::Relaxed) {
             COUNT.fetch_add(1, Ordering::Relaxed);
+            if TRACE.load(Ordering::Relaxed) && COUNT.load(Ordering::Relaxed) == 1 {
+                ARMED.store(false, Ordering::Relaxed);
+                eprintln!("{}", std::backtrace::Backtrace::force_capture());
+                ARMED.store(true, Ordering::Relaxed);
+            }
         }
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -35,6 +42,9 @@ unsafe impl GlobalAlloc for Counting {
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
+
+/// The counter is global: the tests of this binary take turns.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Allocations over 200 ticks of a standing biped after two warm-up ticks, each tick with the
 /// disturbance observer's update before it (its known force from the last command and the QP's
@@ -101,8 +111,111 @@ fn hierarchy_allocations_over_200_ticks() -> (usize, usize) {
     (COUNT.load(Ordering::SeqCst), settled)
 }
 
+/// A stepping trial on the plant, tick by tick as `wbc::lab::trial::run_trial` runs it: the
+/// biped pushed forward at 1.5 × its finite-push 0-step bound from 0.5 s for 0.1 s, the
+/// stepper's tick then the controller's counted (the plant's and the sensing's not). Returns
+/// the allocations on the ticks the active set settled and on those it did not, the number of
+/// each, the contact-switch ticks (the point count changed) and whether they all settled, and
+/// the steps taken.
+fn stepping_allocations() -> (usize, usize, usize, usize, usize, bool, usize) {
+    use wbc::lab::stepping::Stepper;
+    use wbc::lab::trial::{trial_plant, Strategy, TrialOptions};
+    let robot = robots::Robot::builtin("biped").unwrap();
+    let q0 = robot.standing_configuration();
+    let dt = 1e-3;
+    let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), dt).unwrap();
+    let dir = nalgebra::Vector2::new(1.0, 0.0);
+    let bound = wbc::lab::bounds::standing_bounds(&robot, &dir, 0.1).finite_push;
+    let opts = TrialOptions {
+        push_force: nalgebra::Vector3::new(1.5 * bound / 0.1, 0.0, 0.0),
+        push_start: 0.5,
+        strategy: Strategy::Step,
+        ..TrialOptions::default()
+    };
+    let mut plant = trial_plant(&robot, q0.as_slice(), &opts, dt).unwrap();
+    let mut stepper = Stepper::new(&mut ctrl, robot.step_limits().unwrap()).unwrap();
+    let feet: [Vec<usize>; 2] = [0, 1].map(|k| {
+        let prefix = format!("{}_", stepper.foot_name(k));
+        (0..plant.contact_points().len())
+            .filter(|&i| plant.contact_points()[i].name.starts_with(&prefix))
+            .collect()
+    });
+    let (mut on_active_set, mut on_clarabel, mut settled, mut unsettled) = (0, 0, 0, 0);
+    let (mut switches, mut switches_settled) = (0, true);
+    let mut points = ctrl.contacts().iter().map(|c| c.n_points()).sum::<usize>();
+    TRACE.store(std::env::var_os("ALLOC_TRACE").is_some(), Ordering::SeqCst);
+    for tick in 0..2500 {
+        let (q, v) = plant.sense();
+        let states = plant.contact_states();
+        let loads = [0, 1].map(|k| feet[k].iter().map(|&i| states[i].force.z).sum::<f64>());
+        COUNT.store(0, Ordering::SeqCst);
+        ARMED.store(tick >= 2, Ordering::SeqCst);
+        stepper.update(&mut ctrl, loads).unwrap();
+        let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+        ARMED.store(false, Ordering::SeqCst);
+        let n = COUNT.load(Ordering::SeqCst);
+        assert!(cmd.status.is_solved(), "tick {tick}: {:?}", cmd.status);
+        let active_set = cmd.stats.path == wbc::SolvePath::ActiveSet;
+        if cmd.forces.len() != points {
+            switches += 1;
+            switches_settled &= active_set;
+            points = cmd.forces.len();
+        }
+        if tick >= 2 {
+            if active_set {
+                (on_active_set, settled) = (on_active_set + n, settled + 1);
+            } else {
+                (on_clarabel, unsettled) = (on_clarabel + n, unsettled + 1);
+            }
+        }
+        let tau = cmd.tau.clone();
+        plant.step(tau.as_slice()).unwrap();
+        assert!(plant.fallen().is_none(), "fell at tick {tick}");
+    }
+    let steps = stepper.steps().len();
+    (
+        on_active_set,
+        on_clarabel,
+        settled,
+        unsettled,
+        switches,
+        switches_settled,
+        steps,
+    )
+}
+
+#[test]
+fn stepping_does_not_allocate() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    // The stepper breaks a foot's contact (its force ramp), restores its parked swing task,
+    // makes the contact again at touchdown (`Controller::restore_contact`), and the stacked
+    // problem takes back the buffers of the contact sets it has seen: nothing allocates on an
+    // active-set tick, the two contact switches included; a tick the active set leaves to
+    // clarabel adds clarabel's own per-solve allocation and no more (measured: 2 of 2,498 ticks
+    // go to clarabel).
+    let (n, n_clarabel, settled, unsettled, switches, switches_settled, steps) =
+        stepping_allocations();
+    assert_eq!(steps, 1, "one step");
+    assert_eq!(switches, 2, "lift-off and touchdown");
+    assert!(
+        switches_settled,
+        "the active set settles both contact switches"
+    );
+    assert!(settled >= 2490, "{settled} ticks settled");
+    assert_eq!(
+        n, 0,
+        "{n} allocations in {settled} active-set stepping ticks"
+    );
+    let floor = bare_clarabel_allocations_per_solve();
+    assert!(
+        n_clarabel <= unsettled * (floor + 1),
+        "{n_clarabel} allocations in {unsettled} clarabel ticks"
+    );
+}
+
 #[test]
 fn control_tick_does_not_allocate_after_the_first() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     // The active-set tick (the default path) allocates nothing at all, on one level and on a
     // strict hierarchy of three (each level its own active set).
     let (n, settled) = allocations_over_200_ticks(true);

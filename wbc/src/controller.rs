@@ -11,7 +11,7 @@ use crate::solvers::active_set::ActiveSet;
 use crate::solvers::conic::{ConicSolver, SolverOptions};
 use crate::solvers::{HqpSolver, SolveError, SolvePath, SolveReport};
 use dynamics::{compute_all_terms, Data, Model};
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DVector, Matrix3, Vector3};
 use std::time::{Duration, Instant};
 use tasks::{Contact, JointBounds, Task};
 
@@ -402,9 +402,29 @@ impl Controller {
             .add_contact(&self.model, contact, ramp_time)
     }
 
+    /// Makes a broken contact again by name, without allocating: holding `reference` (world
+    /// position and rotation of its frame; `None`: where the frame is at the next tick), its
+    /// force bounds ramping up from zero over `ramp_time` (at once when `ramp_time ≤ 0`).
+    /// A contact broken with [`Controller::remove_contact`] is kept for this (the last
+    /// [`crate::formulation::MAX_PARKED`]).
+    pub fn restore_contact(
+        &mut self,
+        name: &str,
+        reference: Option<(Vector3<f64>, Matrix3<f64>)>,
+        ramp_time: f64,
+    ) -> Result<(), ControlError> {
+        self.formulation.restore_contact(name, reference, ramp_time)
+    }
+
+    /// Brings back a task removed with [`Controller::remove_task`], with its weight and level,
+    /// without allocating.
+    pub fn restore_task(&mut self, name: &str) -> Result<(), ControlError> {
+        self.formulation.restore_task(name)
+    }
+
     /// Breaks a contact: its normal-force bound ramps to zero over `ramp_time`, from the force
-    /// each point carried in the last command, then it is removed. With `ramp_time = 0` it is
-    /// removed at once.
+    /// each point carried in the last command, then it is removed (and kept for
+    /// [`Controller::restore_contact`]). With `ramp_time = 0` it is removed at once.
     pub fn remove_contact(&mut self, name: &str, ramp_time: f64) -> Result<(), ControlError> {
         let (model, data) = (&self.model, &self.data);
         self.formulation

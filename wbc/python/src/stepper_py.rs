@@ -21,7 +21,7 @@ impl PyStepper {
     /// A stepper for `controller` with `robot`'s step limits (its `[stepping]` table, or the
     /// limits derived from its legs); `LabError` when the robot has no two feet to step with.
     #[new]
-    fn new(controller: &PyController, robot: &PyRobot) -> PyResult<Self> {
+    fn new(controller: &mut PyController, robot: &PyRobot) -> PyResult<Self> {
         let limits = robot.inner.step_limits().ok_or_else(|| {
             LabError::new_err(format!(
                 "robot '{}' has no step limits (a floating base with two feet, or a [stepping] \
@@ -29,7 +29,7 @@ impl PyStepper {
                 robot.inner.name
             ))
         })?;
-        let inner = Stepper::new(&controller.inner, limits).map_err(errors::control)?;
+        let inner = Stepper::new(&mut controller.inner, limits).map_err(errors::control)?;
         Ok(PyStepper { inner })
     }
 

@@ -4,13 +4,16 @@
 use super::{LevelRows, StackedProblem};
 use crate::error::ControlError;
 use dynamics::{Data, Model};
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use tasks::{ActuationBounds, Contact, JointBounds, Task, TaskContext};
 
 /// Most priority levels a formulation accepts.
 pub const MAX_LEVELS: usize = 8;
 /// Most contacts a formulation accepts.
 pub const MAX_CONTACTS: usize = 64;
+/// Most removed tasks and broken contacts kept for [`InverseDynamics::restore_task`] and
+/// [`InverseDynamics::restore_contact`] (each; the oldest goes beyond it).
+pub const MAX_PARKED: usize = 8;
 
 /// A weighted task at a priority level.
 pub struct TaskEntry {
@@ -26,6 +29,9 @@ pub struct TaskEntry {
 pub struct InverseDynamics {
     tasks: Vec<TaskEntry>,
     contacts: Vec<Contact>,
+    /// Removed tasks and broken contacts, kept so that restoring one allocates nothing.
+    parked_tasks: Vec<TaskEntry>,
+    parked_contacts: Vec<Contact>,
     actuation: ActuationBounds,
     level_optimum: [f64; MAX_LEVELS],
     /// Each level's solution q̈* (filled by [`InverseDynamics::record_optimum`]).
@@ -40,6 +46,8 @@ impl InverseDynamics {
         InverseDynamics {
             tasks: Vec::new(),
             contacts: Vec::new(),
+            parked_tasks: Vec::with_capacity(MAX_PARKED),
+            parked_contacts: Vec::with_capacity(MAX_PARKED),
             actuation: ActuationBounds::from_model(model),
             level_optimum: [0.0; MAX_LEVELS],
             level_qdd: vec![DVector::zeros(model.nv); MAX_LEVELS],
@@ -79,14 +87,33 @@ impl InverseDynamics {
         Ok(())
     }
 
-    /// Removes a task by name.
+    /// Removes a task by name (kept for [`InverseDynamics::restore_task`]).
     pub fn remove_task(&mut self, name: &str) -> Result<(), ControlError> {
         let i = self
             .tasks
             .iter()
             .position(|t| t.task.name() == name)
             .ok_or_else(|| ControlError::UnknownName(name.into()))?;
-        self.tasks.remove(i);
+        let kept = self.parked_tasks.iter().position(|t| t.task.name() == name);
+        let entry = self.tasks.remove(i);
+        park(&mut self.parked_tasks, entry, kept);
+        Ok(())
+    }
+
+    /// Brings back a removed task by name, with the weight and level it had, without
+    /// allocating (a task added and removed once can come and go in a real-time loop, like a
+    /// swing foot's).
+    pub fn restore_task(&mut self, name: &str) -> Result<(), ControlError> {
+        if self.tasks.iter().any(|t| t.task.name() == name) {
+            return Err(ControlError::DuplicateName(name.into()));
+        }
+        let i = self
+            .parked_tasks
+            .iter()
+            .position(|t| t.task.name() == name)
+            .ok_or_else(|| ControlError::UnknownName(name.into()))?;
+        let entry = self.parked_tasks.swap_remove(i);
+        self.tasks.push(entry);
         Ok(())
     }
 
@@ -126,6 +153,11 @@ impl InverseDynamics {
                 rate: 1.0 / ramp_time,
             };
         }
+        // Room for its break ramp's per-point forces (`remove_contact` then allocates nothing).
+        let n = contact.n_points();
+        contact
+            .ramp_from
+            .reserve(n.saturating_sub(contact.ramp_from.len()));
         self.contacts.push(contact);
         Ok(())
     }
@@ -147,26 +179,58 @@ impl InverseDynamics {
             .position(|c| c.name == name)
             .ok_or_else(|| ControlError::UnknownName(name.into()))?;
         if ramp_time <= 0.0 {
-            self.contacts.remove(i);
+            self.break_contact(i);
             return Ok(());
         }
         let first: usize = self.contacts[..i].iter().map(|c| c.n_points()).sum();
-        let c = &self.contacts[i];
-        let (normal, _, _) = c.normal_and_tangents(model, data);
-        let from: Vec<f64> = forces
-            .iter()
-            .skip(first)
-            .take(c.n_points())
-            .map(|f| f.dot(&normal).clamp(0.0, c.fmax))
-            .collect();
+        let (normal, _, _) = self.contacts[i].normal_and_tangents(model, data);
         let c = &mut self.contacts[i];
-        c.ramp_from = if from.len() == c.n_points() {
-            from
-        } else {
-            Vec::new()
-        };
+        let n = c.n_points();
+        c.ramp_from.clear();
+        if forces.len() >= first + n {
+            let fmax = c.fmax;
+            c.ramp_from.extend(
+                forces[first..first + n]
+                    .iter()
+                    .map(|f| f.dot(&normal).clamp(0.0, fmax)),
+            );
+        }
         c.ramp.rate = -c.ramp.scale.max(1e-9) / ramp_time;
         Ok(())
+    }
+
+    /// Makes a broken contact again by name ([`Contact::remake`]: holding `reference`, or the
+    /// frame's placement at the next tick when `None`; its force bounds ramping up over
+    /// `ramp_time`), without allocating.
+    pub fn restore_contact(
+        &mut self,
+        name: &str,
+        reference: Option<(Vector3<f64>, Matrix3<f64>)>,
+        ramp_time: f64,
+    ) -> Result<(), ControlError> {
+        if self.contacts.iter().any(|c| c.name == name) {
+            return Err(ControlError::DuplicateName(name.into()));
+        }
+        if self.contacts.len() >= MAX_CONTACTS {
+            return Err(ControlError::TooManyContacts(name.into()));
+        }
+        let i = self
+            .parked_contacts
+            .iter()
+            .position(|c| c.name == name)
+            .ok_or_else(|| ControlError::UnknownName(name.into()))?;
+        let mut contact = self.parked_contacts.swap_remove(i);
+        contact.remake(reference, ramp_time);
+        self.contacts.push(contact);
+        Ok(())
+    }
+
+    /// Removes contact i and keeps it for [`InverseDynamics::restore_contact`].
+    fn break_contact(&mut self, i: usize) {
+        let name = &self.contacts[i].name;
+        let kept = self.parked_contacts.iter().position(|c| &c.name == name);
+        let contact = self.contacts.remove(i);
+        park(&mut self.parked_contacts, contact, kept);
     }
 
     /// The external generalised force `τ_ext` (nv) the dynamics rows account for from the next
@@ -227,7 +291,14 @@ impl InverseDynamics {
     /// contact ramps (a finished break ramp removes its contact), updates every task, and writes
     /// the dynamics, the contacts, the torque and joint bounds and the force regulariser.
     pub fn compute(&mut self, model: &Model, data: &Data, tick: &TickInput) {
-        self.contacts.retain_mut(|c| !c.advance_ramp(tick.dt));
+        let mut i = 0;
+        while i < self.contacts.len() {
+            if self.contacts[i].advance_ramp(tick.dt) {
+                self.break_contact(i);
+            } else {
+                i += 1;
+            }
+        }
         let ctx = TaskContext {
             model,
             data,
@@ -420,4 +491,15 @@ fn fill_contacts(st: &mut StackedProblem, model: &Model, data: &Data, contacts: 
             p += 1;
         }
     }
+}
+
+/// Keeps `item` in `pool` (at most [`MAX_PARKED`]: the oldest goes first), replacing the kept
+/// one of the same name at `kept`. No allocation once the pool has its capacity.
+fn park<T>(pool: &mut Vec<T>, item: T, kept: Option<usize>) {
+    if let Some(i) = kept {
+        pool.remove(i);
+    } else if pool.len() >= MAX_PARKED {
+        pool.remove(0);
+    }
+    pool.push(item);
 }

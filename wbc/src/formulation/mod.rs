@@ -21,7 +21,9 @@ mod relaxation;
 mod stack;
 
 pub use feasibility::{Violation, FEASIBILITY_TOL};
-pub use inverse_dynamics::{InverseDynamics, TaskEntry, TickInput, MAX_CONTACTS, MAX_LEVELS};
+pub use inverse_dynamics::{
+    InverseDynamics, TaskEntry, TickInput, MAX_CONTACTS, MAX_LEVELS, MAX_PARKED,
+};
 pub use layout::DecisionLayout;
 pub use relaxation::{relaxed_rows, Relaxation, Relaxed, SLACK_TOL};
 pub use stack::{LevelRows, StackedProblem};

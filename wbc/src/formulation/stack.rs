@@ -50,9 +50,11 @@ pub struct StackedProblem {
     pub mass_matrix: DMatrix<f64>,
     /// Nonlinear effects `h = C(q, v) v + g(q)` (nv).
     pub nle: DVector<f64>,
-    /// Contact motion rows `J_c` (n_motion × nv), contacts in order.
+    /// Contact motion rows `J_c`, contacts in order: the first `layout.n_motion` rows (× nv;
+    /// the buffer keeps the most rows any contact set had, so a contact switch allocates
+    /// nothing).
     pub motion_jacobian: DMatrix<f64>,
-    /// Their right-hand side `r_c = −J̇_c v − k_d J_c v`.
+    /// Their right-hand side `r_c = −J̇_c v − k_d J_c v` (the first `layout.n_motion` entries).
     pub motion_rhs: DVector<f64>,
     /// The moving body (joint index) behind each motion row: the row is zero outside its
     /// supporting dofs.
@@ -93,6 +95,9 @@ pub struct StackedProblem {
     pub hierarchy: Vec<LevelRows>,
     /// The slack penalties, read when `layout.relaxed`.
     pub relaxation: Relaxation,
+    /// Point Jacobians of points gone, kept so that points coming back allocate nothing (see
+    /// [`StackedProblem::resize_contacts`]).
+    spare_points: Vec<DMatrix<f64>>,
 }
 
 impl StackedProblem {
@@ -127,6 +132,7 @@ impl StackedProblem {
             level: 0,
             hierarchy: Vec::new(),
             relaxation: Relaxation::default(),
+            spare_points: Vec::new(),
         }
     }
 
@@ -140,17 +146,37 @@ impl StackedProblem {
         &self.hierarchy[..self.level]
     }
 
-    /// Resizes the contact buffers for `np` points and `n_motion` motion rows (no allocation when
-    /// the shape is unchanged).
+    /// Resizes the contact buffers for `np` points and `n_motion` motion rows. No allocation
+    /// unless the contact set is larger than every one before: the motion rows are the first
+    /// `n_motion` of a buffer that only grows, and the Jacobians of points gone are kept aside
+    /// and taken back (a stepping robot goes from double to single support and back every
+    /// step).
     pub(crate) fn resize_contacts(&mut self, np: usize, n_motion: usize) {
         let nv = self.layout.nv;
-        if self.motion_jacobian.nrows() != n_motion {
+        if self.motion_jacobian.nrows() < n_motion {
             self.motion_jacobian = DMatrix::zeros(n_motion, nv);
             self.motion_rhs = DVector::zeros(n_motion);
-            self.motion_body.resize(n_motion, 0);
         }
+        self.motion_body.resize(n_motion, 0);
         if self.point_jacobians.len() != np {
-            self.point_jacobians.resize(np, DMatrix::zeros(3, nv));
+            while self.point_jacobians.len() > np {
+                if let Some(j) = self.point_jacobians.pop() {
+                    self.spare_points.push(j);
+                }
+            }
+            // Room to keep every Jacobian made aside, reserved when more are made (no later
+            // push allocates).
+            let made = np.max(self.point_jacobians.len() + self.spare_points.len());
+            if self.spare_points.capacity() < made {
+                self.spare_points.reserve(made - self.spare_points.len());
+            }
+            while self.point_jacobians.len() < np {
+                let j = self
+                    .spare_points
+                    .pop()
+                    .unwrap_or_else(|| DMatrix::zeros(3, nv));
+                self.point_jacobians.push(j);
+            }
             self.point_body.resize(np, 0);
             self.point_frames.resize(np, [Vector3::zeros(); 3]);
             self.mu.resize(np, 0.0);

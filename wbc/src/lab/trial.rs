@@ -355,7 +355,7 @@ pub fn run_trial(
     let mut watch = RecoveryWatch::new(&plant, opts.recovery);
     let mut stepping = match opts.strategy {
         Strategy::Ankle => None,
-        Strategy::Step => Some(StepperLoop::new(robot, &ctrl, &plant, opts.stepper)?),
+        Strategy::Step => Some(StepperLoop::new(robot, &mut ctrl, &plant, opts.stepper)?),
     };
     let mut end = TrialEnd::Completed;
     let push_tick = (opts.push_start / dt).round() as usize;
@@ -427,7 +427,7 @@ struct StepperLoop {
 impl StepperLoop {
     fn new(
         robot: &Robot,
-        ctrl: &Controller,
+        ctrl: &mut Controller,
         plant: &Simulator,
         settings: StepperSettings,
     ) -> Result<Self, LabError> {
@@ -439,8 +439,7 @@ impl StepperLoop {
                 robot.name
             ),
         })?;
-        let mut stepper = Stepper::new(ctrl, limits)?;
-        stepper.settings = settings;
+        let stepper = Stepper::with_settings(ctrl, limits, settings)?;
         let points = [0, 1].map(|k| {
             let prefix = format!("{}_", stepper.foot_name(k));
             (0..plant.contact_points().len())

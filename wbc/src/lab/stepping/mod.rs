@@ -39,10 +39,13 @@ use planner::{
 };
 use robots::StepLimits;
 use serde::Serialize;
+use std::sync::Arc;
 use swing::SwingTrajectory;
 use tasks::{Contact, FrameTask, VectorReference};
 
-/// The swing foot's task name.
+/// The swing tasks' name prefix: the task that swings the foot of contact `C` is
+/// `swing_foot_C` (one per foot, made at its first lift-off and then removed and restored by
+/// name, [`Controller::restore_task`], so that a step allocates nothing).
 pub const SWING_TASK: &str = "swing_foot";
 
 /// How the stepper decides and moves (defaults measured on the built-in biped; see the README's
@@ -98,11 +101,14 @@ impl Default for StepperSettings {
     }
 }
 
+/// Step records kept without allocating (more allocate).
+const STEP_RECORDS: usize = 16;
+
 /// One step taken (`steps` in `wbc balance --json`).
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct StepRecord {
     /// The stepping contact.
-    pub foot: String,
+    pub foot: Arc<str>,
     /// When the contact was gone (s).
     pub liftoff_s: f64,
     /// When the foot was sensed on the ground (s); `None`: it never landed.
@@ -217,6 +223,10 @@ pub const WEIGHT_SHIFT_TIME: f64 = 1.0;
 struct Foot {
     contact: Contact,
     centre: Vector3<f64>,
+    /// The contact's name, shared with the step records without allocating.
+    name: Arc<str>,
+    /// Its swing task's name (`SWING_TASK` + `_` + contact).
+    swing_task: String,
 }
 
 /// Reactive stepping beside a controller (see the module documentation).
@@ -242,8 +252,21 @@ pub struct Stepper {
 }
 
 impl Stepper {
+    /// A stepper for `ctrl`'s two feet named by `limits.feet` (contacts of the controller now),
+    /// with the default settings ([`Stepper::with_settings`]).
+    pub fn new(ctrl: &mut Controller, limits: StepLimits) -> Result<Stepper, ControlError> {
+        Stepper::with_settings(ctrl, limits, StepperSettings::default())
+    }
+
     /// A stepper for `ctrl`'s two feet named by `limits.feet` (contacts of the controller now).
-    pub fn new(ctrl: &Controller, limits: StepLimits) -> Result<Stepper, ControlError> {
+    /// Each foot's swing task ([`SWING_TASK`]) is made here, with `settings.swing_kp` and
+    /// `swing_weight`, and kept removed until its lift-off restores it: after this, stepping
+    /// allocates nothing.
+    pub fn with_settings(
+        ctrl: &mut Controller,
+        limits: StepLimits,
+        settings: StepperSettings,
+    ) -> Result<Stepper, ControlError> {
         let foot = |name: &str| -> Result<Foot, ControlError> {
             let c = ctrl
                 .contacts()
@@ -254,15 +277,20 @@ impl Stepper {
             let centre = pts.iter().sum::<Vector3<f64>>() / pts.len().max(1) as f64;
             let mut contact = c.clone();
             contact.reference = None;
-            Ok(Foot { contact, centre })
+            Ok(Foot {
+                name: Arc::from(name),
+                swing_task: format!("{SWING_TASK}_{name}"),
+                contact,
+                centre,
+            })
         };
         let feet = [foot(&limits.feet[0])?, foot(&limits.feet[1])?];
-        Ok(Stepper {
-            settings: StepperSettings::default(),
+        let stepper = Stepper {
+            settings,
             feet,
             limits,
             phase: Phase::Standing,
-            steps: Vec::new(),
+            steps: Vec::with_capacity(STEP_RECORDS),
             swing: None,
             landing: None,
             mass: ctrl.model().total_mass(),
@@ -275,7 +303,30 @@ impl Stepper {
             capture: None,
             reach: Vec::with_capacity(planner::REACH_SAMPLES + 1),
             capture_point: Vector2::zeros(),
-        })
+        };
+        for foot in 0..2 {
+            stepper.make_swing_task(ctrl, foot)?;
+            ctrl.remove_task(&stepper.feet[foot].swing_task)?;
+        }
+        Ok(stepper)
+    }
+
+    /// Adds foot `foot`'s swing task, holding the foot where it is (SE(3), `swing_kp` with
+    /// critical damping, `swing_weight`).
+    fn make_swing_task(&self, ctrl: &mut Controller, foot: usize) -> Result<(), ControlError> {
+        let frame = self.feet[foot].contact.frame;
+        let m = dynamics::kinematics::frame_placement_of(ctrl.model(), ctrl.data(), frame);
+        let mut task = FrameTask::new(
+            &self.feet[foot].swing_task,
+            ctrl.model(),
+            frame,
+            [true; 6],
+            m.translation,
+            m.rotation,
+            self.settings.swing_kp,
+        );
+        task.kd = 2.0 * self.settings.swing_kp.sqrt();
+        ctrl.add_task(Box::new(task), self.settings.swing_weight)
     }
 
     /// The steps taken so far.
@@ -520,11 +571,7 @@ impl Stepper {
             return Ok(());
         }
         self.end_capture(ctrl)?;
-        let (name, ramp) = (
-            self.feet[foot].contact.name.clone(),
-            self.limits.unload_time,
-        );
-        ctrl.remove_contact(&name, ramp)?;
+        ctrl.remove_contact(&self.feet[foot].contact.name, self.limits.unload_time)?;
         self.phase = Phase::Unloading { foot };
         Ok(())
     }
@@ -609,19 +656,27 @@ impl Stepper {
             m.translation,
             flat,
         ));
-        let mut task = FrameTask::new(
-            SWING_TASK,
-            ctrl.model(),
-            frame,
-            [true; 6],
-            m.translation,
-            m.rotation,
-            self.settings.swing_kp,
-        );
-        task.kd = 2.0 * self.settings.swing_kp.sqrt();
-        ctrl.add_task(Box::new(task), self.settings.swing_weight)?;
+        let name = &self.feet[foot].swing_task;
+        if ctrl.tasks().iter().any(|e| e.task.name() == name) {
+            return Err(ControlError::DuplicateName(name.clone()));
+        }
+        if ctrl.restore_task(name).is_ok() {
+            // The foot's swing task from an earlier step: held where the foot is now.
+            let r = &mut self.frame_reference;
+            let theta = dynamics::spatial::log3(&m.rotation);
+            for k in 0..3 {
+                r.position[k] = m.translation[k];
+                r.position[k + 3] = theta[k];
+            }
+            r.velocity.fill(0.0);
+            r.acceleration.fill(0.0);
+            ctrl.set_reference(name, &self.frame_reference)?;
+        } else {
+            // The controller no longer keeps it (more tasks removed since): made again.
+            self.make_swing_task(ctrl, foot)?;
+        }
         self.steps.push(StepRecord {
-            foot: self.feet[foot].contact.name.clone(),
+            foot: Arc::clone(&self.feet[foot].name),
             liftoff_s: t,
             touchdown_s: None,
             planned_xy: [c_swing.x, c_swing.y],
@@ -688,7 +743,7 @@ impl Stepper {
             r.velocity[k] = v[k];
             r.acceleration[k] = a[k];
         }
-        ctrl.set_reference(SWING_TASK, &self.frame_reference)
+        ctrl.set_reference(&self.feet[foot].swing_task, &self.frame_reference)
     }
 
     /// The foot is on the ground: its contact is made where it is, with the loading ramp, and
@@ -700,16 +755,26 @@ impl Stepper {
         com_height: f64,
     ) -> Result<(), ControlError> {
         let t = ctrl.time();
-        ctrl.remove_task(SWING_TASK)?;
+        ctrl.remove_task(&self.feet[foot].swing_task)?;
         // The contact holds the sole where it landed, flat: a sole that touches down on an edge
-        // is brought onto its face by the contact's own stiffness.
-        let mut contact = self.feet[foot].contact.clone();
+        // is brought onto its face by the contact's own stiffness. It is the contact broken at
+        // lift-off, made again (no allocation); a controller that no longer keeps it gets the
+        // stepper's copy.
+        let contact = &self.feet[foot].contact;
         let m = dynamics::kinematics::frame_placement_of(ctrl.model(), ctrl.data(), contact.frame);
-        contact.reference = Some((
+        let reference = Some((
             m.translation,
             flat_rotation(&m.rotation, &contact.local_axes[0]),
         ));
-        ctrl.add_contact(contact, self.limits.load_time)?;
+        let ramp = self.limits.load_time;
+        if ctrl
+            .restore_contact(&contact.name, reference, ramp)
+            .is_err()
+        {
+            let mut contact = contact.clone();
+            contact.reference = reference;
+            ctrl.add_contact(contact, ramp)?;
+        }
         self.polygon.clear();
         let (c_swing, _) = self.sole(ctrl, foot);
         let (c_stance, _) = self.sole(ctrl, 1 - foot);
