@@ -1,11 +1,17 @@
 //! Criterion benchmarks of one control tick (dynamics update + assembly + solve) on the built-in
 //! biped and on Talos (TSID's balance problem: two sole contacts, CoM, posture, torso), over the
 //! states of a push-recovery trial replayed in order (what a control loop sees; TSID's script times
-//! the same kind of trial), with the active set (the default) and with clarabel alone; and over
-//! independent random perturbed states (a stress set).
+//! the same kind of trial), with the active set (the default) and with clarabel alone; over
+//! independent random perturbed states (a stress set); the same trial's states with the default
+//! tasks split into three strict levels; and the biped's live stepping trial (a forward push of
+//! 1.5 × the 0-step bound, contact switches included; the stepper's tick and the controller's
+//! timed, the plant's not). `wbc bench-tick` times the same sets from the command line.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use std::time::{Duration, Instant};
 use wbc::lab::states::{push_trial_states, random_standing_states};
+use wbc::lab::stepping::Stepper;
+use wbc::lab::trial::{trial_plant, Strategy, TrialOptions};
 
 fn bench(c: &mut Criterion) {
     for (name, push) in [("biped", 120.0), ("talos", 100.0)] {
@@ -18,6 +24,22 @@ fn bench(c: &mut Criterion) {
             ),
             ("random", random_standing_states(&robot, 64, 2).unwrap()),
         ];
+        let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+        wbc::lab::tick_bench::split_into_three_levels(&mut ctrl);
+        let states = &sets[0].1;
+        ctrl.step(states[0].0.as_slice(), states[0].1.as_slice())
+            .unwrap();
+        let mut k = 0;
+        c.bench_function(
+            &format!("tick/{name}/closed_loop_3_levels/active_set"),
+            |b| {
+                b.iter(|| {
+                    let (q, v) = &states[k % states.len()];
+                    k += 1;
+                    ctrl.step(q.as_slice(), v.as_slice()).unwrap().status
+                })
+            },
+        );
         for (set, states) in &sets {
             for (path, active_set) in [("active_set", true), ("clarabel", false)] {
                 let mut ctrl =
@@ -38,5 +60,55 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+/// The biped's stepping trial, restarted every 3 s: the time of `iters` ticks of the stepper and
+/// the controller.
+fn stepping_ticks(iters: u64) -> Duration {
+    let robot = robots::Robot::builtin("biped").unwrap();
+    let q0 = robot.standing_configuration();
+    let dir = nalgebra::Vector2::new(1.0, 0.0);
+    let bound = wbc::lab::bounds::standing_bounds(&robot, &dir, 0.1).finite_push;
+    let opts = TrialOptions {
+        push_force: nalgebra::Vector3::new(1.5 * bound / 0.1, 0.0, 0.0),
+        push_start: 0.5,
+        strategy: Strategy::Step,
+        ..TrialOptions::default()
+    };
+    let mut total = Duration::ZERO;
+    let mut done = 0;
+    while done < iters {
+        let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+        let mut plant = trial_plant(&robot, q0.as_slice(), &opts, 1e-3).unwrap();
+        let mut stepper = Stepper::new(&mut ctrl, robot.step_limits().unwrap()).unwrap();
+        let feet: [Vec<usize>; 2] = [0, 1].map(|k| {
+            let prefix = format!("{}_", stepper.foot_name(k));
+            (0..plant.contact_points().len())
+                .filter(|&i| plant.contact_points()[i].name.starts_with(&prefix))
+                .collect()
+        });
+        for _ in 0..3000 {
+            if done == iters {
+                break;
+            }
+            let (q, v) = plant.sense();
+            let states = plant.contact_states();
+            let loads = [0, 1].map(|k| feet[k].iter().map(|&i| states[i].force.z).sum::<f64>());
+            let t = Instant::now();
+            stepper.update(&mut ctrl, loads).unwrap();
+            ctrl.step(q.as_slice(), v.as_slice()).unwrap();
+            total += t.elapsed();
+            let tau = ctrl.command().tau.clone();
+            done += 1;
+            plant.step(tau.as_slice()).unwrap();
+        }
+    }
+    total
+}
+
+fn bench_stepping(c: &mut Criterion) {
+    c.bench_function("tick/biped/stepping/active_set", |b| {
+        b.iter_custom(stepping_ticks)
+    });
+}
+
+criterion_group!(benches, bench, bench_stepping);
 criterion_main!(benches);
