@@ -1,11 +1,12 @@
 //! Reactive stepping in the closed loop (`wbc::lab::stepping`): pushes beyond the ankle
 //! strategy's reach recovered by a step, on the built-in biped (derived step limits) and on
-//! Talos (its config's `[stepping]` table); a push the ankle holds is not stepped on; every
+//! Talos (its config's `[stepping]` table); a second push during the swing moves the landing
+//! and is recovered (step adjustment); a push the ankle holds is not stepped on; every
 //! tick of a stepping trial solves; the recording shows the footsteps.
 
 use nalgebra::{Vector2, Vector3};
 use robots::Robot;
-use wbc::lab::trial::{run_trial, Strategy, TrialOptions, TrialSummary};
+use wbc::lab::trial::{run_trial, LaterPush, Strategy, TrialOptions, TrialSummary};
 
 /// A 0.1 s push through the CoM at `angle_deg` of `ratio` times the direction's finite-push
 /// 0-step bound, from 0.5 s, judged 3 s after it ends.
@@ -75,6 +76,46 @@ fn beyond_the_ankles_bound_the_biped_recovers_forward_and_backward_by_one_step()
         assert!(ankle.steps.is_empty());
         assert_one_step_recovery(&push(&biped, angle, 1.5, Strategy::Step), 0);
     }
+}
+
+#[test]
+fn a_push_during_the_swing_moves_the_landing_and_the_robot_recovers() {
+    // Step adjustment: the landing is re-planned every tick from the measured capture point,
+    // so a second push during the swing (0.4 of the 0.05 s side bound towards the swing foot's
+    // side, from 0.65 s: the foot lifts off at about 0.56 s and lands at about 0.86 s) moves
+    // where the foot lands, and the step still recovers the robot.
+    let biped = Robot::builtin("biped").unwrap();
+    let bound = wbc::lab::bounds::standing_bounds(&biped, &Vector2::x(), 0.1).finite_push;
+    let trial = |later_pushes: Vec<LaterPush>| {
+        let opts = TrialOptions {
+            push_force: Vector3::new(1.5 * bound / 0.1, 0.0, 0.0),
+            push_start: 0.5,
+            duration: 3.6,
+            strategy: Strategy::Step,
+            later_pushes,
+            ..TrialOptions::default()
+        };
+        run_trial(&biped, &opts, None).unwrap()
+    };
+    let plain = trial(Vec::new());
+    let side = wbc::lab::bounds::standing_bounds(&biped, &Vector2::y(), 0.05).finite_push;
+    let pushed = trial(vec![LaterPush {
+        force: Vector3::new(0.0, -0.4 * side / 0.05, 0.0),
+        start: 0.65,
+        duration: 0.05,
+    }]);
+    let landed = |s: &TrialSummary| s.steps[0].landed_xy.expect("the step landed");
+    assert_one_step_recovery(&plain, 0);
+    assert_one_step_recovery(&pushed, 0);
+    let (a, b) = (landed(&plain), landed(&pushed));
+    // The right foot swings (y < 0); the capture point runs towards −y after the second push,
+    // and the foot lands further out (measured: 11 cm, from y = −0.096 to −0.207 m).
+    assert!(a[1] < 0.0, "the right foot steps");
+    let moved = b[1] - a[1];
+    assert!(
+        moved < -0.02,
+        "the landing moved {moved} m along the second push"
+    );
 }
 
 #[test]

@@ -56,6 +56,19 @@ pub struct TrialOptions {
     pub strategy: Strategy,
     /// The stepper's settings (with [`Strategy::Step`]).
     pub stepper: StepperSettings,
+    /// Pushes after the first, on the same point (a push during a step tests step adjustment).
+    pub later_pushes: Vec<LaterPush>,
+}
+
+/// A further push of a trial, on the first push's point ([`TrialOptions::later_pushes`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LaterPush {
+    /// Force (N, world).
+    pub force: Vector3<f64>,
+    /// Start (s).
+    pub start: f64,
+    /// Duration (s).
+    pub duration: f64,
 }
 
 /// How a trial recovers.
@@ -108,6 +121,7 @@ impl Default for TrialOptions {
             observer_gain: Some(crate::estimation::DEFAULT_OBSERVER_GAIN),
             strategy: Strategy::Ankle,
             stepper: StepperSettings::default(),
+            later_pushes: Vec::new(),
         }
     }
 }
@@ -320,6 +334,15 @@ pub fn trial_plant(
         start: opts.push_start,
         duration: opts.push_duration,
     });
+    for p in &opts.later_pushes {
+        plant.add_push(Push {
+            body,
+            point,
+            force: p.force,
+            start: p.start,
+            duration: p.duration,
+        });
+    }
     Ok(plant)
 }
 
