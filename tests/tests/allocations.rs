@@ -113,13 +113,13 @@ fn hierarchy_allocations_over_200_ticks() -> (usize, usize) {
 
 /// A stepping trial on the plant, tick by tick as `wbc::lab::trial::run_trial` runs it: the
 /// biped pushed forward at 1.5 × its finite-push 0-step bound from 0.5 s for 0.1 s, the
-/// stepper's tick then the controller's counted (the plant's and the sensing's not). Returns
-/// the allocations on the ticks the active set settled and on those it did not, the number of
+/// stepper's tick (`StepperLoop::update`: the feet's loads from the plant, then the stepper) and
+/// the controller's counted (the plant's step and `sense()`, which returns new vectors, not).
+/// Returns the allocations on the ticks the active set settled and on those it did not, the number of
 /// each, the contact-switch ticks (the point count changed) and whether they all settled, and
 /// the steps taken.
 fn stepping_allocations() -> (usize, usize, usize, usize, usize, bool, usize) {
-    use wbc::lab::stepping::Stepper;
-    use wbc::lab::trial::{trial_plant, Strategy, TrialOptions};
+    use wbc::lab::trial::{trial_plant, StepperLoop, Strategy, TrialOptions};
     let robot = robots::Robot::builtin("biped").unwrap();
     let q0 = robot.standing_configuration();
     let dt = 1e-3;
@@ -133,24 +133,16 @@ fn stepping_allocations() -> (usize, usize, usize, usize, usize, bool, usize) {
         ..TrialOptions::default()
     };
     let mut plant = trial_plant(&robot, q0.as_slice(), &opts, dt).unwrap();
-    let mut stepper = Stepper::new(&mut ctrl, robot.step_limits().unwrap()).unwrap();
-    let feet: [Vec<usize>; 2] = [0, 1].map(|k| {
-        let prefix = format!("{}_", stepper.foot_name(k));
-        (0..plant.contact_points().len())
-            .filter(|&i| plant.contact_points()[i].name.starts_with(&prefix))
-            .collect()
-    });
+    let mut stepping = StepperLoop::new(&robot, &mut ctrl, &plant, opts.stepper).unwrap();
     let (mut on_active_set, mut on_clarabel, mut settled, mut unsettled) = (0, 0, 0, 0);
     let (mut switches, mut switches_settled) = (0, true);
     let mut points = ctrl.contacts().iter().map(|c| c.n_points()).sum::<usize>();
     TRACE.store(std::env::var_os("ALLOC_TRACE").is_some(), Ordering::SeqCst);
     for tick in 0..2500 {
         let (q, v) = plant.sense();
-        let states = plant.contact_states();
-        let loads = [0, 1].map(|k| feet[k].iter().map(|&i| states[i].force.z).sum::<f64>());
         COUNT.store(0, Ordering::SeqCst);
         ARMED.store(tick >= 2, Ordering::SeqCst);
-        stepper.update(&mut ctrl, loads).unwrap();
+        stepping.update(&mut ctrl, &plant).unwrap();
         let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
         ARMED.store(false, Ordering::SeqCst);
         let n = COUNT.load(Ordering::SeqCst);
@@ -172,7 +164,7 @@ fn stepping_allocations() -> (usize, usize, usize, usize, usize, bool, usize) {
         plant.step(tau.as_slice()).unwrap();
         assert!(plant.fallen().is_none(), "fell at tick {tick}");
     }
-    let steps = stepper.steps().len();
+    let steps = stepping.stepper().steps().len();
     (
         on_active_set,
         on_clarabel,

@@ -10,8 +10,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::time::{Duration, Instant};
 use wbc::lab::states::{push_trial_states, random_standing_states};
-use wbc::lab::stepping::Stepper;
-use wbc::lab::trial::{trial_plant, Strategy, TrialOptions};
+use wbc::lab::trial::{trial_plant, StepperLoop, Strategy, TrialOptions};
 
 fn bench(c: &mut Criterion) {
     for (name, push) in [("biped", 120.0), ("talos", 100.0)] {
@@ -78,22 +77,14 @@ fn stepping_ticks(iters: u64) -> Duration {
     while done < iters {
         let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
         let mut plant = trial_plant(&robot, q0.as_slice(), &opts, 1e-3).unwrap();
-        let mut stepper = Stepper::new(&mut ctrl, robot.step_limits().unwrap()).unwrap();
-        let feet: [Vec<usize>; 2] = [0, 1].map(|k| {
-            let prefix = format!("{}_", stepper.foot_name(k));
-            (0..plant.contact_points().len())
-                .filter(|&i| plant.contact_points()[i].name.starts_with(&prefix))
-                .collect()
-        });
+        let mut stepping = StepperLoop::new(&robot, &mut ctrl, &plant, opts.stepper).unwrap();
         for _ in 0..3000 {
             if done == iters {
                 break;
             }
             let (q, v) = plant.sense();
-            let states = plant.contact_states();
-            let loads = [0, 1].map(|k| feet[k].iter().map(|&i| states[i].force.z).sum::<f64>());
             let t = Instant::now();
-            stepper.update(&mut ctrl, loads).unwrap();
+            stepping.update(&mut ctrl, &plant).unwrap();
             ctrl.step(q.as_slice(), v.as_slice()).unwrap();
             total += t.elapsed();
             let tau = ctrl.command().tau.clone();

@@ -441,14 +441,17 @@ pub fn run_trial(
     ))
 }
 
-/// The stepper of a trial and the plant contact points of its two feet (its force sensing).
-struct StepperLoop {
+/// The stepper of a trial and the plant contact points of its two feet (its force sensing):
+/// what [`run_trial`] runs before each controller tick, for loops of one's own on the plant.
+pub struct StepperLoop {
     stepper: Stepper,
     points: [Vec<usize>; 2],
 }
 
 impl StepperLoop {
-    fn new(
+    /// A stepper for `ctrl` with `robot`'s step limits (an error naming `--strategy` when it has
+    /// none), reading the feet's loads from `plant`'s contact points of the two feet.
+    pub fn new(
         robot: &Robot,
         ctrl: &mut Controller,
         plant: &Simulator,
@@ -472,8 +475,13 @@ impl StepperLoop {
         Ok(StepperLoop { stepper, points })
     }
 
-    /// The feet's sensed normal forces, then the stepper's tick.
-    fn update(&mut self, ctrl: &mut Controller, plant: &Simulator) -> Result<(), LabError> {
+    /// The stepper.
+    pub fn stepper(&self) -> &Stepper {
+        &self.stepper
+    }
+
+    /// The feet's sensed normal forces, then the stepper's tick (no allocation).
+    pub fn update(&mut self, ctrl: &mut Controller, plant: &Simulator) -> Result<(), LabError> {
         let states = plant.contact_states();
         let loads = [0, 1].map(|k| self.points[k].iter().map(|&i| states[i].force.z).sum());
         self.stepper.update(ctrl, loads)?;

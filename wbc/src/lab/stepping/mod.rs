@@ -657,9 +657,6 @@ impl Stepper {
             flat,
         ));
         let name = &self.feet[foot].swing_task;
-        if ctrl.tasks().iter().any(|e| e.task.name() == name) {
-            return Err(ControlError::DuplicateName(name.clone()));
-        }
         if ctrl.restore_task(name).is_ok() {
             // The foot's swing task from an earlier step: held where the foot is now.
             let r = &mut self.frame_reference;
@@ -672,7 +669,8 @@ impl Stepper {
             r.acceleration.fill(0.0);
             ctrl.set_reference(name, &self.frame_reference)?;
         } else {
-            // The controller no longer keeps it (more tasks removed since): made again.
+            // The controller no longer keeps it (more tasks removed since): made again (an
+            // active task of that name makes `add_task` fail with `DuplicateName`).
             self.make_swing_task(ctrl, foot)?;
         }
         self.steps.push(StepRecord {
