@@ -300,20 +300,22 @@ impl Contact {
     /// Adds the flattening cost of a rolling contact to a level's cost `½ xᵀH x + gᵀx` (q̈ block):
     /// for each free axis `a` of the last [`Contact::update`], `½ w (aᵀJ_ang q̈ − b_a)²` with `b_a`
     /// the flat contact's demand on that axis ([`Contact::roll_weight`]). Nothing while flat.
+    /// Like [`crate::Task::add_to_cost`], it writes H's lower triangle only.
     pub fn add_roll_cost(&self, h: &mut nalgebra::DMatrix<f64>, g: &mut nalgebra::DVector<f64>) {
         let w = self.roll_weight;
         for (a, b) in self.free_axes.iter().zip(self.free_targets) {
             let Some(a) = a else { continue };
             let row =
                 |c: usize| a.x * self.jac[(3, c)] + a.y * self.jac[(4, c)] + a.z * self.jac[(5, c)];
-            for i in 0..self.jac.ncols() {
-                let ai = w * row(i);
-                if ai == 0.0 {
+            // The lower triangle, as `Task::add_to_cost` (the caller mirrors it).
+            for j in 0..self.jac.ncols() {
+                let aj = w * row(j);
+                if aj == 0.0 {
                     continue;
                 }
-                g[i] -= ai * b;
-                for j in 0..self.jac.ncols() {
-                    h[(i, j)] += ai * row(j);
+                g[j] -= aj * b;
+                for i in j..self.jac.ncols() {
+                    h[(i, j)] += aj * row(i);
                 }
             }
         }

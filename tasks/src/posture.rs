@@ -62,6 +62,16 @@ impl Task for PostureTask {
     fn set_reference(&mut self, reference: &VectorReference) -> bool {
         self.reference.assign(reference)
     }
+    /// `A` selects the actuated joints, so `A q̈ − b` is `q̈_a − b`.
+    fn residual_squared(&self, qdd: &[f64]) -> f64 {
+        let q = &qdd[self.offset..];
+        self.rows
+            .b
+            .iter()
+            .zip(q)
+            .map(|(b, q)| (q - b) * (q - b))
+            .sum()
+    }
     /// `A` selects the actuated joints, so `w AᵀA` is `w` on their diagonal entries.
     fn add_to_cost(&self, weight: f64, h: &mut DMatrix<f64>, g: &mut DVector<f64>) {
         for (i, b) in self.rows.b.iter().enumerate() {

@@ -49,22 +49,45 @@ pub trait Task: Send {
     fn error(&self) -> &DVector<f64> {
         &self.rows().error
     }
+    /// `‖A q̈ − b‖²`, the task's unweighted squared residual at `qdd` (nv entries). The default
+    /// takes A's rows (every `dim`-th entry of its column-major storage); a task with more
+    /// structure (a selection matrix) computes it directly.
+    fn residual_squared(&self, qdd: &[f64]) -> f64 {
+        let (a, b) = (self.matrix(), self.vector());
+        let dim = a.nrows();
+        let mut s = 0.0;
+        for (r, br) in b.iter().enumerate() {
+            let row = a.as_slice()[r..].iter().step_by(dim);
+            let e = row.zip(qdd).map(|(x, q)| x * q).sum::<f64>() - br;
+            s += e * e;
+        }
+        s
+    }
     /// Adds the task's weighted least-squares terms to a cost over q̈,
-    /// `½ w ‖A q̈ − b‖² = ½ q̈ᵀ(w AᵀA)q̈ − (w Aᵀb)ᵀq̈ + const`: `H += w AᵀA`, `g −= w Aᵀb`. The
-    /// default adds one rank-1 term `w aᵣaᵣᵀ` per row over the row's nonzero columns (a frame or
-    /// CoM Jacobian row is zero outside the joints that move it); a task with more structure (a
-    /// selection matrix) adds its terms directly.
+    /// `½ w ‖A q̈ − b‖² = ½ q̈ᵀ(w AᵀA)q̈ − (w Aᵀb)ᵀq̈ + const`: `g −= w Aᵀb`, and `H += w AᵀA` on
+    /// H's **lower triangle** (entries `(i, j)` with `i ≥ j`). The upper triangle is left to the
+    /// caller, which fills it by symmetry once every term is in (the formulation does): a task
+    /// need not write it, and one that does is overwritten.
+    ///
+    /// The default adds row r's term `w a_{rj} a_{ri}` to the entries `(i, j)`, `i ≥ j`, of each
+    /// column j whose `a_{rj}` is nonzero (a frame or CoM Jacobian row is zero outside the joints
+    /// that move it): the lower part of a column, contiguous in H's column-major storage. A task
+    /// with more structure (a selection matrix) adds its terms directly.
     fn add_to_cost(&self, weight: f64, h: &mut DMatrix<f64>, g: &mut DVector<f64>) {
         let (a, b) = (self.matrix(), self.vector());
-        for r in 0..a.nrows() {
-            for i in 0..a.ncols() {
-                let ai = weight * a[(r, i)];
-                if ai == 0.0 {
+        let (dim, n) = (a.nrows(), a.ncols());
+        let a = a.as_slice();
+        let h = h.as_mut_slice();
+        for r in 0..dim {
+            let row = |i: usize| a[i * dim + r];
+            for j in 0..n {
+                let wj = weight * row(j);
+                if wj == 0.0 {
                     continue;
                 }
-                g[i] -= ai * b[r];
-                for j in 0..a.ncols() {
-                    h[(i, j)] += ai * a[(r, j)];
+                g[j] -= wj * b[r];
+                for (i, hij) in h[j * n + j..(j + 1) * n].iter_mut().enumerate() {
+                    *hij += wj * row(j + i);
                 }
             }
         }

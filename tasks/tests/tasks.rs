@@ -29,7 +29,8 @@ fn perturbed_state(
 #[test]
 fn structured_cost_terms_equal_the_generic_formula() {
     // Each task's `add_to_cost` (a diagonal for the posture, sparse rank-1 rows for the others)
-    // must add exactly w AᵀA and −w Aᵀb.
+    // must add exactly w AᵀA to H's lower triangle (the upper one is the caller's) and −w Aᵀb;
+    // each `residual_squared` (a selection for the posture) must be ‖A q̈ − b‖².
     let robot = biped();
     let model = &robot.model;
     let q0 = robot.standing_configuration();
@@ -68,13 +69,22 @@ fn structured_cost_terms_equal_the_generic_formula() {
         let h_ref = h0 + a.transpose() * a * w;
         let g_ref = g0 - a.transpose() * b * w;
         assert!(
-            (h - &h_ref).amax() <= 1e-12 * h_ref.amax(),
+            (h.lower_triangle() - h_ref.lower_triangle()).amax() <= 1e-12 * h_ref.amax(),
             "{}",
             task.name()
         );
         assert!(
             (g - &g_ref).amax() <= 1e-12 * g_ref.amax().max(1.0),
             "{}",
+            task.name()
+        );
+        // And `residual_squared` is ‖A q̈ − b‖².
+        let qdd = DVector::from_fn(model.nv, |i, _| (i as f64 * 0.37).sin());
+        let r_ref = (a * &qdd - b).norm_squared();
+        let r = task.residual_squared(qdd.as_slice());
+        assert!(
+            (r - r_ref).abs() <= 1e-12 * r_ref.max(1.0),
+            "{}: {r} against {r_ref}",
             task.name()
         );
     }
@@ -401,6 +411,9 @@ fn a_sole_rolled_onto_its_front_edge_is_held_at_the_edge_and_free_to_roll_about_
     let mut h = nalgebra::DMatrix::zeros(model.nv, model.nv);
     let mut g = DVector::zeros(model.nv);
     contact.add_roll_cost(&mut h, &mut g);
+    // It writes H's lower triangle (as `Task::add_to_cost`): the whole H by symmetry.
+    let mut h = h.lower_triangle();
+    h.fill_upper_triangle_with_lower_triangle();
     let quad = v.dot(&(&h * &v));
     let expected = contact.roll_weight * a.dot(&omega).powi(2);
     assert!(

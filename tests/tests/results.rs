@@ -81,14 +81,19 @@ fn a_capture_point_just_outside_the_polygon_survives_2_5_s_but_does_not_recover(
     assert_eq!(d.angle_deg, 90.0);
     // The smallest impulse found not to recover, within 0.3 % of the largest that does.
     assert!(d.fell_ns - d.survived_ns < 0.01 * d.bound_ns, "{d:?}");
-    let mut trial = direction_trial(d.angle_deg, d.fell_ns, &opts);
+    // 0.6 % above the smallest impulse that did not recover. At that impulse itself the outcome
+    // is the knife edge's, decided by rounding: after a change of the kernels' summation order
+    // its trial was still moving 3 s after the push (not recovered by the sweep's criterion) but
+    // at rest after 6 s. Measured from 1.003 to 1.01 × it: every fact below holds (the capture
+    // point 0.26–0.62 m outside at 2.5 s, fallen at 2.5–2.9 s); 1.02 × falls before 2.5 s.
+    let mut trial = direction_trial(d.angle_deg, 1.006 * d.fell_ns, &opts);
     trial.duration = 2.5;
     let short = run_trial(&robot, &trial, None).unwrap();
     assert!(short.survived, "{short:?}");
     assert_eq!(short.recovered, None, "2.5 s is too short to judge");
-    // The capture point reached the polygon's edge and sits on it, diverging slowly enough not to
-    // fall by 2.5 s (pushed through the CoM it is 0.9 mm inside at 2.5 s; pushed at the torso
-    // frame's origin, whose moment the bound does not count, it was already outside).
+    // The capture point reached the polygon's edge and left it, diverging slowly enough not to
+    // fall by 2.5 s (pushed at the torso frame's origin, whose moment the bound does not count,
+    // it was outside sooner).
     assert!(
         short.min_capture_point_margin_m < 2e-3,
         "capture point margin {}",

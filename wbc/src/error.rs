@@ -50,6 +50,22 @@ pub enum ControlError {
         /// The reference's dimension.
         dim: usize,
     },
+    /// A task whose rows do not have the model's nv columns (or whose `A` and `b` disagree).
+    #[error(
+        "task '{task}': rows of {rows} × {cols} with {b} targets, but the model has nv = {nv}"
+    )]
+    TaskDimension {
+        /// The task.
+        task: String,
+        /// Rows of its `A`.
+        rows: usize,
+        /// Columns of its `A`.
+        cols: usize,
+        /// Entries of its `b`.
+        b: usize,
+        /// The model's velocity dimension.
+        nv: usize,
+    },
     /// Torque limits that do not fit the model.
     #[error(transparent)]
     Bounds(#[from] tasks::BoundsError),

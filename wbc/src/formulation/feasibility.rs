@@ -68,10 +68,12 @@ impl StackedProblem {
         // Dynamics: M q̈ + h − Sᵀτ − Σ J_pᵀ f_p = 0.
         let scale = self.nle.amax().max(1.0);
         for r in 0..l.nv {
-            let mut res = self.nle[r];
-            for (c, a) in qdd.iter().enumerate() {
-                res += self.mass_matrix[(r, c)] * a;
-            }
+            // Row r of M is its column r (M is symmetric), contiguous.
+            let mut res = self.nle[r]
+                + self
+                    .mass_matrix
+                    .column(r)
+                    .dot(&nalgebra::DVectorView::from(qdd));
             if r >= l.actuated_offset {
                 res -= tau[r - l.actuated_offset];
             }

@@ -79,6 +79,16 @@ impl InverseDynamics {
                 weight,
             });
         }
+        let (a, b, nv) = (task.matrix(), task.vector(), self.stack.layout.nv);
+        if a.ncols() != nv || a.nrows() != b.len() {
+            return Err(ControlError::TaskDimension {
+                task: name.to_string(),
+                rows: a.nrows(),
+                cols: a.ncols(),
+                b: b.len(),
+                nv,
+            });
+        }
         self.tasks.push(TaskEntry {
             task,
             weight,
@@ -353,6 +363,8 @@ impl InverseDynamics {
         for i in 0..st.layout.nv {
             st.hessian[(i, i)] += qdd_regularization;
         }
+        // The terms wrote H's lower triangle (`Task::add_to_cost`): the upper one by symmetry.
+        st.hessian.fill_upper_triangle_with_lower_triangle();
         st.level = level;
         for j in 0..level {
             let dim = level_dim(&self.tasks, j);
@@ -394,11 +406,7 @@ impl InverseDynamics {
     pub fn level_residual(&self, level: usize, qdd: &[f64]) -> f64 {
         let mut s = 0.0;
         for t in self.tasks.iter().filter(|t| t.level == level) {
-            let (a, b) = (t.task.matrix(), t.task.vector());
-            for r in 0..a.nrows() {
-                let e: f64 = (0..a.ncols()).map(|c| a[(r, c)] * qdd[c]).sum::<f64>() - b[r];
-                s += t.weight * e * e;
-            }
+            s += t.weight * t.task.residual_squared(qdd);
         }
         s.sqrt()
     }

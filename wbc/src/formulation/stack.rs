@@ -191,12 +191,10 @@ impl StackedProblem {
     /// `½ q̈ᵀHq̈ + gᵀq̈ + ½ w_F ‖F‖² − w_F share Σ f_z`.
     pub fn objective(&self, qdd: &[f64], forces: &[f64]) -> f64 {
         let mut c = 0.0;
-        for (i, qi) in qdd.iter().enumerate() {
-            let hq: f64 = qdd
-                .iter()
-                .enumerate()
-                .map(|(j, qj)| self.hessian[(i, j)] * qj)
-                .sum();
+        let n = self.hessian.nrows().min(qdd.len());
+        for (i, qi) in qdd.iter().enumerate().take(n) {
+            // Row i of H is its column i (H is symmetric), contiguous.
+            let hq = crate::solvers::linalg::dot(self.hessian.column(i).as_slice(), &qdd[..n]);
             c += qi * (0.5 * hq + self.gradient[i]);
         }
         for (k, f) in forces.iter().enumerate() {

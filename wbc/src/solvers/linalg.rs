@@ -11,9 +11,26 @@ pub fn grow<T: Clone>(v: &mut Vec<T>, n: usize, value: T) {
     }
 }
 
-/// `aᵀb`.
+/// `aᵀb` over `min(len a, len b)` entries, summed in four interleaved partial sums
+/// (`Σ_{i ≡ k mod 4}`, k = 0..3, then the tail) so that the compiler can keep them in one SIMD
+/// register: a fixed order, so the result is deterministic, and rounding no worse than the
+/// sequential sum's (each partial sum has a quarter of the terms).
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 4];
+    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ta, tb) = (ac.remainder(), bc.remainder());
+    for (x, y) in ac.zip(bc) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut tail = 0.0;
+    for (x, y) in ta.iter().zip(tb) {
+        tail += x * y;
+    }
+    (acc[0] + acc[2]) + (acc[1] + acc[3]) + tail
 }
 
 /// `y += α x`.
@@ -93,6 +110,21 @@ pub fn forward(l: &[f64], n: usize, b: &mut [f64]) {
     }
 }
 
+/// Solves `L x_j = b_j` in place for the `count` vectors `b_j = b[j n .. (j + 1) n]` (L row-major
+/// lower): [`forward`] for each, computed row by row across the vectors, so that one division
+/// per row serves them all and their independent recurrences overlap in the pipeline (one
+/// vector's is a chain of dependent divisions).
+pub fn forward_many(l: &[f64], n: usize, b: &mut [f64], count: usize) {
+    for i in 0..n {
+        let row = &l[i * n..i * n + i];
+        let inv = 1.0 / l[i * n + i];
+        for x in b[..count * n].chunks_exact_mut(n) {
+            let s = dot(row, &x[..i]);
+            x[i] = (x[i] - s) * inv;
+        }
+    }
+}
+
 /// Solves `Lᵀ x = b` in place (L row-major lower).
 pub fn backward(l: &[f64], n: usize, b: &mut [f64]) {
     for i in (0..n).rev() {
@@ -119,7 +151,14 @@ mod tests {
         assert!(cholesky(&mut a, n));
         let mut x: Vec<f64> = (0..n).map(|i| i as f64 - 2.0).collect();
         let b = x.clone();
+        let mut many: Vec<f64> = x.iter().chain(&b).map(|v| 2.0 * v).collect();
         forward(&a, n, &mut x);
+        forward_many(&a, n, &mut many, 2);
+        for (k, xk) in x.iter().enumerate() {
+            // Each vector's solve is the single solve's (2 b: twice its solution).
+            assert!((many[k] - 2.0 * xk).abs() < 1e-12 * xk.abs().max(1.0));
+            assert_eq!(many[k], many[n + k]);
+        }
         backward(&a, n, &mut x);
         for i in 0..n {
             let r: f64 = (0..n).map(|j| full[i * n + j] * x[j]).sum();

@@ -7,7 +7,7 @@
 use super::cones::apply_force_hessian_inverse;
 use super::{ActiveSet, ConeState, DEPENDENT_PIVOT};
 use crate::formulation::{DecisionLayout, StackedProblem};
-use crate::solvers::linalg::{axpy, backward, cholesky_semidefinite, dot, forward};
+use crate::solvers::linalg::{axpy, backward, cholesky_semidefinite, dot, forward, forward_many};
 
 impl ActiveSet {
     /// `X = L⁻¹ E_qᵀ`, `Z = H_F⁻¹ E_Fᵀ` and the Schur complement `S = XᵀX + E_F Z`, factorised.
@@ -19,10 +19,9 @@ impl ActiveSet {
         let n_fixed = self.n_fixed;
         let first = if reuse_fixed { n_fixed } else { 0 };
         for j in first..m {
-            let xj = &mut self.x[j * nv..(j + 1) * nv];
-            xj.copy_from_slice(&self.e[j * ny..j * ny + nv]);
-            forward(&self.chol, nv, xj);
+            self.x[j * nv..(j + 1) * nv].copy_from_slice(&self.e[j * ny..j * ny + nv]);
         }
+        forward_many(&self.chol, nv, &mut self.x[first * nv..m * nv], m - first);
         for j in 0..m {
             let zj = &mut self.hf_e[j * nf..(j + 1) * nf];
             zj.copy_from_slice(&self.e[j * ny + nv..(j + 1) * ny]);
@@ -136,11 +135,8 @@ impl ActiveSet {
         let (nv, ny, m) = (d.nv, d.ny(), self.rows.len());
         let y = &self.y[..ny];
         for i in 0..nv {
-            let mut s = c[i];
-            for j in 0..nv {
-                s += stack.hessian[(i, j)] * y[j];
-            }
-            self.res_d[i] = s;
+            // Row i of H is its column i (H is symmetric), contiguous.
+            self.res_d[i] = c[i] + dot(stack.hessian.column(i).as_slice(), &y[..nv]);
         }
         for k in nv..ny {
             self.res_d[k] = c[k] + stack.force_weight * y[k];
@@ -173,10 +169,8 @@ impl ActiveSet {
         let y = &self.y;
         for i in 0..d.na {
             let k = d.actuated_offset + i;
-            let mut t = stack.nle[k];
-            for j in 0..nv {
-                t += stack.mass_matrix[(k, j)] * y[j];
-            }
+            // Row k of M is its column k (M is symmetric), contiguous.
+            let mut t = stack.nle[k] + dot(stack.mass_matrix.column(k).as_slice(), &y[..nv]);
             for (p, jp) in stack.point_jacobians.iter().enumerate() {
                 let f = &y[nv + 3 * p..nv + 3 * p + 3];
                 t -= jp[(0, k)] * f[0] + jp[(1, k)] * f[1] + jp[(2, k)] * f[2];
