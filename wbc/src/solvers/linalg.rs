@@ -40,19 +40,72 @@ pub fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
     }
 }
 
-/// In-place Cholesky `A = L Lᵀ` of a row-major n × n matrix (lower triangle read and written).
+/// Writes each row's envelope start into `first`: the index of the row's first nonzero entry at
+/// or left of the diagonal, rounded down to a multiple of 4. A Cholesky factor keeps its
+/// matrix's envelope (`L_ij = 0` exactly for `j` left of row i's first nonzero), so the
+/// factorisation and the triangular solves skip the zeros left of it. Rounded down to [`dot`]'s
+/// four lanes, the skipped terms are whole chunks of exact zeros: every sum is the one over the
+/// whole row, to the bit (but for the sign of an exact zero). A dense row costs one comparison.
+pub fn envelope(a: &[f64], n: usize, first: &mut [usize]) {
+    for (i, f) in first[..n].iter_mut().enumerate() {
+        let row = &a[i * n..i * n + i];
+        *f = row.iter().position(|x| *x != 0.0).unwrap_or(i) & !3;
+    }
+}
+
+/// The range of `v` outside which it is exactly zero, widened to [`dot`]'s lanes: the first
+/// nonzero index rounded down to a multiple of 4 and one past the last rounded up to one (at most
+/// `v.len()`); `(0, 0)` for a zero vector. A [`dot`] of two vectors over the intersection of
+/// their spans (see [`span_dot`]) is their whole dot product to the bit: what it leaves out are
+/// whole chunks of exact zeros, and the tail it keeps is the whole one's or zeros.
+pub fn span(v: &[f64]) -> (usize, usize) {
+    match v.iter().position(|x| *x != 0.0) {
+        None => (0, 0),
+        Some(lo) => {
+            let hi = v.len() - v.iter().rev().position(|x| *x != 0.0).unwrap_or(0);
+            (lo & !3, ((hi + 3) & !3).min(v.len()))
+        }
+    }
+}
+
+/// `aᵀb` over the intersection of their [`span`]s `sa` and `sb` (the same value as `dot(a, b)`).
+pub fn span_dot(a: &[f64], sa: (usize, usize), b: &[f64], sb: (usize, usize)) -> f64 {
+    let (lo, hi) = (sa.0.max(sb.0), sa.1.min(sb.1));
+    if lo >= hi {
+        return 0.0;
+    }
+    dot(&a[lo..hi], &b[lo..hi])
+}
+
+/// In-place Cholesky `A = L Lᵀ` of a row-major n × n matrix (lower triangle read and written),
+/// skipping the zeros left of each row's [`envelope`] (written into `first`, for the solves).
 /// Fails on a pivot below `1e-13` of its diagonal entry (numerically singular).
-pub fn cholesky(a: &mut [f64], n: usize) -> bool {
+pub fn cholesky(a: &mut [f64], n: usize, first: &mut [usize]) -> bool {
+    envelope(a, n, first);
+    // A dense matrix (a level with a CoM task) takes the loop without the envelope's bookkeeping.
+    let dense = first[..n].iter().all(|f| *f == 0);
     for j in 0..n {
+        let fj = first[j];
         let diag = a[j * n + j];
-        let d = diag - dot(&a[j * n..j * n + j], &a[j * n..j * n + j]);
+        let d = diag - dot(&a[j * n + fj..j * n + j], &a[j * n + fj..j * n + j]);
         if !(d > 1e-13 * diag.abs() && d.is_finite()) {
             return false;
         }
         let ljj = d.sqrt();
         a[j * n + j] = ljj;
+        if dense {
+            for i in j + 1..n {
+                let s = a[i * n + j] - dot(&a[i * n..i * n + j], &a[j * n..j * n + j]);
+                a[i * n + j] = s / ljj;
+            }
+            continue;
+        }
         for i in j + 1..n {
-            let s = a[i * n + j] - dot(&a[i * n..i * n + j], &a[j * n..j * n + j]);
+            let f = first[i].max(fj);
+            if f > j {
+                continue; // L_ij = 0: left of row i's envelope
+            }
+            let s = a[i * n + j] - dot(&a[i * n + f..i * n + j], &a[j * n + f..j * n + j]);
             a[i * n + j] = s / ljj;
         }
     }
@@ -66,19 +119,23 @@ pub fn cholesky(a: &mut [f64], n: usize) -> bool {
 /// earlier rows do not explain (zero for a consistent right-hand side) and the other rows ignore
 /// it. The caller checks the solution's residuals. Sets `dependent[j]` for each row so marked
 /// (the others false), each row's pivot relative to its diagonal entry in `pivot_ratio`, and
-/// returns their number, or `None` on a non-finite pivot.
+/// returns their number, or `None` on a non-finite pivot. Skips the zeros left of each row's
+/// [`envelope`] (written into `first`), as [`cholesky`] does.
 pub fn cholesky_semidefinite(
     a: &mut [f64],
     n: usize,
     rel_tol: f64,
     dependent: &mut [bool],
     pivot_ratio: &mut [f64],
+    first: &mut [usize],
 ) -> Option<usize> {
     dependent[..n].fill(false);
+    envelope(a, n, first);
     let mut count = 0;
     for j in 0..n {
+        let fj = first[j];
         let diag = a[j * n + j];
-        let d = diag - dot(&a[j * n..j * n + j], &a[j * n..j * n + j]);
+        let d = diag - dot(&a[j * n + fj..j * n + j], &a[j * n + fj..j * n + j]);
         if !d.is_finite() {
             return None;
         }
@@ -95,48 +152,66 @@ pub fn cholesky_semidefinite(
         let ljj = d.sqrt();
         a[j * n + j] = ljj;
         for i in j + 1..n {
-            let s = a[i * n + j] - dot(&a[i * n..i * n + j], &a[j * n..j * n + j]);
+            let f = first[i].max(fj);
+            if f > j {
+                continue; // L_ij = 0: left of row i's envelope
+            }
+            let s = a[i * n + j] - dot(&a[i * n + f..i * n + j], &a[j * n + f..j * n + j]);
             a[i * n + j] = s / ljj;
         }
     }
     Some(count)
 }
 
-/// Solves `L x = b` in place (L row-major lower).
-pub fn forward(l: &[f64], n: usize, b: &mut [f64]) {
+/// Solves `L x = b` in place (L row-major lower, `first` its rows' [`envelope`]).
+pub fn forward(l: &[f64], n: usize, first: &[usize], b: &mut [f64]) {
     for i in 0..n {
-        let s = dot(&l[i * n..i * n + i], &b[..i]);
+        let f = first[i];
+        let s = dot(&l[i * n + f..i * n + i], &b[f..i]);
         b[i] = (b[i] - s) / l[i * n + i];
     }
 }
 
 /// Solves `L x_j = b_j` in place for the `count` vectors `b_j = b[j n .. (j + 1) n]` (L row-major
-/// lower): [`forward`] for each, computed row by row across the vectors, so that one division
+/// lower, `first` its rows' [`envelope`]): [`forward`] for each, computed row by row across the vectors, so that one division
 /// per row serves them all and their independent recurrences overlap in the pipeline (one
 /// vector's is a chain of dependent divisions).
-pub fn forward_many(l: &[f64], n: usize, b: &mut [f64], count: usize) {
+pub fn forward_many(l: &[f64], n: usize, first: &[usize], b: &mut [f64], count: usize) {
     for i in 0..n {
-        let row = &l[i * n..i * n + i];
+        let f = first[i];
+        let row = &l[i * n + f..i * n + i];
         let inv = 1.0 / l[i * n + i];
         for x in b[..count * n].chunks_exact_mut(n) {
-            let s = dot(row, &x[..i]);
+            let s = dot(row, &x[f..i]);
             x[i] = (x[i] - s) * inv;
         }
     }
 }
 
-/// Solves `Lᵀ x = b` in place (L row-major lower).
-pub fn backward(l: &[f64], n: usize, b: &mut [f64]) {
+/// Solves `Lᵀ x = b` in place (L row-major lower, `first` its rows' [`envelope`]).
+pub fn backward(l: &[f64], n: usize, first: &[usize], b: &mut [f64]) {
     for i in (0..n).rev() {
         b[i] /= l[i * n + i];
-        let bi = b[i];
-        axpy(-bi, &l[i * n..i * n + i], &mut b[..i]);
+        let (bi, f) = (b[i], first[i]);
+        axpy(-bi, &l[i * n + f..i * n + i], &mut b[f..i]);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The dense factorisation and solves, every row from column 0 (the envelope's reference).
+    fn dense_cholesky(a: &mut [f64], n: usize) {
+        for j in 0..n {
+            let d = a[j * n + j] - dot(&a[j * n..j * n + j], &a[j * n..j * n + j]);
+            a[j * n + j] = d.sqrt();
+            for i in j + 1..n {
+                let s = a[i * n + j] - dot(&a[i * n..i * n + j], &a[j * n..j * n + j]);
+                a[i * n + j] = s / a[j * n + j];
+            }
+        }
+    }
 
     #[test]
     fn cholesky_solves_a_spd_system() {
@@ -148,23 +223,103 @@ mod tests {
             }
         }
         let full = a.clone();
-        assert!(cholesky(&mut a, n));
+        let mut first = vec![0; n];
+        assert!(cholesky(&mut a, n, &mut first));
         let mut x: Vec<f64> = (0..n).map(|i| i as f64 - 2.0).collect();
         let b = x.clone();
         let mut many: Vec<f64> = x.iter().chain(&b).map(|v| 2.0 * v).collect();
-        forward(&a, n, &mut x);
-        forward_many(&a, n, &mut many, 2);
+        forward(&a, n, &first, &mut x);
+        forward_many(&a, n, &first, &mut many, 2);
         for (k, xk) in x.iter().enumerate() {
             // Each vector's solve is the single solve's (2 b: twice its solution).
             assert!((many[k] - 2.0 * xk).abs() < 1e-12 * xk.abs().max(1.0));
             assert_eq!(many[k], many[n + k]);
         }
-        backward(&a, n, &mut x);
+        backward(&a, n, &first, &mut x);
         for i in 0..n {
             let r: f64 = (0..n).map(|j| full[i * n + j] * x[j]).sum();
             assert!((r - b[i]).abs() < 1e-12);
         }
         let mut singular = vec![1.0, 1.0, 1.0, 1.0];
-        assert!(!cholesky(&mut singular, 2));
+        assert!(!cholesky(&mut singular, 2, &mut first));
+    }
+
+    #[test]
+    fn the_envelope_skips_only_exact_zeros() {
+        // A 23 × 23 matrix that is diagonal but for a dense 5 × 5 block at rows 3–7, an arrow
+        // row 14 coupled to rows 9–13, and a dense last row (a level's Hessian: a posture
+        // diagonal, a torso task's block, a CoM task's row): the factor and both solves with
+        // the envelope equal the dense ones to the bit.
+        let n = 23;
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            a[i * n + i] = 2.0 + i as f64;
+        }
+        let mut couple = |i: usize, j: usize, v: f64| {
+            a[i * n + j] = v;
+            a[j * n + i] = v;
+        };
+        for i in 3..8 {
+            for j in 3..i {
+                couple(i, j, 0.3 / (1 + i + j) as f64);
+            }
+        }
+        for j in 9..14 {
+            couple(14, j, 0.2);
+        }
+        for j in 0..n - 1 {
+            couple(n - 1, j, 0.05 * (j as f64).sin());
+        }
+        let mut first = vec![0; n];
+        envelope(&a, n, &mut first);
+        assert_eq!(&first[..9], &[0, 0, 0, 0, 0, 0, 0, 0, 8]);
+        assert_eq!((first[14], first[15], first[n - 1]), (8, 12, 0));
+        let (mut l, mut reference) = (a.clone(), a.clone());
+        assert!(cholesky(&mut l, n, &mut first));
+        dense_cholesky(&mut reference, n);
+        assert_eq!(l, reference);
+        let zero = vec![0; n];
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
+        let (mut x, mut y) = (b.clone(), b.clone());
+        forward(&l, n, &first, &mut x);
+        forward(&l, n, &zero, &mut y);
+        assert_eq!(x, y);
+        let mut many = [b.clone(), b.clone()].concat();
+        let mut many_dense = many.clone();
+        forward_many(&l, n, &first, &mut many, 2);
+        forward_many(&l, n, &zero, &mut many_dense, 2);
+        assert_eq!(many, many_dense);
+        backward(&l, n, &first, &mut x);
+        backward(&l, n, &zero, &mut y);
+        assert_eq!(x, y);
+    }
+
+    #[test]
+    fn a_span_dot_is_the_whole_dot_to_the_bit() {
+        let v = |lo: usize, hi: usize, n: usize| -> Vec<f64> {
+            (0..n)
+                .map(|i| {
+                    if (lo..hi).contains(&i) {
+                        (i as f64 * 1.3).sin() * 1e3_f64.powf((i % 5) as f64 - 2.0)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        };
+        assert_eq!(span(&v(5, 9, 23)), (4, 12));
+        assert_eq!(span(&v(0, 23, 23)), (0, 23));
+        assert_eq!(span(&v(17, 22, 23)), (16, 23));
+        assert_eq!(span(&[0.0; 7]), (0, 0));
+        for n in [7, 23, 24] {
+            for (la, ha, lb, hb) in [(0, n, 0, n), (3, 6, 1, 5), (2, n, 0, n / 2), (1, 3, 5, 7)] {
+                let (a, b) = (v(la, ha, n), v(lb, hb, n));
+                let whole = dot(&a, &b);
+                assert_eq!(
+                    span_dot(&a, span(&a), &b, span(&b)).to_bits(),
+                    whole.to_bits()
+                );
+            }
+        }
     }
 }

@@ -7,7 +7,9 @@
 use super::cones::apply_force_hessian_inverse;
 use super::{ActiveSet, ConeState, DEPENDENT_PIVOT};
 use crate::formulation::{DecisionLayout, StackedProblem};
-use crate::solvers::linalg::{axpy, backward, cholesky_semidefinite, dot, forward, forward_many};
+use crate::solvers::linalg::{
+    axpy, backward, cholesky_semidefinite, dot, forward, forward_many, span, span_dot,
+};
 
 impl ActiveSet {
     /// `X = L⁻¹ E_qᵀ`, `Z = H_F⁻¹ E_Fᵀ` and the Schur complement `S = XᵀX + E_F Z`, factorised.
@@ -21,18 +23,41 @@ impl ActiveSet {
         for j in first..m {
             self.x[j * nv..(j + 1) * nv].copy_from_slice(&self.e[j * ny..j * ny + nv]);
         }
-        forward_many(&self.chol, nv, &mut self.x[first * nv..m * nv], m - first);
+        forward_many(
+            &self.chol,
+            nv,
+            &self.chol_first,
+            &mut self.x[first * nv..m * nv],
+            m - first,
+        );
+        // Each row's nonzero spans (`linalg::span`): of E_j (for the solves and residuals until
+        // the rows change), of X_j (a force-only row's is empty), of its force part, and of Z_j (the point blocks of that, H_F being block diagonal). A
+        // motion row has no force part, a cone row no q̈ part: their products are skipped, and
+        // every entry of S is the dense product's to the bit.
+        for j in first..m {
+            self.x_span[j] = span(&self.x[j * nv..(j + 1) * nv]);
+        }
         for j in 0..m {
+            self.e_span[j] = span(&self.e[j * ny..(j + 1) * ny]);
+            let ej = &self.e[j * ny + nv..(j + 1) * ny];
+            let (lo, hi) = span(ej);
+            self.f_span[j] = (lo, hi);
+            self.z_span[j] = if lo < hi {
+                (lo / 3 * 3 & !3, ((hi.div_ceil(3) * 3 + 3) & !3).min(nf))
+            } else {
+                (0, 0)
+            };
             let zj = &mut self.hf_e[j * nf..(j + 1) * nf];
-            zj.copy_from_slice(&self.e[j * ny + nv..(j + 1) * ny]);
+            zj.copy_from_slice(ej);
             apply_force_hessian_inverse(wf, &self.cone, &self.curvature, &self.perp, zj);
         }
+        let x = &self.x;
+        let x_row = |j: usize| &x[j * nv..(j + 1) * nv];
         if !reuse_fixed {
             for i in 0..n_fixed {
                 for j in 0..=i {
-                    let xi = &self.x[i * nv..(i + 1) * nv];
-                    let xj = &self.x[j * nv..(j + 1) * nv];
-                    self.s_fixed[i * n_fixed + j] = dot(xi, xj);
+                    self.s_fixed[i * n_fixed + j] =
+                        span_dot(x_row(i), self.x_span[i], x_row(j), self.x_span[j]);
                 }
             }
         }
@@ -43,9 +68,9 @@ impl ActiveSet {
                 let xx = if i < n_fixed {
                     self.s_fixed[i * n_fixed + j]
                 } else {
-                    dot(&self.x[i * nv..(i + 1) * nv], &self.x[j * nv..(j + 1) * nv])
+                    span_dot(x_row(i), self.x_span[i], x_row(j), self.x_span[j])
                 };
-                self.s[i * m + j] = xx + dot(ei, zj);
+                self.s[i * m + j] = xx + span_dot(ei, self.f_span[i], zj, self.z_span[j]);
             }
         }
         // A row that depends on the rows before it constrains nothing new: a zero row (the free
@@ -62,6 +87,7 @@ impl ActiveSet {
             DEPENDENT_PIVOT,
             &mut self.dependent,
             &mut self.pivot_ratio,
+            &mut self.s_first,
         )
         .is_some()
     }
@@ -79,8 +105,8 @@ impl ActiveSet {
         let (nv, ny, m) = (d.nv, d.ny(), self.rows.len());
         // w = H⁻¹ c.
         self.w[..nv].copy_from_slice(&c[..nv]);
-        forward(&self.chol, nv, &mut self.w[..nv]);
-        backward(&self.chol, nv, &mut self.w[..nv]);
+        forward(&self.chol, nv, &self.chol_first, &mut self.w[..nv]);
+        backward(&self.chol, nv, &self.chol_first, &mut self.w[..nv]);
         self.w[nv..ny].copy_from_slice(&c[nv..ny]);
         apply_force_hessian_inverse(
             wf,
@@ -92,17 +118,19 @@ impl ActiveSet {
         // S λ = −b − E w.
         let lam = &mut self.dlambda[..m];
         for j in 0..m {
-            lam[j] = -b[j] - dot(&self.e[j * ny..(j + 1) * ny], &self.w[..ny]);
+            let ej = &self.e[j * ny..(j + 1) * ny];
+            lam[j] = -b[j] - span_dot(ej, self.e_span[j], &self.w[..ny], (0, ny));
         }
-        forward(&self.s[..m * m], m, lam);
-        backward(&self.s[..m * m], m, lam);
+        forward(&self.s[..m * m], m, &self.s_first, lam);
+        backward(&self.s[..m * m], m, &self.s_first, lam);
         // y = −w − H⁻¹ Eᵀ λ: q̈ part −w − L⁻ᵀ (X λ), force part −w − E_Fᵀ λ / w_F.
         let t = &mut self.tmp[..nv];
         t.fill(0.0);
         for j in 0..m {
-            axpy(lam[j], &self.x[j * nv..(j + 1) * nv], t);
+            let (lo, hi) = self.x_span[j];
+            axpy(lam[j], &self.x[j * nv + lo..j * nv + hi], &mut t[lo..hi]);
         }
-        backward(&self.chol, nv, t);
+        backward(&self.chol, nv, &self.chol_first, t);
         let dy = &mut self.dy[..ny];
         for k in 0..nv {
             dy[k] = -self.w[k] - t[k];
@@ -112,7 +140,12 @@ impl ActiveSet {
         }
         let nf = ny - nv;
         for j in 0..m {
-            axpy(-lam[j], &self.hf_e[j * nf..(j + 1) * nf], &mut dy[nv..]);
+            let (lo, hi) = self.z_span[j];
+            axpy(
+                -lam[j],
+                &self.hf_e[j * nf + lo..j * nf + hi],
+                &mut dy[nv + lo..nv + hi],
+            );
         }
         if accumulate {
             axpy(1.0, dy, &mut self.y[..ny]);
@@ -153,8 +186,9 @@ impl ActiveSet {
         let mut rp: f64 = 0.0;
         for j in 0..m {
             let row = &self.e[j * ny..(j + 1) * ny];
-            axpy(self.lambda[j], row, &mut self.res_d[..ny]);
-            self.res_p[j] = dot(row, y) - b[j];
+            let (lo, hi) = self.e_span[j];
+            axpy(self.lambda[j], &row[lo..hi], &mut self.res_d[lo..hi]);
+            self.res_p[j] = span_dot(row, (lo, hi), y, (0, ny)) - b[j];
             rp = rp.max(self.res_p[j].abs());
         }
         let rd = self.res_d[..ny].iter().fold(0.0_f64, |a, v| a.max(v.abs()));

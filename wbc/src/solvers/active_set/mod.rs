@@ -142,6 +142,15 @@ pub struct ActiveSet {
     hf_e: Vec<f64>,
     s_fixed: Vec<f64>,
     chol: Vec<f64>,
+    /// The envelopes of H's factor, S's and `base_gram`'s (`linalg::envelope`).
+    chol_first: Vec<usize>,
+    s_first: Vec<usize>,
+    base_first: Vec<usize>,
+    /// Each row's nonzero spans: of E's row, of X's, of its force part, of Z's (`factor`).
+    e_span: Vec<(usize, usize)>,
+    x_span: Vec<(usize, usize)>,
+    f_span: Vec<(usize, usize)>,
+    z_span: Vec<(usize, usize)>,
     e: Vec<f64>,
     b: Vec<f64>,
     x: Vec<f64>,
@@ -223,6 +232,17 @@ impl ActiveSet {
             self.rows.reserve(max_rows - self.rows.len());
         }
         grow(&mut self.chol, d.nv * d.nv, 0.0);
+        grow(&mut self.chol_first, d.nv, 0);
+        grow(&mut self.s_first, max_rows, 0);
+        grow(&mut self.base_first, d.actuated_offset, 0);
+        for v in [
+            &mut self.e_span,
+            &mut self.x_span,
+            &mut self.f_span,
+            &mut self.z_span,
+        ] {
+            grow(v, max_rows, (0, 0));
+        }
         grow(&mut self.e, max_rows * d.ny(), 0.0);
         grow(&mut self.x, max_rows * d.nv, 0.0);
         grow(&mut self.s, max_rows * max_rows, 0.0);
@@ -296,7 +316,7 @@ impl ActiveSet {
                 self.chol[i * nv + j] = stack.hessian[(i, j)];
             }
         }
-        if !cholesky(&mut self.chol, nv) {
+        if !cholesky(&mut self.chol, nv, &mut self.chol_first) {
             return false;
         }
         self.c[..nv].copy_from_slice(stack.gradient.as_slice());

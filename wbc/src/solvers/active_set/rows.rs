@@ -57,7 +57,7 @@ impl ActiveSet {
                 g[i * nb + j] = dot(&self.e[i * ny..i * ny + nv], &self.e[j * ny..j * ny + nv]);
             }
         }
-        if !cholesky(g, nb) {
+        if !cholesky(g, nb, &mut self.base_first) {
             return;
         }
         for r in first_level..self.n_fixed {
@@ -65,8 +65,8 @@ impl ActiveSet {
             for (k, ck) in c.iter_mut().enumerate() {
                 *ck = dot(&self.e[k * ny..k * ny + nv], &self.e[r * ny..r * ny + nv]);
             }
-            forward(&self.base_gram[..nb * nb], nb, c);
-            backward(&self.base_gram[..nb * nb], nb, c);
+            forward(&self.base_gram[..nb * nb], nb, &self.base_first, c);
+            backward(&self.base_gram[..nb * nb], nb, &self.base_first, c);
             let (base, level) = self.e.split_at_mut(r * ny);
             let row = &mut level[..ny];
             for k in 0..nb {
