@@ -43,7 +43,7 @@ impl ActiveSet {
             let (lo, hi) = span(ej);
             self.f_span[j] = (lo, hi);
             self.z_span[j] = if lo < hi {
-                (lo / 3 * 3 & !3, ((hi.div_ceil(3) * 3 + 3) & !3).min(nf))
+                ((lo / 3 * 3) & !3, ((hi.div_ceil(3) * 3 + 3) & !3).min(nf))
             } else {
                 (0, 0)
             };
