@@ -119,19 +119,12 @@ fn hierarchy_allocations_over_200_ticks() -> (usize, usize) {
 /// each, the contact-switch ticks (the point count changed) and whether they all settled, and
 /// the steps taken.
 fn stepping_allocations() -> (usize, usize, usize, usize, usize, bool, usize) {
-    use wbc::lab::trial::{trial_plant, StepperLoop, Strategy, TrialOptions};
+    use wbc::lab::trial::{trial_plant, StepperLoop};
     let robot = robots::Robot::builtin("biped").unwrap();
     let q0 = robot.standing_configuration();
     let dt = 1e-3;
     let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), dt).unwrap();
-    let dir = nalgebra::Vector2::new(1.0, 0.0);
-    let bound = wbc::lab::bounds::standing_bounds(&robot, &dir, 0.1).finite_push;
-    let opts = TrialOptions {
-        push_force: nalgebra::Vector3::new(1.5 * bound / 0.1, 0.0, 0.0),
-        push_start: 0.5,
-        strategy: Strategy::Step,
-        ..TrialOptions::default()
-    };
+    let opts = wbc::lab::tick_bench::stepping_trial(&robot);
     let mut plant = trial_plant(&robot, q0.as_slice(), &opts, dt).unwrap();
     let mut stepping = StepperLoop::new(&robot, &mut ctrl, &plant, opts.stepper).unwrap();
     let (mut on_active_set, mut on_clarabel, mut settled, mut unsettled) = (0, 0, 0, 0);

@@ -10,7 +10,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::time::{Duration, Instant};
 use wbc::lab::states::{push_trial_states, random_standing_states};
-use wbc::lab::trial::{trial_plant, StepperLoop, Strategy, TrialOptions};
+use wbc::lab::trial::{trial_plant, StepperLoop};
 
 fn bench(c: &mut Criterion) {
     for (name, push) in [("biped", 120.0), ("talos", 100.0)] {
@@ -64,14 +64,7 @@ fn bench(c: &mut Criterion) {
 fn stepping_ticks(iters: u64) -> Duration {
     let robot = robots::Robot::builtin("biped").unwrap();
     let q0 = robot.standing_configuration();
-    let dir = nalgebra::Vector2::new(1.0, 0.0);
-    let bound = wbc::lab::bounds::standing_bounds(&robot, &dir, 0.1).finite_push;
-    let opts = TrialOptions {
-        push_force: nalgebra::Vector3::new(1.5 * bound / 0.1, 0.0, 0.0),
-        push_start: 0.5,
-        strategy: Strategy::Step,
-        ..TrialOptions::default()
-    };
+    let opts = wbc::lab::tick_bench::stepping_trial(&robot);
     let mut total = Duration::ZERO;
     let mut done = 0;
     while done < iters {

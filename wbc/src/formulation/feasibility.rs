@@ -70,10 +70,7 @@ impl StackedProblem {
         for r in 0..l.nv {
             // Row r of M is its column r (M is symmetric), contiguous.
             let mut res = self.nle[r]
-                + self
-                    .mass_matrix
-                    .column(r)
-                    .dot(&nalgebra::DVectorView::from(qdd));
+                + crate::solvers::linalg::dot(self.mass_matrix.column(r).as_slice(), qdd);
             if r >= l.actuated_offset {
                 res -= tau[r - l.actuated_offset];
             }

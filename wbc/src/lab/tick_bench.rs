@@ -129,6 +129,21 @@ pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, L
     })
 }
 
+/// The stepping set's trial: a forward push of [`STEPPING_PUSH`] times the finite-push 0-step
+/// bound through the CoM from 0.5 s for 0.1 s, `--strategy step`, the default duration (the
+/// criterion bench and the allocation test run the same trial).
+pub fn stepping_trial(robot: &Robot) -> super::trial::TrialOptions {
+    use super::trial::{Strategy, TrialOptions};
+    let dir = nalgebra::Vector2::new(1.0, 0.0);
+    let bound = super::bounds::standing_bounds(robot, &dir, 0.1).finite_push;
+    TrialOptions {
+        push_force: nalgebra::Vector3::new(STEPPING_PUSH * bound / 0.1, 0.0, 0.0),
+        push_start: 0.5,
+        strategy: Strategy::Step,
+        ..TrialOptions::default()
+    }
+}
+
 /// The stepping set: a live stepping trial of `ticks` ticks (at least 3 s: the push at 0.5 s,
 /// the step and its capture), timed by the trial itself.
 fn stepping_bench(
@@ -136,22 +151,17 @@ fn stepping_bench(
     opts: &TickBenchOptions,
     ticks: usize,
 ) -> Result<TickBench, LabError> {
-    use super::trial::{run_trial, Strategy, TrialOptions};
+    use super::trial::{run_trial, TrialOptions};
     if opts.levels != 1 {
         return Err(LabError::Option {
             option: "--levels",
             reason: "the stepping set runs the default single level".into(),
         });
     }
-    let dir = nalgebra::Vector2::new(1.0, 0.0);
-    let bound = super::bounds::standing_bounds(robot, &dir, 0.1).finite_push;
     let trial = TrialOptions {
-        push_force: nalgebra::Vector3::new(STEPPING_PUSH * bound / 0.1, 0.0, 0.0),
-        push_start: 0.5,
         duration: (ticks as f64 * 1e-3).max(3.0),
-        strategy: Strategy::Step,
         clarabel_only: !opts.active_set,
-        ..TrialOptions::default()
+        ..stepping_trial(robot)
     };
     let s = run_trial(robot, &trial, None)?;
     if let Some(reason) = s.fall_reason {

@@ -63,9 +63,15 @@ pub fn span(v: &[f64]) -> (usize, usize) {
         None => (0, 0),
         Some(lo) => {
             let hi = v.len() - v.iter().rev().position(|x| *x != 0.0).unwrap_or(0);
-            (lo & !3, ((hi + 3) & !3).min(v.len()))
+            lanes(lo, hi, v.len())
         }
     }
+}
+
+/// The range `lo..hi` of a vector of length `n` widened to [`dot`]'s lanes: `lo` rounded down to
+/// a multiple of 4, `hi` up to one (at most `n`). See [`span`].
+pub fn lanes(lo: usize, hi: usize, n: usize) -> (usize, usize) {
+    (lo & !3, ((hi + 3) & !3).min(n))
 }
 
 /// `aᵀb` over the intersection of their [`span`]s `sa` and `sb` (the same value as `dot(a, b)`).

@@ -8,7 +8,7 @@ use super::cones::apply_force_hessian_inverse;
 use super::{ActiveSet, ConeState, DEPENDENT_PIVOT};
 use crate::formulation::{DecisionLayout, StackedProblem};
 use crate::solvers::linalg::{
-    axpy, backward, cholesky_semidefinite, dot, forward, forward_many, span, span_dot,
+    axpy, backward, cholesky_semidefinite, dot, forward, forward_many, lanes, span, span_dot,
 };
 
 impl ActiveSet {
@@ -30,27 +30,7 @@ impl ActiveSet {
             &mut self.x[first * nv..m * nv],
             m - first,
         );
-        // Each row's nonzero spans (`linalg::span`): of E_j (for the solves and residuals until
-        // the rows change), of X_j (a force-only row's is empty), of its force part, and of Z_j (the point blocks of that, H_F being block diagonal). A
-        // motion row has no force part, a cone row no q̈ part: their products are skipped, and
-        // every entry of S is the dense product's to the bit.
-        for j in first..m {
-            self.x_span[j] = span(&self.x[j * nv..(j + 1) * nv]);
-        }
-        for j in 0..m {
-            self.e_span[j] = span(&self.e[j * ny..(j + 1) * ny]);
-            let ej = &self.e[j * ny + nv..(j + 1) * ny];
-            let (lo, hi) = span(ej);
-            self.f_span[j] = (lo, hi);
-            self.z_span[j] = if lo < hi {
-                ((lo / 3 * 3) & !3, ((hi.div_ceil(3) * 3 + 3) & !3).min(nf))
-            } else {
-                (0, 0)
-            };
-            let zj = &mut self.hf_e[j * nf..(j + 1) * nf];
-            zj.copy_from_slice(ej);
-            apply_force_hessian_inverse(wf, &self.cone, &self.curvature, &self.perp, zj);
-        }
+        self.row_spans(d, wf, first);
         let x = &self.x;
         let x_row = |j: usize| &x[j * nv..(j + 1) * nv];
         if !reuse_fixed {
@@ -90,6 +70,32 @@ impl ActiveSet {
             &mut self.s_first,
         )
         .is_some()
+    }
+
+    /// Each row's nonzero spans (`linalg::span`), and `Z = H_F⁻¹ E_Fᵀ`: the span of E_j (for the
+    /// solves and residuals until the rows change), of X_j from row `first` on (a force-only
+    /// row's is empty), of its force part, and of Z_j (the point blocks of that, H_F being block
+    /// diagonal). A motion row has no force part, a cone row no q̈ part: [`Self::factor`] skips
+    /// their products, and every entry of S is the dense product's to the bit.
+    fn row_spans(&mut self, d: DecisionLayout, wf: f64, first: usize) {
+        let (nv, ny, m, nf) = (d.nv, d.ny(), self.rows.len(), d.ny() - d.nv);
+        for j in first..m {
+            self.x_span[j] = span(&self.x[j * nv..(j + 1) * nv]);
+        }
+        for j in 0..m {
+            self.e_span[j] = span(&self.e[j * ny..(j + 1) * ny]);
+            let ej = &self.e[j * ny + nv..(j + 1) * ny];
+            let (lo, hi) = span(ej);
+            self.f_span[j] = (lo, hi);
+            self.z_span[j] = if lo < hi {
+                lanes(lo / 3 * 3, hi.div_ceil(3) * 3, nf)
+            } else {
+                (0, 0)
+            };
+            let zj = &mut self.hf_e[j * nf..(j + 1) * nf];
+            zj.copy_from_slice(ej);
+            apply_force_hessian_inverse(wf, &self.cone, &self.curvature, &self.perp, zj);
+        }
     }
 
     /// Solves `H y + Eᵀλ = −c`, `E y = b` with the factorisations; writes `(y, λ)`, or adds the
