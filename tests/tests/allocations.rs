@@ -1,15 +1,17 @@
 //! The control tick allocates nothing after the first tick (a counting global allocator; this
-//! file is its own test binary so nothing else runs concurrently in it): with a fixed contact
-//! set, on a strict hierarchy, and through a stepping trial's contact switches (the stepper's
-//! tick included).
+//! file is its own test binary): with a fixed contact set, on a strict hierarchy, and through a
+//! stepping trial's contact switches (the stepper's tick included).
+//!
+//! Only the thread that armed the counter is counted: the test harness's own thread formats and
+//! prints the other tests' results concurrently, and its allocations are not the tick's.
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 struct Counting;
 
 static COUNT: AtomicUsize = AtomicUsize::new(0);
-static ARMED: AtomicBool = AtomicBool::new(false);
 static TRACE: AtomicBool = AtomicBool::new(false);
 
 unsafe impl GlobalAlloc for Counting {
@@ -39,6 +41,25 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
+
+thread_local! {
+    /// Whether this thread's allocations are counted (a `const` cell: reading it never allocates).
+    static ARMED_HERE: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Arms or disarms the counter for the calling thread only.
+struct Armed;
+
+impl Armed {
+    fn store(&self, on: bool, _: Ordering) {
+        ARMED_HERE.with(|a| a.set(on));
+    }
+    fn load(&self, _: Ordering) -> bool {
+        ARMED_HERE.try_with(|a| a.get()).unwrap_or(false)
+    }
+}
+
+static ARMED: Armed = Armed;
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -252,4 +273,41 @@ fn bare_clarabel_allocations_per_solve() -> usize {
     }
     ARMED.store(false, Ordering::SeqCst);
     COUNT.load(Ordering::SeqCst) / 200
+}
+
+#[test]
+fn the_counter_counts_the_armed_thread_only() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    COUNT.store(0, Ordering::SeqCst);
+    ARMED.store(true, Ordering::SeqCst);
+    let here = std::hint::black_box(vec![1u8; 64]);
+    ARMED.store(false, Ordering::SeqCst);
+    assert_eq!(here.len(), 64);
+    assert_eq!(
+        COUNT.load(Ordering::SeqCst),
+        1,
+        "an allocation on the armed thread counts"
+    );
+    // Another thread allocates while this one is armed (spawned before arming; the barrier's
+    // waits do not allocate): not counted.
+    let barrier = std::sync::Barrier::new(2);
+    std::thread::scope(|s| {
+        let other = s.spawn(|| {
+            barrier.wait();
+            let v = std::hint::black_box(vec![2u8; 64]);
+            barrier.wait();
+            v.len()
+        });
+        COUNT.store(0, Ordering::SeqCst);
+        ARMED.store(true, Ordering::SeqCst);
+        barrier.wait();
+        barrier.wait();
+        ARMED.store(false, Ordering::SeqCst);
+        assert_eq!(
+            COUNT.load(Ordering::SeqCst),
+            0,
+            "another thread's allocation is not counted"
+        );
+        assert_eq!(other.join().unwrap(), 64);
+    });
 }
