@@ -78,21 +78,41 @@ pub trait Task: Send {
         let (dim, n) = (a.nrows(), a.ncols());
         let a = a.as_slice();
         let h = h.as_mut_slice();
+        // Row r is strided in A's column-major storage: it is gathered into a contiguous block
+        // of columns at a time, so that each column's update is a plain axpy over the block.
+        // Every entry still takes its rows' terms in the order r = 0, 1, … (the same sums).
+        let mut row = [0.0; COST_BLOCK];
         for r in 0..dim {
-            let row = |i: usize| a[i * dim + r];
-            for j in 0..n {
-                let wj = weight * row(j);
-                if wj == 0.0 {
-                    continue;
+            let a_r = |i: usize| a[i * dim + r];
+            for (j, gj) in g.iter_mut().enumerate() {
+                let wj = weight * a_r(j);
+                if wj != 0.0 {
+                    *gj -= wj * b[r];
                 }
-                g[j] -= wj * b[r];
-                for (i, hij) in h[j * n + j..(j + 1) * n].iter_mut().enumerate() {
-                    *hij += wj * row(j + i);
+            }
+            for start in (0..n).step_by(COST_BLOCK) {
+                let end = (start + COST_BLOCK).min(n);
+                for (i, x) in (start..end).zip(&mut row) {
+                    *x = a_r(i);
+                }
+                for j in 0..end {
+                    let wj = weight * a_r(j);
+                    if wj == 0.0 {
+                        continue;
+                    }
+                    let lo = j.max(start);
+                    let column = &mut h[j * n + lo..j * n + end];
+                    for (hij, x) in column.iter_mut().zip(&row[lo - start..end - start]) {
+                        *hij += wj * x;
+                    }
                 }
             }
         }
     }
 }
+
+/// Columns of a task row gathered at a time by [`Task::add_to_cost`] (a stack block).
+const COST_BLOCK: usize = 64;
 
 /// A task's rows `A q̈ = b` and its tracking error, preallocated.
 #[derive(Clone, Debug)]
@@ -119,4 +139,67 @@ impl TaskRows {
 /// Critical damping for a stiffness: `K_d = 2 √K_p`.
 pub(crate) fn default_kd(kp: f64) -> f64 {
     2.0 * kp.sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fixed rows, for the trait's default methods.
+    struct Rows(TaskRows);
+
+    impl Task for Rows {
+        fn name(&self) -> &str {
+            "rows"
+        }
+        fn dim(&self) -> usize {
+            self.0.a.nrows()
+        }
+        fn update(&mut self, _: &TaskContext) {}
+        fn rows(&self) -> &TaskRows {
+            &self.0
+        }
+    }
+
+    #[test]
+    fn the_default_cost_is_w_a_t_a_to_the_bit_across_column_blocks() {
+        // Wider than one gathered block (nv = 150 > COST_BLOCK = 64), with zero columns: every
+        // entry of the lower triangle takes its rows' terms in row order, as the plain formula
+        // summed row after row does, to the bit.
+        let (dim, nv) = (3, 2 * COST_BLOCK + 22);
+        let mut rows = TaskRows::zeros(dim, nv);
+        for r in 0..dim {
+            for j in 0..nv {
+                if j % 7 != 3 {
+                    rows.a[(r, j)] = ((r * nv + j) as f64 * 0.61).sin() * (1.0 + j as f64 / 9.0);
+                }
+            }
+            rows.b[r] = 1.5 - r as f64;
+        }
+        let task = Rows(rows);
+        let w = 0.7;
+        let mut h = DMatrix::from_fn(nv, nv, |i, j| 0.01 * (i + 2 * j) as f64);
+        let mut g = DVector::from_fn(nv, |i, _| -0.25 * i as f64);
+        let (mut h_ref, mut g_ref) = (h.clone(), g.clone());
+        task.add_to_cost(w, &mut h, &mut g);
+        let a = &task.0.a;
+        for r in 0..dim {
+            for j in 0..nv {
+                let wj = w * a[(r, j)];
+                if wj == 0.0 {
+                    continue;
+                }
+                g_ref[j] -= wj * task.0.b[r];
+                for i in j..nv {
+                    h_ref[(i, j)] += wj * a[(r, i)];
+                }
+            }
+        }
+        for j in 0..nv {
+            assert_eq!(g[j].to_bits(), g_ref[j].to_bits(), "g[{j}]");
+            for i in 0..nv {
+                assert_eq!(h[(i, j)].to_bits(), h_ref[(i, j)].to_bits(), "H[{i}, {j}]");
+            }
+        }
+    }
 }

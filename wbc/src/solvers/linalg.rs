@@ -4,6 +4,8 @@
 // The kernels index rows and columns as the formulas do.
 #![allow(clippy::needless_range_loop)]
 
+use wide::f64x4;
+
 /// Grows `v` to at least `n` entries (allocates only when it is shorter).
 pub fn grow<T: Clone>(v: &mut Vec<T>, n: usize, value: T) {
     if v.len() < n {
@@ -31,6 +33,47 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
         tail += x * y;
     }
     (acc[0] + acc[2]) + (acc[1] + acc[3]) + tail
+}
+
+/// `[dot(a, b₀), …, dot(a, b₃)]`, each to the bit [`dot`]'s (the same four lanes summed in
+/// the same order; `x y = y x` exactly), with a's loads shared by the four: the kernel of the
+/// factorisations and [`forward_many`], whose products come four rows or vectors at a time.
+/// Each `bₖ` must be at least as long as `a`.
+#[inline(always)]
+pub fn dot4(a: &[f64], b: [&[f64]; 4]) -> [f64; 4] {
+    let n = a.len();
+    let (b0, b1, b2, b3) = (
+        b[0][..n].as_chunks::<4>(),
+        b[1][..n].as_chunks::<4>(),
+        b[2][..n].as_chunks::<4>(),
+        b[3][..n].as_chunks::<4>(),
+    );
+    let (a4, a_tail) = a.as_chunks::<4>();
+    // One four-lane register per sum (`wide::f64x4`: a multiply and an add per lane, as `dot`'s
+    // scalar lanes; left to itself the compiler vectorises across the four sums instead, with a
+    // transpose per chunk).
+    let mut s = [f64x4::ZERO; 4];
+    for ((((x, y0), y1), y2), y3) in a4.iter().zip(b0.0).zip(b1.0).zip(b2.0).zip(b3.0) {
+        let x = f64x4::from(*x);
+        s[0] += x * f64x4::from(*y0);
+        s[1] += x * f64x4::from(*y1);
+        s[2] += x * f64x4::from(*y2);
+        s[3] += x * f64x4::from(*y3);
+    }
+    let [s0, s1, s2, s3] = s.map(|v| v.to_array());
+    let finish = |acc: [f64; 4], tail: &[f64]| {
+        let mut t = 0.0;
+        for (x, y) in a_tail.iter().zip(tail) {
+            t += x * y;
+        }
+        (acc[0] + acc[2]) + (acc[1] + acc[3]) + t
+    };
+    [
+        finish(s0, b0.1),
+        finish(s1, b1.1),
+        finish(s2, b2.1),
+        finish(s3, b3.1),
+    ]
 }
 
 /// `y += α x`.
@@ -88,8 +131,6 @@ pub fn span_dot(a: &[f64], sa: (usize, usize), b: &[f64], sb: (usize, usize)) ->
 /// Fails on a pivot below `1e-13` of its diagonal entry (numerically singular).
 pub fn cholesky(a: &mut [f64], n: usize, first: &mut [usize]) -> bool {
     envelope(a, n, first);
-    // A dense matrix (a level with a CoM task) takes the loop without the envelope's bookkeeping.
-    let dense = first[..n].iter().all(|f| *f == 0);
     for j in 0..n {
         let fj = first[j];
         let diag = a[j * n + j];
@@ -99,23 +140,39 @@ pub fn cholesky(a: &mut [f64], n: usize, first: &mut [usize]) -> bool {
         }
         let ljj = d.sqrt();
         a[j * n + j] = ljj;
-        if dense {
-            for i in j + 1..n {
-                let s = a[i * n + j] - dot(&a[i * n..i * n + j], &a[j * n..j * n + j]);
-                a[i * n + j] = s / ljj;
-            }
-            continue;
-        }
-        for i in j + 1..n {
-            let f = first[i].max(fj);
-            if f > j {
-                continue; // L_ij = 0: left of row i's envelope
-            }
-            let s = a[i * n + j] - dot(&a[i * n + f..i * n + j], &a[j * n + f..j * n + j]);
-            a[i * n + j] = s / ljj;
-        }
+        factor_column(a, n, j, first, ljj);
     }
     true
+}
+
+/// Column j of a Cholesky factor below its pivot `l_jj`, `L_ij = (A_ij − L_i L_jᵀ) / l_jj`,
+/// the product over both rows' [`envelope`]s (a row whose envelope starts right of j has
+/// `L_ij = 0`). Four rows whose envelopes start together take one [`dot4`] (every row of a
+/// dense matrix does).
+fn factor_column(a: &mut [f64], n: usize, j: usize, first: &[usize], ljj: f64) {
+    let fj = first[j];
+    let start = |i: usize| first[i].max(fj);
+    let mut i = j + 1;
+    while i < n {
+        let f = start(i);
+        if f > j {
+            i += 1; // L_ij = 0: left of row i's envelope
+            continue;
+        }
+        let (above, rows) = a.split_at_mut(i * n);
+        let lj = &above[j * n + f..j * n + j];
+        if i + 4 <= n && (1..4).all(|k| start(i + k) == f) {
+            let row = |k: usize| &rows[k * n + f..k * n + j];
+            let s = dot4(lj, [row(0), row(1), row(2), row(3)]);
+            for (k, sk) in s.into_iter().enumerate() {
+                rows[k * n + j] = (rows[k * n + j] - sk) / ljj;
+            }
+            i += 4;
+        } else {
+            rows[j] = (rows[j] - dot(&rows[f..j], lj)) / ljj;
+            i += 1;
+        }
+    }
 }
 
 /// In-place Cholesky of a positive *semi*definite row-major n × n matrix whose dependent rows
@@ -157,14 +214,7 @@ pub fn cholesky_semidefinite(
         }
         let ljj = d.sqrt();
         a[j * n + j] = ljj;
-        for i in j + 1..n {
-            let f = first[i].max(fj);
-            if f > j {
-                continue; // L_ij = 0: left of row i's envelope
-            }
-            let s = a[i * n + j] - dot(&a[i * n + f..i * n + j], &a[j * n + f..j * n + j]);
-            a[i * n + j] = s / ljj;
-        }
+        factor_column(a, n, j, first, ljj);
     }
     Some(count)
 }
@@ -187,7 +237,15 @@ pub fn forward_many(l: &[f64], n: usize, first: &[usize], b: &mut [f64], count: 
         let f = first[i];
         let row = &l[i * n + f..i * n + i];
         let inv = 1.0 / l[i * n + i];
-        for x in b[..count * n].chunks_exact_mut(n) {
+        let mut four = b[..count * n].chunks_exact_mut(4 * n);
+        for x in &mut four {
+            let v = |k: usize| &x[k * n + f..k * n + i];
+            let s = dot4(row, [v(0), v(1), v(2), v(3)]);
+            for (k, sk) in s.into_iter().enumerate() {
+                x[k * n + i] = (x[k * n + i] - sk) * inv;
+            }
+        }
+        for x in four.into_remainder().chunks_exact_mut(n) {
             let s = dot(row, &x[f..i]);
             x[i] = (x[i] - s) * inv;
         }
@@ -298,6 +356,57 @@ mod tests {
         backward(&l, n, &first, &mut x);
         backward(&l, n, &zero, &mut y);
         assert_eq!(x, y);
+    }
+
+    #[test]
+    fn dot4_is_four_dots_to_the_bit() {
+        let v = |seed: f64, n: usize| -> Vec<f64> {
+            (0..n)
+                .map(|i| (seed + i as f64 * 1.7).sin() * 1e3_f64.powf((i % 7) as f64 - 3.0))
+                .collect()
+        };
+        for n in 0..14 {
+            let a = v(0.3, n);
+            let b: Vec<Vec<f64>> = (0..4).map(|k| v(1.1 + k as f64, n + k)).collect();
+            let four = dot4(&a, [&b[0], &b[1], &b[2], &b[3]]);
+            for k in 0..4 {
+                assert_eq!(
+                    four[k].to_bits(),
+                    dot(&a, &b[k][..n]).to_bits(),
+                    "n {n}, k {k}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn forward_many_solves_each_vector_as_alone_to_the_bit() {
+        // Groups of four take `dot4`, the rest `dot`: each vector's solution is the one it gets
+        // solved by itself.
+        let n = 9;
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                a[i * n + j] = if i == j {
+                    4.0 + i as f64
+                } else {
+                    1.0 / (1.0 + (i + j) as f64)
+                };
+            }
+        }
+        let mut first = vec![0; n];
+        assert!(cholesky(&mut a, n, &mut first));
+        for count in [1, 4, 7] {
+            let b: Vec<f64> = (0..count * n).map(|k| (k as f64 * 0.37).cos()).collect();
+            let mut many = b.clone();
+            forward_many(&a, n, &first, &mut many, count);
+            for (x, y) in b.chunks_exact(n).zip(many.chunks_exact(n)) {
+                let mut alone = x.to_vec();
+                forward_many(&a, n, &first, &mut alone, 1);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&alone), bits(y), "count {count}");
+            }
+        }
     }
 
     #[test]
