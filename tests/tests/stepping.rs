@@ -1,8 +1,9 @@
 //! Reactive stepping in the closed loop (`wbc::lab::stepping`): pushes beyond the ankle
 //! strategy's reach recovered by a step, on the built-in biped (derived step limits) and on
 //! Talos (its config's `[stepping]` table); a second push during the swing moves the landing
-//! and is recovered (step adjustment); a push the ankle holds is not stepped on; every
-//! tick of a stepping trial solves; the recording shows the footsteps.
+//! and is recovered (step adjustment); the landings stay inside the step limits and the soles
+//! never intersect; a push the ankle holds is not stepped on; every tick of a stepping trial
+//! solves; the recording shows the footsteps.
 
 use nalgebra::{Vector2, Vector3};
 use robots::Robot;
@@ -63,6 +64,68 @@ fn assert_one_step_recovery(s: &TrialSummary, failures: usize) {
     );
 }
 
+/// The step's planned landing is inside the robot's reach (`StepLimits::ellipse_norm` ≤ 1 about
+/// the swing foot's standing place, in the stance foot's frame), and where the sole landed the
+/// two soles do not intersect and are no closer across than `min_step_width` less the 3 cm
+/// landing tolerance of [`assert_one_step_recovery`]. The robot starts facing +x with the stance
+/// foot where it stood (it slides at most 1 cm): the stance frame is the world's, to within the
+/// stance sole's yaw during the step (a few mrad, ≈ 2 mm over a 0.4 m step: hence 1.01; measured
+/// 0.975–1.005, every step at its reach).
+fn assert_landing_within_limits(robot: &Robot, s: &TrialSummary) {
+    let limits = robot.step_limits().expect("a biped's step limits");
+    let model = &robot.model;
+    let mut data = dynamics::Data::new(model);
+    let q0 = robot.standing_configuration();
+    dynamics::update_placements(model, &mut data, q0.as_slice()).unwrap();
+    let sole = |name: &str| {
+        let c = robot
+            .config
+            .contacts
+            .iter()
+            .find(|c| c.name == name)
+            .unwrap();
+        let x = dynamics::kinematics::frame_placement_of(
+            model,
+            &data,
+            model.frame_id(&c.frame).unwrap(),
+        );
+        let o = Vector3::from(c.offset);
+        (
+            x.rotation * o + x.translation,
+            c.size.expect("a surface sole"),
+        )
+    };
+    let st = &s.steps[0];
+    let stance_name = limits
+        .feet
+        .iter()
+        .find(|f| f.as_str() != &*st.foot)
+        .unwrap();
+    let ((home, size), (stance, _)) = (sole(&st.foot), sole(stance_name));
+    let side = (home.y - stance.y).signum();
+    let d = [
+        st.planned_xy[0] - home.x,
+        (st.planned_xy[1] - home.y) * side,
+    ];
+    let norm = limits.ellipse_norm(d);
+    assert!(
+        norm <= 1.01,
+        "planned landing {:?} outside the reach ({norm})",
+        st.planned_xy
+    );
+    let landed = st.landed_xy.unwrap();
+    let (across, along) = ((landed[1] - stance.y) * side, (landed[0] - stance.x).abs());
+    assert!(
+        across >= limits.min_step_width - 0.03,
+        "the soles {across} m apart across (least {})",
+        limits.min_step_width
+    );
+    assert!(
+        across >= size[1] || along >= size[0],
+        "the soles intersect: {across} m across, {along} m along"
+    );
+}
+
 #[test]
 fn beyond_the_ankles_bound_the_biped_recovers_forward_and_backward_by_one_step() {
     let biped = Robot::builtin("biped").unwrap();
@@ -74,7 +137,9 @@ fn beyond_the_ankles_bound_the_biped_recovers_forward_and_backward_by_one_step()
             "{angle}°: the ankle holds 1.5 bounds?"
         );
         assert!(ankle.steps.is_empty());
-        assert_one_step_recovery(&push(&biped, angle, 1.5, Strategy::Step), 0);
+        let step = push(&biped, angle, 1.5, Strategy::Step);
+        assert_one_step_recovery(&step, 0);
+        assert_landing_within_limits(&biped, &step);
     }
 }
 
@@ -107,6 +172,7 @@ fn a_push_during_the_swing_moves_the_landing_and_the_robot_recovers() {
     let landed = |s: &TrialSummary| s.steps[0].landed_xy.expect("the step landed");
     assert_one_step_recovery(&plain, 0);
     assert_one_step_recovery(&pushed, 0);
+    assert_landing_within_limits(&biped, &pushed);
     let (a, b) = (landed(&plain), landed(&pushed));
     // The right foot swings (y < 0); the capture point runs towards −y after the second push,
     // and the foot lands further out (measured: 11 cm, from y = −0.096 to −0.207 m).
@@ -136,7 +202,9 @@ fn talos_recovers_one_and_a_half_bounds_forward_and_backward_by_stepping() {
     // rolled on its toe edge at Talos's ankle torque limits) and fall back to the last command;
     // measured 4 forward, 0 backward.
     for (angle, failures) in [(0.0, 4), (180.0, 0)] {
-        assert_one_step_recovery(&push(&talos, angle, 1.5, Strategy::Step), failures);
+        let step = push(&talos, angle, 1.5, Strategy::Step);
+        assert_one_step_recovery(&step, failures);
+        assert_landing_within_limits(&talos, &step);
     }
 }
 
