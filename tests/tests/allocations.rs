@@ -14,30 +14,29 @@ struct Counting;
 static COUNT: AtomicUsize = AtomicUsize::new(0);
 static TRACE: AtomicBool = AtomicBool::new(false);
 
+/// Counts an allocation on an armed thread (with `ALLOC_TRACE` set, the first one's backtrace is
+/// printed, uncounted).
+fn count() {
+    if armed() {
+        COUNT.fetch_add(1, Ordering::Relaxed);
+        if TRACE.load(Ordering::Relaxed) && COUNT.load(Ordering::Relaxed) == 1 {
+            arm(false);
+            eprintln!("{}", std::backtrace::Backtrace::force_capture());
+            arm(true);
+        }
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if ARMED.load(Ordering::Relaxed) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-            if TRACE.load(Ordering::Relaxed) && COUNT.load(Ordering::Relaxed) == 1 {
-                ARMED.store(false, Ordering::Relaxed);
-                eprintln!("{}", std::backtrace::Backtrace::force_capture());
-                ARMED.store(true, Ordering::Relaxed);
-            }
-        }
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if ARMED.load(Ordering::Relaxed) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-            if TRACE.load(Ordering::Relaxed) && COUNT.load(Ordering::Relaxed) == 1 {
-                ARMED.store(false, Ordering::Relaxed);
-                eprintln!("{}", std::backtrace::Backtrace::force_capture());
-                ARMED.store(true, Ordering::Relaxed);
-            }
-        }
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -48,18 +47,15 @@ thread_local! {
 }
 
 /// Arms or disarms the counter for the calling thread only.
-struct Armed;
-
-impl Armed {
-    fn store(&self, on: bool, _: Ordering) {
-        ARMED_HERE.with(|a| a.set(on));
-    }
-    fn load(&self, _: Ordering) -> bool {
-        ARMED_HERE.try_with(|a| a.get()).unwrap_or(false)
-    }
+fn arm(on: bool) {
+    ARMED_HERE.with(|a| a.set(on));
 }
 
-static ARMED: Armed = Armed;
+/// Whether the calling thread's allocations are counted (false while its thread-locals are torn
+/// down).
+fn armed() -> bool {
+    ARMED_HERE.try_with(|a| a.get()).unwrap_or(false)
+}
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -86,7 +82,7 @@ fn allocations_over_200_ticks(active_set: bool) -> (usize, usize) {
     let mut forces = ctrl.command().forces.clone();
     TRACE.store(std::env::var_os("ALLOC_TRACE").is_some(), Ordering::SeqCst);
     COUNT.store(0, Ordering::SeqCst);
-    ARMED.store(true, Ordering::SeqCst);
+    arm(true);
     let mut settled = 0;
     for k in 0..200 {
         q[7] = q0[7] + 1e-4 * k as f64;
@@ -100,7 +96,7 @@ fn allocations_over_200_ticks(active_set: bool) -> (usize, usize) {
         assert!(cmd.status.is_solved());
         settled += (cmd.stats.path == wbc::SolvePath::ActiveSet) as usize;
     }
-    ARMED.store(false, Ordering::SeqCst);
+    arm(false);
     (COUNT.load(Ordering::SeqCst), settled)
 }
 
@@ -118,7 +114,7 @@ fn hierarchy_allocations_over_200_ticks() -> (usize, usize) {
     }
     TRACE.store(std::env::var_os("ALLOC_TRACE").is_some(), Ordering::SeqCst);
     COUNT.store(0, Ordering::SeqCst);
-    ARMED.store(true, Ordering::SeqCst);
+    arm(true);
     let mut settled = 0;
     // The recovery from the push (100 N from 0.3 s for 0.1 s), from 0.56 s, where the active
     // set settles every level of every tick (during the push up to 26 ticks of 200 have a level
@@ -128,7 +124,7 @@ fn hierarchy_allocations_over_200_ticks() -> (usize, usize) {
         assert!(cmd.status.is_solved());
         settled += (cmd.stats.path == wbc::SolvePath::ActiveSet) as usize;
     }
-    ARMED.store(false, Ordering::SeqCst);
+    arm(false);
     (COUNT.load(Ordering::SeqCst), settled)
 }
 
@@ -155,10 +151,10 @@ fn stepping_allocations() -> (usize, usize, usize, usize, usize, bool, usize) {
     for tick in 0..2500 {
         let (q, v) = plant.sense();
         COUNT.store(0, Ordering::SeqCst);
-        ARMED.store(tick >= 2, Ordering::SeqCst);
+        arm(tick >= 2);
         stepping.update(&mut ctrl, &plant).unwrap();
         let cmd = ctrl.step(q.as_slice(), v.as_slice()).unwrap();
-        ARMED.store(false, Ordering::SeqCst);
+        arm(false);
         let n = COUNT.load(Ordering::SeqCst);
         assert!(cmd.status.is_solved(), "tick {tick}: {:?}", cmd.status);
         let active_set = cmd.stats.path == wbc::SolvePath::ActiveSet;
@@ -266,12 +262,12 @@ fn bare_clarabel_allocations_per_solve() -> usize {
     s.solve();
     let q = vec![0.5, -0.5];
     COUNT.store(0, Ordering::SeqCst);
-    ARMED.store(true, Ordering::SeqCst);
+    arm(true);
     for _ in 0..200 {
         s.update_q(&q).unwrap();
         s.solve();
     }
-    ARMED.store(false, Ordering::SeqCst);
+    arm(false);
     COUNT.load(Ordering::SeqCst) / 200
 }
 
@@ -279,9 +275,9 @@ fn bare_clarabel_allocations_per_solve() -> usize {
 fn the_counter_counts_the_armed_thread_only() {
     let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     COUNT.store(0, Ordering::SeqCst);
-    ARMED.store(true, Ordering::SeqCst);
+    arm(true);
     let here = std::hint::black_box(vec![1u8; 64]);
-    ARMED.store(false, Ordering::SeqCst);
+    arm(false);
     assert_eq!(here.len(), 64);
     assert_eq!(
         COUNT.load(Ordering::SeqCst),
@@ -299,10 +295,10 @@ fn the_counter_counts_the_armed_thread_only() {
             v.len()
         });
         COUNT.store(0, Ordering::SeqCst);
-        ARMED.store(true, Ordering::SeqCst);
+        arm(true);
         barrier.wait();
         barrier.wait();
-        ARMED.store(false, Ordering::SeqCst);
+        arm(false);
         assert_eq!(
             COUNT.load(Ordering::SeqCst),
             0,

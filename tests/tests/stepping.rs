@@ -89,11 +89,11 @@ fn assert_landing_within_limits(robot: &Robot, s: &TrialSummary) {
             &data,
             model.frame_id(&c.frame).unwrap(),
         );
-        let o = Vector3::from(c.offset);
-        (
-            x.rotation * o + x.translation,
-            c.size.expect("a surface sole"),
-        )
+        // The sole's centre as `Robot::step_limits` takes it: the mean of its contact points.
+        let points = c.points();
+        let centre =
+            points.iter().map(|p| x.act_point(p)).sum::<Vector3<f64>>() / points.len() as f64;
+        (centre, c.size.expect("a surface sole"))
     };
     let st = &s.steps[0];
     let stance_name = limits

@@ -265,6 +265,17 @@ pub fn backward(l: &[f64], n: usize, first: &[usize], b: &mut [f64]) {
 mod tests {
     use super::*;
 
+    /// A positive-definite row-major n × n matrix: the Hilbert matrix plus the identity.
+    fn spd(n: usize) -> Vec<f64> {
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                a[i * n + j] = 1.0 / (1.0 + (i + j) as f64) + if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        a
+    }
+
     /// The dense factorisation and solves, every row from column 0 (the envelope's reference).
     fn dense_cholesky(a: &mut [f64], n: usize) {
         for j in 0..n {
@@ -280,12 +291,7 @@ mod tests {
     #[test]
     fn cholesky_solves_a_spd_system() {
         let n = 5;
-        let mut a = vec![0.0; n * n];
-        for i in 0..n {
-            for j in 0..n {
-                a[i * n + j] = 1.0 / (1.0 + i as f64 + j as f64) + if i == j { 1.0 } else { 0.0 };
-            }
-        }
+        let mut a = spd(n);
         let full = a.clone();
         let mut first = vec![0; n];
         assert!(cholesky(&mut a, n, &mut first));
@@ -384,16 +390,7 @@ mod tests {
         // Groups of four take `dot4`, the rest `dot`: each vector's solution is the one it gets
         // solved by itself.
         let n = 9;
-        let mut a = vec![0.0; n * n];
-        for i in 0..n {
-            for j in 0..n {
-                a[i * n + j] = if i == j {
-                    4.0 + i as f64
-                } else {
-                    1.0 / (1.0 + (i + j) as f64)
-                };
-            }
-        }
+        let mut a = spd(n);
         let mut first = vec![0; n];
         assert!(cholesky(&mut a, n, &mut first));
         for count in [1, 4, 7] {
