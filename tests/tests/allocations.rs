@@ -101,13 +101,13 @@ fn allocations_over_200_ticks(active_set: bool) -> (usize, usize) {
 }
 
 /// Allocations in 200 ticks of Talos's default tasks split into three strict levels
-/// (`wbc::lab::tick_bench::split_into_three_levels`), along a push recovery's sensed states, after
+/// (`wbc::lab::tick_bench::split_into_levels`), along a push recovery's sensed states, after
 /// two warm-up ticks; and how many of the ticks the active set settled on every level.
 fn hierarchy_allocations_over_200_ticks() -> (usize, usize) {
     let robot = robots::Robot::builtin("talos").unwrap();
     let q0 = robot.standing_configuration();
     let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
-    wbc::lab::tick_bench::split_into_three_levels(&mut ctrl);
+    wbc::lab::tick_bench::split_into_levels(&mut ctrl, 3).unwrap();
     let states = wbc::lab::states::push_trial_states(&robot, 100.0, 760).unwrap();
     for (q, v) in &states[..2] {
         ctrl.step(q.as_slice(), v.as_slice()).unwrap();

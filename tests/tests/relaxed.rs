@@ -210,3 +210,105 @@ fn an_exhausted_tick_budget_returns_the_damped_last_command_flagged() {
     ctrl.settings.tick_budget = None;
     assert_eq!(ctrl.step(q0.as_slice(), &v).unwrap().status, Status::Solved);
 }
+
+/// The infeasible stances above, each as (robot, torque-limit scale, state, max slack).
+fn infeasible_stances() -> Vec<(&'static str, Robot, f64, DVector<f64>, Vec<f64>)> {
+    let mut starved = biped();
+    for c in &mut starved.config.contacts {
+        c.friction = 0.01;
+    }
+    let mut tilted = biped();
+    let tilt = 30f64.to_radians();
+    for c in &mut tilted.config.contacts {
+        c.normal = Some([0.0, -tilt.sin(), tilt.cos()]);
+        c.friction = 0.05;
+    }
+    let knee_robot = biped();
+    let knee = knee_robot.model.joint_id("l_knee").unwrap();
+    let j = &knee_robot.model.joints[knee];
+    let mut q_knee = knee_robot.standing_configuration();
+    q_knee[j.idx_q] = j.lower + 5e-4;
+    let mut v_knee = vec![0.0; knee_robot.model.nv];
+    v_knee[j.idx_v] = -3.0;
+    let rest = |r: &Robot| (r.standing_configuration(), vec![0.0; r.model.nv]);
+    let (q_s, v_s) = rest(&starved);
+    let (q_t, v_t) = rest(&tilted);
+    vec![
+        ("torque- and friction-starved", starved, 0.02, q_s, v_s),
+        ("tilted and friction-starved", tilted, 0.05, q_t, v_t),
+        (
+            "knee bound against the contacts",
+            knee_robot,
+            1.0,
+            q_knee,
+            v_knee,
+        ),
+    ]
+}
+
+/// Issue 16: the relaxed problem goes through the same active set as the hard one (its slacks
+/// eliminated: `wbc/src/solvers/active_set/relaxed.rs`), and its answer is the relaxed
+/// problem's optimum — the same command, to the agreement bounds of `tests/active_set.rs`, as
+/// clarabel solving the relaxed problem to 1e-12. On every infeasible stance above the first
+/// relaxed tick goes to clarabel (from a cold guess the active set needs more than its 24
+/// rounds: measured, it stopped after 22–24) and hands its solution to the active set as the
+/// guess; every tick after it is the active set's.
+#[test]
+fn the_relaxed_problem_is_settled_by_the_active_set_as_clarabel_solves_it_tightly() {
+    const EPS: f64 = 1e-12;
+    for (what, robot, scale, q, v) in infeasible_stances() {
+        let (mut fast, _, _) = standing(&robot);
+        let mut reference = standing(&robot).0;
+        reference.settings.active_set = false;
+        reference.settings.solver.tolerance = EPS;
+        reference.settings.solver.iterative_refinement = true;
+        reference.settings.solver.max_iter = 200;
+        for ctrl in [&mut fast, &mut reference] {
+            let limits: Vec<f64> = ctrl.torque_limits().iter().map(|t| scale * t).collect();
+            ctrl.set_torque_limits(&limits).unwrap();
+            ctrl.settings.relaxation.max_slack = f64::INFINITY;
+        }
+        for tick in 0..3 {
+            let b = reference.step(q.as_slice(), &v).unwrap().clone();
+            let a = fast.step(q.as_slice(), &v).unwrap().clone();
+            assert!(matches!(b.status, Status::Relaxed { .. }), "{what}: {b:?}");
+            assert_eq!(a.status, b.status, "{what}, tick {tick}");
+            assert_hard_rows_hold(&fast);
+            if tick == 0 {
+                // clarabel's, at its default tolerance: the guess of the ticks after it.
+                continue;
+            }
+            assert_eq!(
+                a.stats.path,
+                wbc::SolvePath::ActiveSet,
+                "{what}, tick {tick}: {:?}",
+                a.stats
+            );
+            let rel = |x: &[f64], y: &[f64]| {
+                let s = y.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+                x.iter()
+                    .zip(y)
+                    .fold(0.0_f64, |m, (p, q)| m.max((p - q).abs()))
+                    / s
+            };
+            let dq = rel(a.qdd.as_slice(), b.qdd.as_slice());
+            let unit = EPS * b.stats.objective.abs().max(1.0);
+            let excess = (a.stats.objective - b.stats.objective) / unit;
+            let (ra, rb) = (a.stats.relaxed, b.stats.relaxed);
+            eprintln!(
+                "{what}, tick {tick}: {} rounds, q̈ {dq:e}, objective {excess:.2} ε|J|, \
+                 slacks {ra:?} vs {rb:?}",
+                a.stats.active_set_rounds
+            );
+            assert!(dq <= 1e-6, "{what}: q̈ differs by {dq:e}");
+            assert!(excess <= 10.0, "{what}: objective higher by {excess} ε|J|");
+            let ds = (ra.contact_motion - rb.contact_motion)
+                .abs()
+                .max((ra.joint_limits - rb.joint_limits).abs());
+            assert!(
+                ds <= 1e-6 * rb.largest().max(1.0),
+                "{what}: slacks {ra:?} vs {rb:?}"
+            );
+        }
+    }
+}

@@ -24,7 +24,7 @@ fn bench(c: &mut Criterion) {
             ("random", random_standing_states(&robot, 64, 2).unwrap()),
         ];
         let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
-        wbc::lab::tick_bench::split_into_three_levels(&mut ctrl);
+        wbc::lab::tick_bench::split_into_levels(&mut ctrl, 3).unwrap();
         let states = &sets[0].1;
         ctrl.step(states[0].0.as_slice(), states[0].1.as_slice())
             .unwrap();

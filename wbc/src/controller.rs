@@ -249,6 +249,8 @@ pub struct Controller {
     formulation: InverseDynamics,
     /// One active set per priority level (its guess is that level's last active set).
     active_sets: Vec<ActiveSet>,
+    /// The relaxed problem's active set (its guess kept from the last relaxed tick).
+    relaxed_set: ActiveSet,
     conic: ConicSolver,
     time: f64,
     command: Command,
@@ -265,6 +267,7 @@ impl Controller {
             data: Data::new(&model),
             formulation: InverseDynamics::new(&model),
             active_sets: vec![ActiveSet::default()],
+            relaxed_set: ActiveSet::default(),
             conic: ConicSolver::new(settings.solver),
             settings,
             time: 0.0,
@@ -604,46 +607,88 @@ impl Controller {
         }
     }
 
-    /// The relaxed problem of level 0 (see [`crate::formulation::Relaxation`]), by clarabel: its
-    /// slacks when it solved within [`Relaxation::max_slack`], else whether the tick's budget
-    /// ran out during it.
+    /// The relaxed problem of level 0 (see [`crate::formulation::Relaxation`]), by its own
+    /// active set (warm-started from the last relaxed tick) and else by clarabel (whose solution
+    /// is then that active set's next guess): its slacks when it solved within
+    /// [`Relaxation::max_slack`], else whether the tick's budget ran out during it.
     fn solve_relaxed(&mut self, stats: &mut Stats) -> Result<Relaxed, bool> {
         let eps = self.settings.qdd_regularization;
         self.formulation.set_relaxed(true, self.settings.relaxation);
         self.formulation.prepare_level(0, eps);
-        let t = Instant::now();
-        let result = self.conic.solve(&self.model, self.formulation.problem());
-        stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
-        let relaxed = match result {
-            Ok(report) => {
-                stats.record(&report);
-                let st = self.formulation.problem();
-                let r = st.relaxed_amounts(self.conic.solution());
-                stats.relaxed = r;
-                if r.largest() <= self.settings.relaxation.max_slack {
-                    self.keep_level(0, SolverChoice::Conic);
-                    Ok(r)
-                } else {
-                    stats.solver_status = "relaxation too large";
-                    Err(false)
+        let choice = if self.solve_relaxed_by_active_set(stats) {
+            SolverChoice::RelaxedActiveSet
+        } else {
+            let t = Instant::now();
+            let result = self.conic.solve(&self.model, self.formulation.problem());
+            stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
+            match result {
+                Ok(report) => stats.record(&report),
+                Err(e) => {
+                    stats.record_failure(&e);
+                    self.formulation
+                        .set_relaxed(false, self.settings.relaxation);
+                    return Err(matches!(e, SolveError::OverBudget { .. }));
                 }
             }
-            Err(e) => {
-                stats.record_failure(&e);
-                Err(matches!(e, SolveError::OverBudget { .. }))
+            if self.settings.active_set {
+                let x = self.conic.solution();
+                self.relaxed_set.warm_start(self.formulation.problem(), x);
             }
+            SolverChoice::Conic
+        };
+        let st = self.formulation.problem();
+        let r = st.relaxed_amounts(solution_of(
+            &self.active_sets,
+            &self.relaxed_set,
+            &self.conic,
+            0,
+            choice,
+        ));
+        stats.relaxed = r;
+        let relaxed = if r.largest() <= self.settings.relaxation.max_slack {
+            self.keep_level(0, choice);
+            Ok(r)
+        } else {
+            stats.solver_status = "relaxation too large";
+            Err(false)
         };
         self.formulation
             .set_relaxed(false, self.settings.relaxation);
         relaxed
     }
 
+    /// The prepared relaxed problem by its active set; whether it settled.
+    fn solve_relaxed_by_active_set(&mut self, stats: &mut Stats) -> bool {
+        if !self.settings.active_set {
+            return false;
+        }
+        let t = Instant::now();
+        let result = self
+            .relaxed_set
+            .solve(&self.model, self.formulation.problem());
+        stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
+        match result {
+            Ok(report) => {
+                stats.record(&report);
+                stats.active_set_rounds += report.rounds;
+                true
+            }
+            Err(e) => {
+                stats.active_set_rounds += e.rounds();
+                false
+            }
+        }
+    }
+
     /// Records a solved level's optimum and copies its solution into the command.
     fn keep_level(&mut self, level: usize, solver: SolverChoice) {
-        let x = match solver {
-            SolverChoice::ActiveSet => self.active_sets[level].solution(),
-            SolverChoice::Conic => self.conic.solution(),
-        };
+        let x = solution_of(
+            &self.active_sets,
+            &self.relaxed_set,
+            &self.conic,
+            level,
+            solver,
+        );
         let l = self.formulation.problem().layout;
         self.formulation.record_optimum(level, &x[l.qdd()]);
         self.command.qdd.copy_from_slice(&x[l.qdd()]);
@@ -707,5 +752,21 @@ enum Outcome {
 #[derive(Clone, Copy)]
 enum SolverChoice {
     ActiveSet,
+    RelaxedActiveSet,
     Conic,
+}
+
+/// The decision vector `solver` returned for `level` (the relaxed problem's is level 0's).
+fn solution_of<'a>(
+    active_sets: &'a [ActiveSet],
+    relaxed_set: &'a ActiveSet,
+    conic: &'a ConicSolver,
+    level: usize,
+    solver: SolverChoice,
+) -> &'a [f64] {
+    match solver {
+        SolverChoice::ActiveSet => active_sets[level].solution(),
+        SolverChoice::RelaxedActiveSet => relaxed_set.solution(),
+        SolverChoice::Conic => conic.solution(),
+    }
 }

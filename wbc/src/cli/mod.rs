@@ -133,7 +133,8 @@ enum Command {
         /// The states: a closed-loop push trial replayed in order, or independent random states.
         #[arg(long, value_enum, default_value = "closed-loop")]
         states: commands::TickStates,
-        /// Strict levels of the default tasks: 1, or 3 (CoM and angular momentum; torso; posture).
+        /// Strict levels of the default tasks: 1, 3 (CoM and angular momentum; torso; posture) or
+        /// 4 (CoM; angular momentum; torso; posture).
         #[arg(long, default_value_t = 1)]
         levels: usize,
         /// The solver tried first (clarabel decides what the active set does not settle).

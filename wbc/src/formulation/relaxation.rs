@@ -96,6 +96,18 @@ pub fn relaxed_rows(contact_motion: bool, joint_limits: bool) -> &'static str {
 }
 
 impl StackedProblem {
+    /// The slacks' penalty `½ w_c ‖s_c‖² + ½ w_q ‖s_q‖²` of a relaxed decision vector (0 when the
+    /// layout is not relaxed): the relaxed objective is [`StackedProblem::objective`] plus this.
+    pub fn slack_penalty(&self, x: &[f64]) -> f64 {
+        let l = self.layout;
+        let half_sq = |r: std::ops::Range<usize>| {
+            x.get(r)
+                .map_or(0.0, |s| 0.5 * crate::solvers::linalg::dot(s, s))
+        };
+        self.relaxation.motion_weight * half_sq(l.motion_slack())
+            + self.relaxation.joint_weight * half_sq(l.joint_slack())
+    }
+
     /// The slacks of a relaxed decision vector (zero when the layout is not relaxed).
     pub fn relaxed_amounts(&self, x: &[f64]) -> Relaxed {
         let l = self.layout;

@@ -37,8 +37,8 @@ pub struct TickBenchOptions {
     pub states: StateSet,
     /// Number of ticks timed.
     pub ticks: usize,
-    /// Strict priority levels of the default tasks: 1 (all weighted in one level) or 3 (CoM and
-    /// angular momentum; torso; posture — the contacts are constraints of every level).
+    /// Strict priority levels of the default tasks: 1 (all weighted in one level), 3 or 4
+    /// ([`HIERARCHIES`]; the contacts are constraints of every level).
     pub levels: usize,
     /// Whether the exact active set is tried first (else clarabel alone).
     pub active_set: bool,
@@ -71,37 +71,46 @@ pub struct TickBench {
     pub ticks: usize,
 }
 
-/// Splits the balance controller's default tasks into three strict levels: CoM and angular
-/// momentum (0), torso orientation (1), posture (2).
-pub fn split_into_three_levels(ctrl: &mut crate::Controller) {
-    for (name, level) in [("torso", 1), ("posture", 2)] {
+/// The strict hierarchies of the balance controller's default tasks that [`split_into_levels`]
+/// makes, by number of levels: each task's level (a task not named stays at level 0).
+pub const HIERARCHIES: [(usize, &[(&str, usize)]); 3] = [
+    (1, &[]),
+    // CoM and angular momentum (0), torso orientation (1), posture (2).
+    (3, &[("torso", 1), ("posture", 2)]),
+    // CoM (0), angular momentum (1), torso orientation (2), posture (3).
+    (4, &[("angular_momentum", 1), ("torso", 2), ("posture", 3)]),
+];
+
+/// Splits the balance controller's default tasks into `levels` strict levels
+/// ([`HIERARCHIES`]: 1, 3 or 4; the contacts are constraints of every level).
+pub fn split_into_levels(ctrl: &mut crate::Controller, levels: usize) -> Result<(), LabError> {
+    let Some((_, split)) = HIERARCHIES.iter().find(|(n, _)| *n == levels) else {
+        return Err(LabError::Option {
+            option: "--levels",
+            reason: format!("1, 3 or 4, not {levels}"),
+        });
+    };
+    for (name, level) in split.iter() {
         if let Some(entry) = ctrl.task_mut(name) {
-            entry.level = level;
+            entry.level = *level;
         }
     }
+    Ok(())
 }
 
 /// Times `opts.ticks` ticks of the default balance controller of `robot` over the state set
 /// (cycled when shorter), after one untimed tick on its first state.
 pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, LabError> {
-    if !(opts.levels == 1 || opts.levels == 3) {
-        return Err(LabError::Option {
-            option: "--levels",
-            reason: format!("1 or 3, not {}", opts.levels),
-        });
-    }
     let ticks = opts.ticks.max(1);
+    let q0 = robot.standing_configuration();
+    let mut ctrl = scenario::balance_controller(robot, q0.as_slice(), 1e-3)?;
+    ctrl.settings.active_set = opts.active_set;
+    split_into_levels(&mut ctrl, opts.levels)?;
     let states: States = match opts.states {
         StateSet::ClosedLoop => push_trial_states(robot, opts.push, ticks)?,
         StateSet::Random => random_standing_states(robot, ticks, 2)?,
         StateSet::Stepping => return stepping_bench(robot, opts, ticks),
     };
-    let q0 = robot.standing_configuration();
-    let mut ctrl = scenario::balance_controller(robot, q0.as_slice(), 1e-3)?;
-    ctrl.settings.active_set = opts.active_set;
-    if opts.levels == 3 {
-        split_into_three_levels(&mut ctrl);
-    }
     ctrl.step(states[0].0.as_slice(), states[0].1.as_slice())?;
     let mut times = Vec::with_capacity(ticks);
     let (mut settled, mut failed, mut rounds) = (0, 0, 0u64);

@@ -8,6 +8,15 @@ use super::{
 use crate::formulation::{DecisionLayout, StackedProblem};
 use nalgebra::Vector3;
 
+/// How near its bound (relative to max(1, |bound|)) an interior-point solution's value starts
+/// the guess active.
+const GUESS_NEAR: f64 = 1e-6;
+/// The same for the relaxed problem, whose scale (and with it clarabel's absolute accuracy) the
+/// slack penalties 1e4 make larger: measured on the friction-starved biped at 2 % torque limits,
+/// two limits the solution holds sat 3.2e-6 inside them, and at 1e-6 the guess missed them and
+/// did not settle. A bound wrongly started active leaves in a round by its multiplier's sign.
+const RELAXED_GUESS_NEAR: f64 = 1e-4;
+
 /// Normal and tangential components `(n·f, [t₁·f, t₂·f])` of a point force.
 fn components(frame: &[Vector3<f64>; 3], f: &[f64]) -> (f64, [f64; 2]) {
     let dot = |v: &Vector3<f64>| v.x * f[0] + v.y * f[1] + v.z * f[2];
@@ -33,17 +42,29 @@ fn side(upper: bool, lower: bool) -> Bound {
 
 impl ActiveSet {
     /// Sets the guess from a solution `x = [q̈ | F | τ]` of the full problem (after a clarabel
-    /// solve): a bound or cone counts as active when within `1e-6` (relative) of it.
+    /// solve): a bound or cone counts as active when within [`GUESS_NEAR`] (relative) of it,
+    /// [`RELAXED_GUESS_NEAR`] for the relaxed problem (whose soft acceleration bounds are taken
+    /// from their slacks' signs).
     pub fn guess_from(&mut self, stack: &StackedProblem, x: &[f64]) {
         let d = stack.layout;
         self.ensure(stack);
         self.adopt_shape(stack);
-        let near = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b.abs().max(1.0);
+        let tol = if d.relaxed {
+            RELAXED_GUESS_NEAR
+        } else {
+            GUESS_NEAR
+        };
+        let near = |a: f64, b: f64| (a - b).abs() <= tol * b.abs().max(1.0);
         for i in 0..d.na {
             let (t, lim) = (x[d.tau().start + i], stack.tau_max[i]);
             self.torque[i] = side(near(t, lim), near(t, -lim));
             let a = x[d.actuated_dof(i)];
-            self.qdd[i] = if d.joint_limits {
+            self.qdd[i] = if d.joint_limits && d.relaxed {
+                // The soft bound's piece from the sign of its slack.
+                let s = x[d.joint_slack().start + i];
+                let at = tol * stack.qdd_hi[i].abs().max(stack.qdd_lo[i].abs()).max(1.0);
+                side(s > at, s < -at)
+            } else if d.joint_limits {
                 side(near(a, stack.qdd_hi[i]), near(a, stack.qdd_lo[i]))
             } else {
                 Bound::Free
@@ -55,9 +76,9 @@ impl ActiveSet {
             let scale = stack.fmax[p].abs().max(1.0);
             // The cone's apex sits at the minimum normal force: `‖f_t‖ ≤ μ (f_n − f_min)`.
             let lift = fn_ - stack.fmin[p];
-            self.cone[p] = if lift.abs() + ftn <= 1e-6 * scale {
+            self.cone[p] = if lift.abs() + ftn <= tol * scale {
                 ConeState::Apex
-            } else if ftn > 0.0 && stack.mu[p] * lift - ftn <= 1e-6 * scale {
+            } else if ftn > 0.0 && stack.mu[p] * lift - ftn <= tol * scale {
                 ConeState::Boundary([ft[0] / ftn, ft[1] / ftn])
             } else {
                 ConeState::Interior
@@ -82,30 +103,43 @@ impl ActiveSet {
         self.released[..d.np].fill(false);
         self.repair_multipliers(d, stack);
         let dual = self.check_multipliers(stack);
-        let bounds = self.check_joint_bounds(d, stack);
+        let mut bounds = self.check_joint_bounds(d, stack);
+        if d.relaxed && d.joint_limits {
+            bounds &= self.check_soft_joint_bounds(d, stack);
+        }
         let points = self.check_points(d, stack);
         self.admit_entering();
         dual && bounds && points && curvature
     }
 
     /// Whether the Newton curvature of every boundary cone exerts no force at the solution:
-    /// `|κ_p t⊥ᵀf_p| ≤ KKT_TOL max(1, ‖c‖∞)`. The term `κ t⊥t⊥ᵀ` is part of the KKT system's
+    /// `|κ_p t⊥ᵀf_p| ≤ KKT_TOL max(1, ‖c‖∞, ν_p)`, ν_p the cone row's multiplier (the pull is a
+    /// term of stationarity beside `ν_p ∇φ_p`, and is judged against the largest term, as the
+    /// KKT residual is). The term `κ t⊥t⊥ᵀ` is part of the KKT system's
     /// Hessian, not of the problem's, so the system's stationarity is the problem's only where it
     /// vanishes (at the solution f_t lies along û, t⊥ᵀf = 0). Otherwise it is a penalty: a
     /// cone that entered the boundary with the stiff [`ENTRY_CURVATURE`] and was settled within
     /// 1e-9 of its direction pulled its force by κ t⊥ᵀf ≈ 1e-8, which the force weight
     /// w_F = 1e-5 turns into a millinewton shift of the force split and an objective 1e-10 above
     /// the optimum. Another round, with the curvature from the multiplier, removes it.
-    fn curvature_vanishes(&self, d: DecisionLayout) -> bool {
+    ///
+    /// A cone whose curvature still pulls is marked (`pulled`), so that its direction follows
+    /// the force however small the turn: a turn below the 1e-9 that counts as settled may
+    /// still pull by more than the tolerance, and the unchanged guess would repeat (a cycle).
+    fn curvature_vanishes(&mut self, d: DecisionLayout) -> bool {
         let scale = self.c[..d.ny()].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
-        (0..d.np).all(|p| match self.cone[p] {
-            ConeState::Boundary(_) => {
-                let (t, f) = (&self.perp[p], &self.y[d.force(p)]);
-                let pull = self.curvature[p] * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
-                pull.abs() <= KKT_TOL * scale
-            }
-            _ => true,
-        })
+        let mut all = true;
+        self.pulled[..d.np].fill(false);
+        for j in self.n_fixed..self.rows.len() {
+            let Row::Boundary(p) = self.rows[j] else {
+                continue;
+            };
+            let (t, f) = (&self.perp[p], &self.y[d.force(p)]);
+            let pull = self.curvature[p] * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
+            self.pulled[p] = pull.abs() > KKT_TOL * scale.max(self.lambda[j].abs());
+            all &= !self.pulled[p];
+        }
+        all
     }
 
     /// A guess whose equality system is inconsistent: active inequality rows that depend on the
@@ -219,7 +253,7 @@ impl ActiveSet {
             } else if t < -lim - tol(lim) {
                 ok &= self.enter(Entering::Torque(i, Bound::Lower), excess(-t, lim));
             }
-            if d.joint_limits {
+            if d.joint_limits && !d.relaxed {
                 let (a, lo, hi) = (self.y[d.actuated_dof(i)], stack.qdd_lo[i], stack.qdd_hi[i]);
                 if a > hi + tol(hi) {
                     ok &= self.enter(Entering::Qdd(i, Bound::Upper), excess(a, hi));
@@ -352,7 +386,8 @@ impl ActiveSet {
                 }
                 if ftn > 0.0 {
                     let un = [ft[0] / ftn, ft[1] / ftn];
-                    if (un[0] - u[0]).hypot(un[1] - u[1]) > 1e-9 {
+                    let turn = (un[0] - u[0]).hypot(un[1] - u[1]);
+                    if turn > 1e-9 || (self.pulled[p] && turn > 0.0) {
                         self.cone[p] = ConeState::Boundary(damped_turn(u, un));
                         return CheckedCone::Moved;
                     }

@@ -197,9 +197,17 @@ impl ActiveSet {
             self.res_p[j] = span_dot(row, (lo, hi), y, (0, ny)) - b[j];
             rp = rp.max(self.res_p[j].abs());
         }
+        // The relaxed problem's penalty w_c J_cᵀJ_c q̈ is a term of 1e4 × the contact
+        // acceleration: its rounding is judged against its own size (clarabel's dual residual is
+        // scaled by max(‖q‖, ‖Px‖, ‖Aᵀz‖) likewise).
+        let penalty = if d.relaxed {
+            self.add_penalty_curvature(d, stack)
+        } else {
+            0.0
+        };
         let rd = self.res_d[..ny].iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         let scale_b = b.iter().fold(1.0_f64, |a, v| a.max(v.abs()));
-        let scale_c = c[..ny].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+        let scale_c = c[..ny].iter().fold(penalty.max(1.0), |a, v| a.max(v.abs()));
         (rp / scale_b, rd / scale_c)
     }
 

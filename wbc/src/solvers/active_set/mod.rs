@@ -34,11 +34,17 @@
 //! from the same level's last tick): level k holds every earlier level j at its optimal task
 //! value `z_j*` ([`crate::formulation::LevelRows::value`]), which is unique because a level's
 //! task residual is strictly convex in it — the rows the conic program holds too.
+//!
+//! The relaxed problem (an infeasible tick's, [`crate::formulation::Relaxation`]) is solved by
+//! the same rounds with its slacks eliminated (`relaxed`): the contact motion becomes the cost
+//! term `½ w_c ‖J_c q̈ − r_c‖²`, and each acceleration bound a soft bound whose guess is the
+//! piece of `½ w_q dist(q̈_a, [lo, hi])²` the joint is on.
 
 mod cones;
 mod dual;
 mod guess;
 mod kkt;
+mod relaxed;
 mod rows;
 
 pub use cones::ConeState;
@@ -134,6 +140,9 @@ pub struct ActiveSet {
     /// Points the dual check moved off their apex this round: their force is still the apex's,
     /// so the primal check leaves them alone until the next round's solution.
     released: Vec<bool>,
+    /// Boundary cones whose Newton curvature still pulled their force this round
+    /// (`curvature_vanishes`): their direction is re-aimed however small the turn.
+    pulled: Vec<bool>,
     /// Violated inequalities queued to enter this round, with their scores.
     entering: Vec<(f64, guess::Entering)>,
     curvature: Vec<f64>,
@@ -214,6 +223,7 @@ impl ActiveSet {
         grow(&mut self.cone, d.np, ConeState::Interior);
         grow(&mut self.curvature, d.np, 0.0);
         grow(&mut self.released, d.np, false);
+        grow(&mut self.pulled, d.np, false);
         // The previous contact set may have had more points than this one (vectors only grow).
         let most_points = self.cone.len().max(self.point_body.len());
         grow(&mut self.prev_cone, most_points, ConeState::Interior);
@@ -308,7 +318,8 @@ impl ActiveSet {
     }
 
     /// Factorises `H = L Lᵀ` and writes the linear cost `c = [g | −w_F share e_z]`; false when
-    /// H is not numerically positive definite.
+    /// H is not numerically positive definite. For the relaxed problem, H and g are the
+    /// penalised ones (`relaxed::penalised_cost`).
     fn prepare_cost(&mut self, d: DecisionLayout, stack: &StackedProblem) -> bool {
         let nv = d.nv;
         for i in 0..nv {
@@ -316,10 +327,13 @@ impl ActiveSet {
                 self.chol[i * nv + j] = stack.hessian[(i, j)];
             }
         }
+        self.c[..nv].copy_from_slice(stack.gradient.as_slice());
+        if d.relaxed {
+            self.add_slack_penalties(d, stack);
+        }
         if !cholesky(&mut self.chol, nv, &mut self.chol_first) {
             return false;
         }
-        self.c[..nv].copy_from_slice(stack.gradient.as_slice());
         for p in 0..d.np {
             self.c[nv + 3 * p] = 0.0;
             self.c[nv + 3 * p + 1] = 0.0;
@@ -338,16 +352,24 @@ impl ActiveSet {
         self.adopt_shape(stack);
         self.rounds = 0;
         let positive_force_weight = stack.force_weight > 0.0;
-        if d.relaxed || !positive_force_weight || !self.prepare_cost(d, stack) {
+        if !positive_force_weight
+            || (d.relaxed && !relaxed::applies(stack))
+            || !self.prepare_cost(d, stack)
+        {
             return Err(SolveError::NotApplicable);
         }
         self.build_fixed_rows(d, stack);
         let mut seen = [0u64; MAX_ROUNDS];
         for round in 1..=MAX_ROUNDS {
             self.rounds = round as u32;
+            // The relaxed problem's soft joint bounds are terms of H: a round that changed
+            // them factorises it again, and the fixed rows' X with it.
+            if d.relaxed && round > 1 && !self.prepare_cost(d, stack) {
+                return Err(SolveError::NotApplicable);
+            }
             self.build_active_rows(d, stack);
             let m = self.rows.len();
-            if !self.factor(d, stack.force_weight, round > 1) {
+            if !self.factor(d, stack.force_weight, round > 1 && !d.relaxed) {
                 return Err(SolveError::Singular {
                     rounds: self.rounds,
                 });
@@ -450,9 +472,10 @@ impl HqpSolver for ActiveSet {
         "active set"
     }
 
-    /// Every level of a strict hierarchy; not the relaxed problem (its slacks are clarabel's).
-    fn accepts(&self, problem: &StackedProblem) -> bool {
-        !problem.layout.relaxed
+    /// Every level of a strict hierarchy, and the relaxed problem (its slacks eliminated:
+    /// `relaxed`).
+    fn accepts(&self, _problem: &StackedProblem) -> bool {
+        true
     }
 
     fn solve(
@@ -464,6 +487,9 @@ impl HqpSolver for ActiveSet {
         let l = problem.layout;
         self.solution[..l.ny()].copy_from_slice(&self.y[..l.ny()]);
         self.solution[l.tau()].copy_from_slice(&self.tau[..l.na]);
+        if l.relaxed {
+            self.write_slacks(l, problem);
+        }
         let violation = problem.violation(&self.solution);
         if !violation.acceptable() {
             return Err(SolveError::Violated {
@@ -479,7 +505,8 @@ impl HqpSolver for ActiveSet {
             iterations: 0,
             r_prim: info.r_prim,
             r_dual: info.r_dual,
-            objective: problem.objective(&self.y[l.qdd()], &self.y[l.forces()]),
+            objective: problem.objective(&self.y[l.qdd()], &self.y[l.forces()])
+                + problem.slack_penalty(&self.solution),
             status: "active set",
         })
     }

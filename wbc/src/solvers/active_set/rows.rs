@@ -23,7 +23,8 @@ impl ActiveSet {
             self.rows.push(Row::Base);
             r += 1;
         }
-        for k in 0..d.n_motion {
+        // The relaxed problem's contact motion is a cost term (`relaxed`), not a row.
+        for k in 0..if d.relaxed { 0 } else { d.n_motion } {
             let (a, b) = (stack.motion_jacobian.row(k), stack.motion_rhs[k]);
             self.push_qdd_row(d, &mut r, |col| a[col], b, Row::Motion);
         }
@@ -114,7 +115,8 @@ impl ActiveSet {
             self.rows.push(Row::Torque(i, sign));
             r += 1;
         }
-        for i in 0..d.na {
+        // The relaxed problem's acceleration bounds are soft: cost terms (`relaxed`), not rows.
+        for i in 0..if d.relaxed { 0 } else { d.na } {
             let (sign, bound) = match self.qdd[i] {
                 Bound::Free => continue,
                 Bound::Upper => (1.0, stack.qdd_hi[i]),
