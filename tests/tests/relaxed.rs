@@ -211,8 +211,11 @@ fn an_exhausted_tick_budget_returns_the_damped_last_command_flagged() {
     assert_eq!(ctrl.step(q0.as_slice(), &v).unwrap().status, Status::Solved);
 }
 
-/// The infeasible stances above, each as (robot, torque-limit scale, state, max slack).
-fn infeasible_stances() -> Vec<(&'static str, Robot, f64, DVector<f64>, Vec<f64>)> {
+/// An infeasible stance: what it is, the robot, the scale of its torque limits, and the state.
+type Stance = (&'static str, Robot, f64, DVector<f64>, Vec<f64>);
+
+/// The infeasible stances above.
+fn infeasible_stances() -> Vec<Stance> {
     let mut starved = biped();
     for c in &mut starved.config.contacts {
         c.friction = 0.01;
