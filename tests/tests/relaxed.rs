@@ -299,9 +299,9 @@ fn the_relaxed_problem_is_settled_by_the_active_set_as_clarabel_solves_it_tightl
             let excess = (a.stats.objective - b.stats.objective) / unit;
             let (ra, rb) = (a.stats.relaxed, b.stats.relaxed);
             eprintln!(
-                "{what}, tick {tick}: {} rounds, q̈ {dq:e}, objective {excess:.2} ε|J|, \
-                 slacks {ra:?} vs {rb:?}",
-                a.stats.active_set_rounds
+                "{what}, tick {tick}: {} rounds, solve {:.0} µs (clarabel alone {:.0} µs), q̈ \
+                 {dq:e}, objective {excess:.2} ε|J|, slacks {ra:?} vs {rb:?}",
+                a.stats.active_set_rounds, a.stats.solve_us, b.stats.solve_us
             );
             assert!(dq <= 1e-6, "{what}: q̈ differs by {dq:e}");
             assert!(excess <= 10.0, "{what}: objective higher by {excess} ε|J|");
