@@ -21,12 +21,24 @@ const REFERENCE_TOLERANCES: [f64; 2] = [1e-12, 1e-10];
 
 /// The same controller, clarabel only, solved to tolerance `tol`.
 fn reference(robot: &Robot, tol: f64) -> Controller {
-    let mut c = fast(robot);
+    clarabel_only(fast(robot), tol)
+}
+
+/// `c` with clarabel alone, solved to tolerance `tol` with iterative refinement.
+fn clarabel_only(mut c: Controller, tol: f64) -> Controller {
     c.settings.active_set = false;
     c.settings.solver.tolerance = tol;
     c.settings.solver.iterative_refinement = true;
     c.settings.solver.max_iter = 200;
     c
+}
+
+/// The share of ticks the active set settled must be at least `min_settled`.
+fn assert_settled(what: &str, settled: usize, ticks: usize, min_settled: f64) {
+    assert!(
+        settled as f64 >= min_settled * ticks as f64,
+        "{what}: only {settled} of {ticks} ticks settled by the active set (on every level)"
+    );
 }
 
 /// The comparison of the active-set command `a` with a reference `b` solved to tolerance ε:
@@ -135,12 +147,7 @@ impl Tally {
 
     fn check(&self, what: &str, min_settled: f64) {
         eprintln!("{what}: {self:?}");
-        assert!(
-            self.settled as f64 >= min_settled * self.ticks as f64,
-            "{what}: only {} of {} ticks settled by the active set",
-            self.settled,
-            self.ticks
-        );
+        assert_settled(what, self.settled, self.ticks, min_settled);
         assert!(
             self.reference_failed * 50 <= self.settled && self.loose_reference * 4 <= self.settled,
             "{what}: the tight reference failed on {} ticks, both on {}",
@@ -380,12 +387,7 @@ const LEVEL_TOL: f64 = 1e-6;
 impl LevelTally {
     fn check(&self, what: &str, min_settled: f64) {
         eprintln!("{what}: {self:?}");
-        assert!(
-            self.settled as f64 >= min_settled * self.ticks as f64,
-            "{what}: {} of {} ticks settled on every level",
-            self.settled,
-            self.ticks
-        );
+        assert_settled(what, self.settled, self.ticks, min_settled);
         // The comparison must not be vacuous: clarabel solved at least 90 % of the ticks
         // compared.
         assert!(
@@ -423,14 +425,7 @@ impl Hierarchy {
     /// `make()` builds the controller with its hierarchy; the references are clarabel alone.
     fn new(make: impl Fn() -> Controller) -> Hierarchy {
         let full = make();
-        let reference = HIERARCHY_REFERENCE_TOLERANCES.map(|tol| {
-            let mut c = make();
-            c.settings.active_set = false;
-            c.settings.solver.tolerance = tol;
-            c.settings.solver.iterative_refinement = true;
-            c.settings.solver.max_iter = 200;
-            c
-        });
+        let reference = HIERARCHY_REFERENCE_TOLERANCES.map(|tol| clarabel_only(make(), tol));
         let n = full.n_levels();
         let truncated = (0..n - 1)
             .map(|k| {

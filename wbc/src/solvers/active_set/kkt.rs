@@ -163,7 +163,8 @@ impl ActiveSet {
     }
 
     /// KKT residuals into `res_d = H y + c + Eᵀλ` and `res_p = E y − b`; returns their largest
-    /// entries relative to max(1, ‖b‖∞) and max(1, ‖c‖∞).
+    /// entries relative to max(1, ‖b‖∞) and max(1, ‖c‖∞) — for the relaxed problem also
+    /// relative to its penalty term's largest entry (below).
     pub(super) fn residuals(
         &mut self,
         d: DecisionLayout,
@@ -197,9 +198,10 @@ impl ActiveSet {
             self.res_p[j] = span_dot(row, (lo, hi), y, (0, ny)) - b[j];
             rp = rp.max(self.res_p[j].abs());
         }
-        // The relaxed problem's penalty w_c J_cᵀJ_c q̈ is a term of 1e4 × the contact
-        // acceleration: its rounding is judged against its own size (clarabel's dual residual is
-        // scaled by max(‖q‖, ‖Px‖, ‖Aᵀz‖) likewise).
+        // The relaxed problem's penalty w_c J_cᵀJ_c q̈ is the cost term that stands for the hard
+        // problem's contact-motion rows, 1e4 × the contact acceleration: its rounding is judged
+        // against its own size (clarabel scales its dual residual by max(‖q‖, ‖Px‖, ‖Aᵀz‖)
+        // likewise). Measured: without it the starved stance's stationarity stalled at 1.3e-9.
         let penalty = if d.relaxed {
             self.add_penalty_curvature(d, stack)
         } else {

@@ -84,11 +84,8 @@ impl ActiveSet {
         let part = &mut self.tmp[..nv];
         part.fill(0.0);
         for r in 0..d.n_motion {
+            let aq = motion_row_times(stack, r, &self.y[..nv]);
             let a = stack.motion_jacobian.row(r);
-            let mut aq = 0.0;
-            for i in 0..nv {
-                aq += a[i] * self.y[i];
-            }
             for i in 0..nv {
                 part[i] += wc * a[i] * aq;
             }
@@ -155,12 +152,7 @@ impl ActiveSet {
         let qdd = &self.y[..d.nv];
         let (sc, sq) = (d.motion_slack(), d.joint_slack());
         for r in 0..d.n_motion {
-            let a = stack.motion_jacobian.row(r);
-            let mut aq = -stack.motion_rhs[r];
-            for i in 0..d.nv {
-                aq += a[i] * qdd[i];
-            }
-            self.solution[sc.start + r] = aq;
+            self.solution[sc.start + r] = motion_row_times(stack, r, qdd) - stack.motion_rhs[r];
         }
         for (i, s) in sq.enumerate() {
             let a = qdd[d.actuated_dof(i)];
@@ -171,4 +163,10 @@ impl ActiveSet {
             };
         }
     }
+}
+
+/// `(J_c q̈)_r`, contact-motion row r times q̈.
+fn motion_row_times(stack: &StackedProblem, r: usize, qdd: &[f64]) -> f64 {
+    let a = stack.motion_jacobian.row(r);
+    (0..qdd.len()).map(|i| a[i] * qdd[i]).sum()
 }
