@@ -307,3 +307,51 @@ fn the_counter_counts_the_armed_thread_only() {
         assert_eq!(other.join().unwrap(), 64);
     });
 }
+
+/// Issue 16's "zero allocations on every path", the relaxed problem's: an infeasible stance (the
+/// biped with μ = 0.01 and 2 % of its torque limits: no motion holds the feet, so every tick is
+/// relaxed; `tests/relaxed.rs`) ticked in place. Its first relaxed tick goes to clarabel, whose
+/// solution is the relaxed active set's guess; every tick after it is settled by that active
+/// set, which allocates nothing (its work space was sized by the guess; the relaxed amounts and
+/// the status are plain values). What such a tick does allocate is clarabel's: the hard problem
+/// is found infeasible by clarabel (the active set cannot certify infeasibility), one allocation
+/// per solve (`bare_clarabel_allocations_per_solve`), and nothing more.
+#[test]
+fn a_relaxed_tick_by_the_active_set_does_not_allocate() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let mut robot = robots::Robot::builtin("biped").unwrap();
+    for c in &mut robot.config.contacts {
+        c.friction = 0.01;
+    }
+    let q0 = robot.standing_configuration();
+    let mut ctrl = wbc::lab::scenario::balance_controller(&robot, q0.as_slice(), 1e-3).unwrap();
+    let limits: Vec<f64> = ctrl.torque_limits().iter().map(|t| 0.02 * t).collect();
+    ctrl.set_torque_limits(&limits).unwrap();
+    ctrl.settings.relaxation.max_slack = f64::INFINITY;
+    let v = vec![0.0; robot.model.nv];
+    for _ in 0..2 {
+        ctrl.step(q0.as_slice(), &v).unwrap();
+    }
+    COUNT.store(0, Ordering::SeqCst);
+    arm(true);
+    let mut settled = 0;
+    for _ in 0..50 {
+        let cmd = ctrl.step(q0.as_slice(), &v).unwrap();
+        assert!(
+            matches!(cmd.status, wbc::Status::Relaxed { .. }),
+            "{:?}",
+            cmd.status
+        );
+        settled += (cmd.stats.path == wbc::SolvePath::ActiveSet) as usize;
+    }
+    arm(false);
+    let n = COUNT.load(Ordering::SeqCst);
+    assert_eq!(settled, 50, "the relaxed active set settles these ticks");
+    let floor = bare_clarabel_allocations_per_solve();
+    assert_eq!(
+        n,
+        50 * floor,
+        "{n} allocations in 50 relaxed active-set ticks; clarabel's verdict on the hard \
+         problem makes {floor} per tick"
+    );
+}

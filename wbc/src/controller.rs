@@ -7,7 +7,7 @@ use crate::error::ControlError;
 use crate::formulation::{
     InverseDynamics, Relaxation, Relaxed, StackedProblem, TaskEntry, TickInput,
 };
-use crate::solvers::active_set::ActiveSet;
+use crate::solvers::active_set::{ActiveSet, MAX_ROUNDS};
 use crate::solvers::conic::{ConicSolver, SolverOptions};
 use crate::solvers::{HqpSolver, SolveError, SolvePath, SolveReport};
 use dynamics::{compute_all_terms, Data, Model};
@@ -257,7 +257,16 @@ pub struct Controller {
     has_good: bool,
     /// Consecutive fallback ticks (0 after a solved one).
     fallbacks: u32,
+    /// Whether the last tick's hard problem had no solution (clarabel's verdict): this tick's
+    /// first level then gets only [`ROUNDS_AFTER_INFEASIBLE`] active-set rounds.
+    infeasible_last: bool,
 }
+
+/// Active-set rounds of level 0 on a tick after one whose hard problem had no solution. Such a
+/// tick is most likely infeasible too, and its rounds cannot settle it; clarabel's verdict
+/// decides (and the relaxed problem follows). Measured on the biped's starved stance
+/// (`tests/allocations.rs`): the full budget spent 20 futile rounds there.
+pub const ROUNDS_AFTER_INFEASIBLE: usize = 4;
 
 impl Controller {
     /// A controller for `model` (torque limits from the URDF effort limits).
@@ -280,6 +289,7 @@ impl Controller {
             },
             has_good: false,
             fallbacks: 0,
+            infeasible_last: false,
             model,
         }
     }
@@ -502,7 +512,9 @@ impl Controller {
             joint_bound_conflicts: self.formulation.problem().joint_bound_conflicts,
             ..Stats::default()
         };
-        let status = match self.solve(&mut stats) {
+        let outcome = self.solve(&mut stats);
+        self.infeasible_last = matches!(outcome, Outcome::Failed { over_budget: false });
+        let status = match outcome {
             Outcome::Solved { exact: true } => self.accept(Status::Solved),
             Outcome::Solved { exact: false } => self.accept(Status::AlmostSolved),
             Outcome::LevelFailed { level } => self.accept(Status::LevelFailed { level }),
@@ -537,6 +549,11 @@ impl Controller {
             self.active_sets.resize_with(levels, ActiveSet::default);
         }
         self.conic.options = self.settings.solver;
+        self.active_sets[0].set_round_limit(if self.infeasible_last {
+            ROUNDS_AFTER_INFEASIBLE
+        } else {
+            MAX_ROUNDS
+        });
         let mut by_active_set = self.settings.active_set;
         let mut exact = true;
         for level in 0..levels {

@@ -122,6 +122,8 @@ pub struct ActiveSetInfo {
 #[derive(Clone, Debug, Default)]
 pub struct ActiveSet {
     rounds: u32,
+    /// Most rounds of the next solves (0: [`MAX_ROUNDS`]; see [`ActiveSet::set_round_limit`]).
+    round_limit: usize,
     /// Rows every guess shares: the unactuated dynamics, the contact motion and the earlier
     /// levels' (set by `build_fixed_rows`).
     n_fixed: usize,
@@ -194,6 +196,13 @@ impl ActiveSet {
         self.normal.iter_mut().for_each(|b| *b = Bound::Free);
         self.cone.iter_mut().for_each(|c| *c = ConeState::Interior);
         self.curvature.iter_mut().for_each(|c| *c = 0.0);
+    }
+
+    /// Limits the next solves to `rounds` rounds (at most [`MAX_ROUNDS`]; 0 restores it). For a
+    /// problem expected not to settle, such as the hard problem of a tick after an infeasible
+    /// one (`Controller`), so that it reaches clarabel's verdict without the futile rounds.
+    pub fn set_round_limit(&mut self, rounds: usize) {
+        self.round_limit = rounds.min(MAX_ROUNDS);
     }
 
     /// KKT solves (rounds) the last [`ActiveSet::solve_stack`] used, settled or not.
@@ -360,7 +369,11 @@ impl ActiveSet {
         }
         self.build_fixed_rows(d, stack);
         let mut seen = [0u64; MAX_ROUNDS];
-        for round in 1..=MAX_ROUNDS {
+        let limit = match self.round_limit {
+            0 => MAX_ROUNDS,
+            n => n,
+        };
+        for round in 1..=limit {
             self.rounds = round as u32;
             // The relaxed problem's soft joint bounds are terms of H: a round that changed
             // them factorises it again, and the fixed rows' X with it.
