@@ -549,6 +549,39 @@ fn a_three_level_hierarchy_by_the_active_set_equals_clarabel_s_along_push_recove
     }
 }
 
+/// A later level starts from the earlier level's active set of the same tick
+/// (`wbc::controller::ADOPTED_ROUNDS`): what changed since the last tick changed for every level,
+/// and is found once. Rounds per tick along Talos's push recovery (`wbc bench-tick --robot talos
+/// --push 100 --ticks 1500`; rounds are deterministic), measured: three levels 3.43 (4.15 when
+/// each level started from its own last set), four levels 4.75 (5.17); the settled share did not
+/// drop (99.8 % and 99.5 %).
+#[test]
+fn later_levels_start_from_the_earlier_level_s_active_set() {
+    use wbc::lab::tick_bench::{bench_tick, StateSet, TickBenchOptions};
+    let talos = robots::Robot::builtin("talos").unwrap();
+    for (levels, most_rounds, least_settled) in [(3, 3.6, 0.997), (4, 4.95, 0.994)] {
+        let opts = TickBenchOptions {
+            states: StateSet::ClosedLoop,
+            ticks: 1500,
+            levels,
+            active_set: true,
+            push: 100.0,
+        };
+        let b = bench_tick(&talos, &opts).unwrap();
+        eprintln!(
+            "talos, {levels} levels: {:.3} rounds per tick, {:.4} settled",
+            b.rounds_mean, b.active_set_share
+        );
+        assert!(
+            b.rounds_mean <= most_rounds,
+            "{levels} levels: {} rounds per tick",
+            b.rounds_mean
+        );
+        assert!(b.active_set_share >= least_settled, "{b:?}");
+        assert_eq!(b.failed_ticks, 0);
+    }
+}
+
 /// Four strict levels (CoM; angular momentum; torso; posture) along the same push recoveries,
 /// and three and four levels on the stress set of unrelated random states (each tick's guess the
 /// last, unrelated state's), with the same bounds.

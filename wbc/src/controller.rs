@@ -262,6 +262,16 @@ pub struct Controller {
     infeasible_last: bool,
 }
 
+/// Active-set rounds of a level started from the level before it's solution (see
+/// `Controller::solve_level_by_active_set`) before it goes back to its own last active set.
+/// Measured on Talos's push recovery (`wbc bench-tick --robot talos --push 100 --ticks 1500`),
+/// rounds per tick: three levels 4.15 without adoption, 3.43 with it (3, 4 or 6 rounds alike);
+/// four levels 5.17 without, 4.75 / 4.85 / 4.99 with 3 / 4 / 6 rounds. Adopted, the later
+/// levels settle in one round where the first takes 3–5; a level whose own set differs (the
+/// angular-momentum level lifting points its CoM level loads, on four levels) does not settle
+/// from the adopted one at all, and the fewer rounds it spends finding that out the better.
+pub const ADOPTED_ROUNDS: usize = 3;
+
 /// Active-set rounds of level 0 on a tick after one whose hard problem had no solution. Such a
 /// tick is most likely infeasible too, and its rounds cannot settle it; clarabel's verdict
 /// decides (and the relaxed problem follows). Measured on the biped's starved stance
@@ -578,8 +588,35 @@ impl Controller {
         Outcome::Solved { exact }
     }
 
-    /// The prepared level by its active set; whether it settled (its solution then kept).
+    /// The prepared level by its active set; whether it settled (its solution then kept). A
+    /// level after the first starts from the level before it's solution of this tick
+    /// ([`ActiveSet::adopt_guess`]) for [`ADOPTED_ROUNDS`] rounds, and from its own last active
+    /// set when that does not settle; after such a failure it keeps to its own set until that
+    /// goes stale (takes more than one round).
     fn solve_level_by_active_set(&mut self, level: usize, stats: &mut Stats) -> bool {
+        let adopted = level > 0 && !self.active_sets[level].adoption_failed && {
+            let (done, rest) = self.active_sets.split_at_mut(level);
+            rest[0].adopt_guess(&done[level - 1])
+        };
+        if adopted {
+            self.active_sets[level].set_round_limit(ADOPTED_ROUNDS);
+            let settled = self.solve_level_once(level, stats);
+            self.active_sets[level].set_round_limit(MAX_ROUNDS);
+            if settled {
+                return true;
+            }
+            self.active_sets[level].adoption_failed = true;
+            self.active_sets[level].restore_guess();
+        }
+        let settled = self.solve_level_once(level, stats);
+        if !adopted && self.active_sets[level].rounds() > 1 {
+            self.active_sets[level].adoption_failed = false;
+        }
+        settled
+    }
+
+    /// One active-set solve of the prepared level from its guess; whether it settled.
+    fn solve_level_once(&mut self, level: usize, stats: &mut Stats) -> bool {
         let t = Instant::now();
         let result = self.active_sets[level].solve(&self.model, self.formulation.problem());
         stats.solve_us += t.elapsed().as_secs_f64() * 1e6;
