@@ -98,6 +98,17 @@ fn a_short_sweep_writes_json_csv_and_png() {
             (one_step - bound).abs() < 1e-9
         });
         assert!(d["ratio_one_step"].as_f64().unwrap() < 1.0);
+        // The planar 1-step bound follows the capture point in the plane: never above the
+        // bound along the push, equal to it along the feet and across them.
+        let planar = d["bound_one_step_planar_ns"].as_f64().unwrap();
+        let on_axis = (d["angle_deg"].as_f64().unwrap() % 90.0).abs() < 1e-9;
+        assert!(planar <= one_step * (1.0 + 1e-9) && planar >= bound * (1.0 - 1e-9));
+        if on_axis {
+            assert!(
+                (planar - one_step).abs() <= 1e-6 * one_step,
+                "{planar} {one_step}"
+            );
+        }
         // The finite-push bound is above the impulsive one.
         assert!(d["bound_ns"].as_f64().unwrap() > d["bound_impulsive_ns"].as_f64().unwrap());
         // The torque-limited bound is positive and never above the pendulum's.
@@ -109,7 +120,8 @@ fn a_short_sweep_writes_json_csv_and_png() {
     assert_eq!(
         lines[0],
         "angle_deg,survived_ns,fell_ns,bound_ns,ratio,bound_impulsive_ns,ratio_impulsive,\
-         bound_torque_limited_ns,ratio_torque_limited,bound_one_step_ns,ratio_one_step,steps"
+         bound_torque_limited_ns,ratio_torque_limited,bound_one_step_ns,ratio_one_step,\
+         bound_one_step_planar_ns,ratio_one_step_planar,steps"
     );
     assert_eq!(lines.len(), 5);
     for l in &lines[1..] {

@@ -162,7 +162,7 @@ fn push_sweep<'py>(
 
 /// The push bounds at the standing start for a horizontal push `direction` (2 or 3 values; its
 /// length does not matter) of `duration` seconds, N·s: impulsive, finite_push (the yardstick of
-/// that push), torque_limited, one_step and n_step (None without step limits).
+/// that push), torque_limited, one_step, one_step_planar and n_step (None without step limits).
 #[pyfunction]
 #[pyo3(signature = (robot, direction, duration = 0.1))]
 fn bounds<'py>(

@@ -222,13 +222,16 @@ pub fn describe(s: &TrialSummary) -> String {
         })
         .collect();
     let stepping = format!(
-        "\n  strategy {}: {} step(s){}{}; 1-step bound {}",
+        "\n  strategy {}: {} step(s){}{}; 1-step bound {} (planar {})",
         s.strategy,
         s.steps.len(),
         if steps.is_empty() { "" } else { ": " },
         steps.join("; "),
         s.bounds_ns
             .one_step
+            .map_or("none".to_string(), |b| format!("{b:.2} N·s")),
+        s.bounds_ns
+            .one_step_planar
             .map_or("none".to_string(), |b| format!("{b:.2} N·s")),
     );
     format!(

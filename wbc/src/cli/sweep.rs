@@ -255,7 +255,7 @@ fn record_worst(
 fn print_table(result: &SweepResult) {
     println!("strategy: {}", result.strategy);
     println!(
-        "{:>9} {:>13} {:>17} {:>7} {:>15} {:>7} {:>14} {:>7} {:>14} {:>7} {:>5}",
+        "{:>9} {:>13} {:>17} {:>7} {:>15} {:>7} {:>14} {:>7} {:>14} {:>7} {:>14} {:>7} {:>5}",
         "angle",
         "recovered",
         "finite-push bound",
@@ -266,12 +266,14 @@ fn print_table(result: &SweepResult) {
         "ratio",
         "1-step bound",
         "ratio",
+        "planar 1-step",
+        "ratio",
         "steps"
     );
     let opt = |x: Option<f64>, unit: &str| x.map_or("—".to_string(), |v| format!("{v:.2}{unit}"));
     for d in &result.directions {
         println!(
-            "{:>8.1}° {:>9.2} N·s {:>13.2} N·s {:>7.2} {:>11.2} N·s {:>7.2} {:>10.2} N·s {:>7.2} {:>14} {:>7} {:>5}",
+            "{:>8.1}° {:>9.2} N·s {:>13.2} N·s {:>7.2} {:>11.2} N·s {:>7.2} {:>10.2} N·s {:>7.2} {:>14} {:>7} {:>14} {:>7} {:>5}",
             d.angle_deg,
             d.survived_ns,
             d.bound_ns,
@@ -282,6 +284,8 @@ fn print_table(result: &SweepResult) {
             d.ratio_torque_limited,
             opt(d.bound_one_step_ns, " N·s"),
             opt(d.ratio_one_step, ""),
+            opt(d.bound_one_step_planar_ns, " N·s"),
+            opt(d.ratio_one_step_planar, ""),
             d.steps
         );
     }

@@ -180,6 +180,12 @@ pub struct Bounds {
     /// distance one step can stop ([`super::capturability`]; along the feet
     /// `d_0 + l e^{−ωΔt_s}`); `None` without step limits.
     pub one_step: Option<f64>,
+    /// The planar 1-step capture bound, `m ω d_1'` times the finite-push factor, `d_1'` the
+    /// capture-point distance along the push that one step stops with the capture point
+    /// followed in the plane ([`super::capturability::StepCapture::planar_distance`]): the
+    /// yardstick where the stance foot is off the push's line (the diagonals), at most
+    /// `one_step` and equal to it along the feet; `None` without step limits.
+    pub one_step_planar: Option<f64>,
     /// The N-step capture bound, N → ∞, `m ω d_∞` times the finite-push factor (along the feet
     /// `d_0 + l e^{−ωΔt_s}/(1 − e^{−ωΔt_s})`); `None` without step limits.
     pub n_step: Option<f64>,
@@ -232,6 +238,10 @@ pub fn standing_bounds_of(
         finite_push: impulsive * factor,
         torque_limited,
         one_step: stepping(Some(1)),
+        one_step_planar: capture.as_ref().map(|c| {
+            let u = if n > 0.0 { direction / n } else { *direction };
+            model.total_mass() * omega * c.planar_distance(&u, d0) * factor
+        }),
         n_step: stepping(None),
     }
 }

@@ -21,6 +21,48 @@
 use nalgebra::Vector2;
 use robots::StepLimits;
 
+use super::bounds::convex_hull;
+
+/// Landing points the planar bound tries per foot: [`PLANAR_ANGLES`] directions about the
+/// foot's home at each of [`PLANAR_RADII`] shares of the reach, and the home itself.
+pub const PLANAR_ANGLES: usize = 72;
+/// See [`PLANAR_ANGLES`].
+pub const PLANAR_RADII: [f64; 4] = [0.25, 0.5, 0.75, 1.0];
+
+/// The Minkowski sum `a A ⊕ b B` of two convex polygons (the hull of the vertex sums).
+fn minkowski(a: f64, pa: &[Vector2<f64>], b: f64, pb: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
+    let sums: Vec<Vector2<f64>> = pa
+        .iter()
+        .flat_map(|x| pb.iter().map(move |y| x * a + y * b))
+        .collect();
+    convex_hull(&sums)
+}
+
+/// The interval `[lo, hi]` of `t` with `t u` in the convex polygon (counter-clockwise), if any.
+fn ray_interval(polygon: &[Vector2<f64>], u: &Vector2<f64>) -> Option<(f64, f64)> {
+    let n = polygon.len();
+    if n < 3 {
+        return None;
+    }
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for k in 0..n {
+        let (a, b) = (polygon[k], polygon[(k + 1) % n]);
+        // Inside: the cross product of the edge with (x − a) is ≥ 0, i.e. c0 + t c1 ≥ 0.
+        let e = b - a;
+        let (c0, c1) = (-(e.x * a.y - e.y * a.x), e.x * u.y - e.y * u.x);
+        if c1.abs() < 1e-15 {
+            if c0 < 0.0 {
+                return None;
+            }
+        } else if c1 > 0.0 {
+            lo = lo.max(-c0 / c1);
+        } else {
+            hi = hi.min(-c0 / c1);
+        }
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
 /// Enough steps for N → ∞: each adds `e^{−ωΔt_s}` of the one before (≤ 0.5 for any step that
 /// takes more than 0.2 s at ω ≥ 3.5), so 40 steps leave < 1e-12 of the first.
 pub const UNBOUNDED_STEPS: usize = 40;
@@ -49,6 +91,75 @@ impl StepCapture<'_> {
         (0..2)
             .map(|f| self.recurse(u, n, self.centres, f, Some(d0)))
             .fold(d0, f64::max)
+    }
+
+    /// The largest capture-point distance along the unit direction `u` from which one step
+    /// stops the robot in the plane, not only along u: the capture point runs in two dimensions
+    /// once the stance sole alone carries the CoP (away from it, across the push when the
+    /// stance foot is beside the push's line), and the step must land where it runs.
+    ///
+    /// With the capture point at `δ u` after the push, the CoP at `p₁` in the unloading ramp's
+    /// `½ D ⊕ ½ S` (the 1-D bound's `p_m`) and at `p₂ ∈ S` during the swing (any CoP path in a
+    /// convex set gives what a constant one in it gives), touchdown finds it at
+    /// `ξ = E δ u − E_s (E_u − 1) p₁ − (E_s − 1) p₂`, `E_u = e^{ωT_u}`, `E_s = e^{ωT_s}`,
+    /// `E = E_u E_s`. A landing l captures iff ξ is in the new support `B(l) = hull(S ∪ sole(l))`,
+    /// i.e. iff `E δ u ∈ B(l) ⊕ E_s(E_u − 1)(½ D ⊕ ½ S) ⊕ (E_s − 1) S`, a convex polygon whose
+    /// ray along u gives an interval of δ. The bound is the end of the interval that the union of
+    /// these over both feet and the landings of the reach ellipse ([`PLANAR_ANGLES`] ×
+    /// [`PLANAR_RADII`] and the home) makes with the 0-step interval `[0, d0]`. Along the feet
+    /// it equals [`StepCapture::distance`]'s one step (tested); on the diagonals it is what the
+    /// experiment can reach, where the distance along u alone lets the step's whole reach count.
+    pub fn planar_distance(&self, u: &Vector2<f64>, d0: f64) -> f64 {
+        let l = self.limits;
+        let (eu, es) = (
+            (self.omega * l.unload_time).exp(),
+            (self.omega * l.swing_time).exp(),
+        );
+        let e = eu * es;
+        let soles: [Vec<Vector2<f64>>; 2] = [0, 1].map(|k| {
+            self.shapes[k]
+                .iter()
+                .map(|p| p + self.centres[k])
+                .collect::<Vec<_>>()
+        });
+        let double: Vec<Vector2<f64>> = convex_hull(&[soles[0].clone(), soles[1].clone()].concat());
+        let mut intervals = vec![(0.0, d0)];
+        let left = self.left();
+        for swing in 0..2 {
+            let stance = &soles[1 - swing];
+            let ramp = minkowski(0.5, &double, 0.5, stance);
+            let cop = minkowski(es * (eu - 1.0), &ramp, es - 1.0, stance);
+            let side = self.side(swing);
+            let home = self.centres[1 - swing] + left * side * l.geometry.standing_width;
+            let a = l.max_step_length.max(0.0);
+            let mut landings = vec![home];
+            for &r in &PLANAR_RADII {
+                for k in 0..PLANAR_ANGLES {
+                    let t = std::f64::consts::TAU * k as f64 / PLANAR_ANGLES as f64;
+                    let b = l.lateral_room(t.sin() >= 0.0);
+                    landings.push(
+                        home + (self.forward * (a * t.cos()) + left * (side * b * t.sin())) * r,
+                    );
+                }
+            }
+            for c in landings {
+                let mut support = stance.clone();
+                support.extend(self.shapes[swing].iter().map(|p| p + c));
+                let new_support = convex_hull(&support);
+                let reach = minkowski(1.0, &new_support, 1.0, &cop);
+                if let Some((lo, hi)) = ray_interval(&reach, &(u * e)) {
+                    intervals.push((lo, hi));
+                }
+            }
+        }
+        intervals.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut end = d0;
+        for (lo, hi) in intervals {
+            if lo <= end + 1e-12 {
+                end = end.max(hi);
+            }
+        }
+        end
     }
 
     /// `h` of sole k at centre c.
@@ -186,5 +297,33 @@ mod tests {
         quick.swing_time = 0.0;
         let c = capture(&quick);
         assert!((c.distance(&u, 0.16, Some(1)) - (landed)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_planar_bound_follows_the_capture_point_across_the_push() {
+        let l = limits(0.05);
+        let c = capture(&l);
+        // Along the feet it is the bound along u (the reach's furthest points are landings it
+        // tries); across them a side step adds nothing there either.
+        for (u, d0) in [(Vector2::x(), 0.11), (-Vector2::x(), 0.11)] {
+            let (planar, along) = (c.planar_distance(&u, d0), c.distance(&u, d0, Some(1)));
+            assert!((planar - along).abs() < 1e-9, "{planar} {along}");
+            assert!(planar > d0 + 0.05);
+        }
+        assert_eq!(c.planar_distance(&Vector2::y(), 0.16), 0.16);
+        // On a diagonal the capture point also runs across, away from the stance sole: one
+        // step still captures more than the ankle, but less than its reach along u promises.
+        let u = Vector2::new(-1.0, 1.0).normalize();
+        let d0 = 0.11 * 2f64.sqrt();
+        let (planar, along) = (c.planar_distance(&u, d0), c.distance(&u, d0, Some(1)));
+        assert!(
+            planar > d0 && planar < along - 0.01,
+            "{d0} {planar} {along}"
+        );
+        // A longer reach lets it capture more.
+        let mut longer = limits(0.05);
+        longer.max_step_length *= 1.5;
+        let c2 = capture(&longer);
+        assert!(c2.planar_distance(&u, d0) > planar);
     }
 }

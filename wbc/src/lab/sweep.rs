@@ -102,6 +102,13 @@ pub struct DirectionResult {
     pub bound_one_step_ns: Option<f64>,
     /// survived / 1-step bound.
     pub ratio_one_step: Option<f64>,
+    /// Planar 1-step capture bound (the capture point followed in the plane,
+    /// [`super::bounds::Bounds::one_step_planar`]; `None` for the ankle strategy).
+    #[serde(default)]
+    pub bound_one_step_planar_ns: Option<f64>,
+    /// survived / planar 1-step bound.
+    #[serde(default)]
+    pub ratio_one_step_planar: Option<f64>,
     /// Steps taken at the largest recovered push (0 with the ankle strategy).
     pub steps: usize,
 }
@@ -111,14 +118,14 @@ impl DirectionResult {
     /// the cell before them and the trials' figures after).
     pub const CSV_HEADER: &'static str = "angle_deg,survived_ns,fell_ns,bound_ns,ratio,\
 bound_impulsive_ns,ratio_impulsive,bound_torque_limited_ns,ratio_torque_limited,\
-bound_one_step_ns,ratio_one_step,steps";
+bound_one_step_ns,ratio_one_step,bound_one_step_planar_ns,ratio_one_step_planar,steps";
 
     /// The result as comma-separated fields, in [`DirectionResult::CSV_HEADER`]'s order (an
     /// absent 1-step bound is an empty field).
     pub fn csv_fields(&self) -> String {
         let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
         format!(
-            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{}",
+            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{}",
             self.angle_deg,
             self.survived_ns,
             self.fell_ns,
@@ -130,6 +137,8 @@ bound_one_step_ns,ratio_one_step,steps";
             self.ratio_torque_limited,
             opt(self.bound_one_step_ns),
             opt(self.ratio_one_step),
+            opt(self.bound_one_step_planar_ns),
+            opt(self.ratio_one_step_planar),
             self.steps
         )
     }
@@ -275,6 +284,8 @@ pub fn bisect(
         ratio_torque_limited: ratio(bounds.torque_limited),
         bound_one_step_ns: bounds.one_step,
         ratio_one_step: bounds.one_step.map(ratio),
+        bound_one_step_planar_ns: bounds.one_step_planar,
+        ratio_one_step_planar: bounds.one_step_planar.map(ratio),
         steps: taken,
     };
     Ok((result, st))

@@ -80,6 +80,9 @@ def bisect_direction(args) -> dict:
         "ratio_torque_limited": ratio(b["torque_limited"]),
         "bound_one_step_ns": b["one_step"] if strategy == "step" else None,
         "ratio_one_step": ratio(b["one_step"]) if strategy == "step" and b["one_step"] else None,
+        "bound_one_step_planar_ns": b["one_step_planar"] if strategy == "step" else None,
+        "ratio_one_step_planar": (ratio(b["one_step_planar"])
+                                  if strategy == "step" and b["one_step_planar"] else None),
         "steps": steps_at_lo,
     }
 
