@@ -104,6 +104,23 @@ fn draw(
             .label("1-step capture bound (LIP, step limits, finite push)")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREEN));
     }
+    if result
+        .directions
+        .iter()
+        .all(|d| d.bound_one_step_planar_ns.is_some())
+    {
+        const DARK_GREEN: RGBColor = RGBColor(0, 110, 40);
+        let planar = curve(&|d| d.bound_one_step_planar_ns.unwrap_or(0.0));
+        chart
+            .draw_series(DashedLineSeries::new(
+                planar,
+                6,
+                4,
+                DARK_GREEN.stroke_width(2),
+            ))?
+            .label("planar 1-step bound (the capture point followed in the plane)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], DARK_GREEN));
+    }
     if let Some(other) = compare {
         const CYAN: RGBColor = RGBColor(0, 170, 200);
         chart
