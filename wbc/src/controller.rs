@@ -262,7 +262,7 @@ pub struct Controller {
     infeasible_last: bool,
 }
 
-/// Active-set rounds of a level started from the level before it's solution (see
+/// Active-set rounds of a level started from the solution of the level before it (see
 /// `Controller::solve_level_by_active_set`) before it goes back to its own last active set.
 /// Measured on Talos's push recovery (`wbc bench-tick --robot talos --push 100 --ticks 1500`),
 /// rounds per tick: three levels 4.15 without adoption, 3.43 with it (3, 4 or 6 rounds alike);
@@ -275,7 +275,7 @@ pub const ADOPTED_ROUNDS: usize = 3;
 /// Active-set rounds of level 0 on a tick after one whose hard problem had no solution. Such a
 /// tick is most likely infeasible too, and its rounds cannot settle it; clarabel's verdict
 /// decides (and the relaxed problem follows). Measured on the biped's starved stance
-/// (`tests/allocations.rs`): the full budget spent 20 futile rounds there.
+/// (`tests/tests/allocations.rs`): the full budget spent 20 futile rounds there.
 pub const ROUNDS_AFTER_INFEASIBLE: usize = 4;
 
 impl Controller {
@@ -589,7 +589,7 @@ impl Controller {
     }
 
     /// The prepared level by its active set; whether it settled (its solution then kept). A
-    /// level after the first starts from the level before it's solution of this tick
+    /// level after the first starts from this tick's solution of the level before it
     /// ([`ActiveSet::adopt_guess`]) for [`ADOPTED_ROUNDS`] rounds, and from its own last active
     /// set when that does not settle; after such a failure it keeps to its own set until that
     /// goes stale (takes more than one round).
