@@ -18,8 +18,9 @@
 //! that makes the smallest dual slack non-negative is found (the slack, a minimum of linear
 //! functions and of `z_n − μ‖z_t‖`, is concave in `t`: golden section for its maximum, then
 //! bisection to the crossing). The moved multipliers are kept only when the signs then hold and
-//! stationarity, recomputed on the rows, still does to [`KKT_TOL`]; the full KKT check that
-//! follows decides on them, as on any.
+//! stationarity, recomputed on the rows, still does to [`KKT_TOL`] (if need be after one step of
+//! iterative refinement, which takes out the shift's rounding); the full KKT check that follows
+//! decides on them, as on any.
 
 // The kernels index rows as the formulas do.
 #![allow(clippy::needless_range_loop)]
@@ -71,7 +72,7 @@ impl ActiveSet {
                 let (c, b) = (std::mem::take(&mut self.c), std::mem::take(&mut self.b));
                 let (_, rd) = self.residuals(d, stack, &c, &b[..m]);
                 (self.c, self.b) = (c, b);
-                if rd <= KKT_TOL {
+                if rd <= KKT_TOL || self.polish_stationarity(d, stack, m) {
                     return;
                 }
                 break;
@@ -79,6 +80,48 @@ impl ActiveSet {
         }
         // No member found: the dual check releases as before, from the factorisation's λ.
         self.lambda[..m].copy_from_slice(&self.dlambda[..m]);
+    }
+
+    /// After a shift along null directions: stationarity's residual `r_d = t Eᵀn` (the
+    /// directions' rounding, times the shift) taken out by one step of iterative refinement of
+    /// the KKT system (the same factors). Kept, with τ recomputed, when both residuals then hold
+    /// to [`KKT_TOL`] and the multipliers' signs still do; else the solution and the
+    /// multipliers are restored. Measured on Talos's three-level push recovery (`wbc bench-tick
+    /// --robot talos --push 100 --ticks 1500 --levels 3`): on one of the posture level's cycling
+    /// ticks (t = 0.404–0.411 s) the repaired multipliers held their signs and left
+    /// stationarity at 1.02e-9, just over the tolerance, which sent the guess round a cycle of
+    /// five and the level to clarabel; after the step, 8.8e-15 and 5.0e-15 with the signs
+    /// holding, and the tick settles (99.80 → 99.87 % of the ticks settled on every level).
+    fn polish_stationarity(&mut self, d: DecisionLayout, stack: &StackedProblem, m: usize) -> bool {
+        let ny = d.ny();
+        let lmax = self.lambda[..m].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+        // Kept: y, the shifted λ and the factorisation's (in `dlambda`, which the solve reuses).
+        let mut keep = std::mem::take(&mut self.polish);
+        keep[..ny].copy_from_slice(&self.y[..ny]);
+        keep[ny..ny + m].copy_from_slice(&self.lambda[..m]);
+        keep[ny + m..ny + 2 * m].copy_from_slice(&self.dlambda[..m]);
+        let (rd_v, mut rp_v) = (
+            std::mem::take(&mut self.res_d),
+            std::mem::take(&mut self.res_p),
+        );
+        rp_v[..m].iter_mut().for_each(|r| *r = -*r);
+        self.kkt_solve(d, stack.force_weight, &rd_v, &rp_v[..m], true);
+        self.res_d = rd_v;
+        self.res_p = rp_v;
+        let (c, b) = (std::mem::take(&mut self.c), std::mem::take(&mut self.b));
+        let (rp, rd) = self.residuals(d, stack, &c, &b[..m]);
+        (self.c, self.b) = (c, b);
+        let held =
+            rp <= KKT_TOL && rd <= KKT_TOL && self.dual_slack(stack, None, 0.0) >= -DUAL_TOL * lmax;
+        if held {
+            self.compute_tau(d, stack);
+        } else {
+            self.y[..ny].copy_from_slice(&keep[..ny]);
+            self.lambda[..m].copy_from_slice(&keep[ny..ny + m]);
+        }
+        self.dlambda[..m].copy_from_slice(&keep[ny + m..ny + 2 * m]);
+        self.polish = keep;
+        held
     }
 
     /// Fills `null` with up to [`MAX_NULL_DIRECTIONS`] null directions of `Eᵀ`, one per

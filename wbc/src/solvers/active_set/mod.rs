@@ -236,6 +236,8 @@ pub struct ActiveSet {
     base_coef: Vec<f64>,
     tmp: Vec<f64>,
     tau: Vec<f64>,
+    /// `dual::polish_stationarity`'s copies of y and of two multiplier vectors.
+    polish: Vec<f64>,
 }
 
 impl ActiveSet {
@@ -385,6 +387,7 @@ impl ActiveSet {
             grow(v, d.ny().max(max_rows), 0.0);
         }
         grow(&mut self.tau, d.na, 0.0);
+        grow(&mut self.polish, d.ny() + 2 * max_rows, 0.0);
         grow(&mut self.solution, d.n(), 0.0);
     }
 
