@@ -606,6 +606,7 @@ impl Controller {
                 return true;
             }
             self.active_sets[level].adoption_failed = true;
+            // The guess adopt_guess replaced, of this set's shape (it checked): restored.
             self.active_sets[level].restore_guess();
         }
         let settled = self.solve_level_once(level, stats);

@@ -122,7 +122,7 @@ impl StepCapture<'_> {
                 .map(|p| p + self.centres[k])
                 .collect::<Vec<_>>()
         });
-        let double: Vec<Vector2<f64>> = convex_hull(&[soles[0].clone(), soles[1].clone()].concat());
+        let double = convex_hull(&soles.concat());
         let mut intervals = vec![(0.0, d0)];
         let left = self.left();
         for swing in 0..2 {

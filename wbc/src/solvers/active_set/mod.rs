@@ -131,6 +131,7 @@ impl SavedGuess {
         room(&mut self.curvature, np);
     }
 
+    /// Copies a guess in (no allocation within the reserved room).
     fn keep(
         &mut self,
         torque: &[Bound],
@@ -280,14 +281,19 @@ impl ActiveSet {
         true
     }
 
-    /// Goes back to the guess [`ActiveSet::adopt_guess`] replaced.
-    pub fn restore_guess(&mut self) {
+    /// Goes back to the guess the last [`ActiveSet::adopt_guess`] replaced; false (and nothing
+    /// changed) when there is none of this set's shape.
+    pub fn restore_guess(&mut self) -> bool {
         let g = &self.saved;
+        if g.torque.len() != self.torque.len() || g.cone.len() != self.cone.len() {
+            return false;
+        }
         self.torque.copy_from_slice(&g.torque);
         self.qdd.copy_from_slice(&g.qdd);
         self.normal.copy_from_slice(&g.normal);
         self.cone.copy_from_slice(&g.cone);
         self.curvature.copy_from_slice(&g.curvature);
+        true
     }
 
     /// Limits the next solves to `rounds` rounds (at most [`MAX_ROUNDS`]; 0 restores it). For a
