@@ -99,7 +99,8 @@ fn a_short_sweep_writes_json_csv_and_png() {
         });
         assert!(d["ratio_one_step"].as_f64().unwrap() < 1.0);
         // The planar 1-step bound follows the capture point in the plane: never above the
-        // bound along the push, equal to it along the feet and across them.
+        // bound along the push, and on the biped's axes equal to it (along the feet the same
+        // step, across them no step helps either way).
         let planar = d["bound_one_step_planar_ns"].as_f64().unwrap();
         let on_axis = (d["angle_deg"].as_f64().unwrap() % 90.0).abs() < 1e-9;
         assert!(planar <= one_step * (1.0 + 1e-9) && planar >= bound * (1.0 - 1e-9));

@@ -124,25 +124,11 @@ impl StepCapture<'_> {
         });
         let double = convex_hull(&soles.concat());
         let mut intervals = vec![(0.0, d0)];
-        let left = self.left();
         for swing in 0..2 {
             let stance = &soles[1 - swing];
             let ramp = minkowski(0.5, &double, 0.5, stance);
             let cop = minkowski(es * (eu - 1.0), &ramp, es - 1.0, stance);
-            let side = self.side(swing);
-            let home = self.centres[1 - swing] + left * side * l.geometry.standing_width;
-            let a = l.max_step_length.max(0.0);
-            let mut landings = vec![home];
-            for &r in &PLANAR_RADII {
-                for k in 0..PLANAR_ANGLES {
-                    let t = std::f64::consts::TAU * k as f64 / PLANAR_ANGLES as f64;
-                    let b = l.lateral_room(t.sin() >= 0.0);
-                    landings.push(
-                        home + (self.forward * (a * t.cos()) + left * (side * b * t.sin())) * r,
-                    );
-                }
-            }
-            for c in landings {
+            for c in self.planar_landings(swing) {
                 let mut support = stance.clone();
                 support.extend(self.shapes[swing].iter().map(|p| p + c));
                 let new_support = convex_hull(&support);
@@ -160,6 +146,27 @@ impl StepCapture<'_> {
             }
         }
         end
+    }
+
+    /// The landings [`StepCapture::planar_distance`] tries for foot `swing`: its home beside the
+    /// other foot, and [`PLANAR_ANGLES`] points of the reach ellipse about it (step length
+    /// along the forward axis, the outward or inward lateral room across) at each of
+    /// [`PLANAR_RADII`].
+    fn planar_landings(&self, swing: usize) -> Vec<Vector2<f64>> {
+        let l = self.limits;
+        let (left, side) = (self.left(), self.side(swing));
+        let home = self.centres[1 - swing] + left * side * l.geometry.standing_width;
+        let a = l.max_step_length.max(0.0);
+        let mut landings = vec![home];
+        for &r in &PLANAR_RADII {
+            for k in 0..PLANAR_ANGLES {
+                let t = std::f64::consts::TAU * k as f64 / PLANAR_ANGLES as f64;
+                let b = l.lateral_room(t.sin() >= 0.0);
+                landings
+                    .push(home + (self.forward * (a * t.cos()) + left * (side * b * t.sin())) * r);
+            }
+        }
+        landings
     }
 
     /// `h` of sole k at centre c.

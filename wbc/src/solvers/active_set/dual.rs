@@ -69,9 +69,7 @@ impl ActiveSet {
                 }
             }
             if self.dual_slack(stack, None, 0.0) >= -tol {
-                let (c, b) = (std::mem::take(&mut self.c), std::mem::take(&mut self.b));
-                let (_, rd) = self.residuals(d, stack, &c, &b[..m]);
-                (self.c, self.b) = (c, b);
+                let (_, rd) = self.own_residuals(d, stack);
                 if rd <= KKT_TOL || self.polish_stationarity(d, stack, m) {
                     return;
                 }
@@ -100,17 +98,8 @@ impl ActiveSet {
         keep[..ny].copy_from_slice(&self.y[..ny]);
         keep[ny..ny + m].copy_from_slice(&self.lambda[..m]);
         keep[ny + m..ny + 2 * m].copy_from_slice(&self.dlambda[..m]);
-        let (rd_v, mut rp_v) = (
-            std::mem::take(&mut self.res_d),
-            std::mem::take(&mut self.res_p),
-        );
-        rp_v[..m].iter_mut().for_each(|r| *r = -*r);
-        self.kkt_solve(d, stack.force_weight, &rd_v, &rp_v[..m], true);
-        self.res_d = rd_v;
-        self.res_p = rp_v;
-        let (c, b) = (std::mem::take(&mut self.c), std::mem::take(&mut self.b));
-        let (rp, rd) = self.residuals(d, stack, &c, &b[..m]);
-        (self.c, self.b) = (c, b);
+        self.refinement_step(d, stack.force_weight);
+        let (rp, rd) = self.own_residuals(d, stack);
         let held =
             rp <= KKT_TOL && rd <= KKT_TOL && self.dual_slack(stack, None, 0.0) >= -DUAL_TOL * lmax;
         if held {

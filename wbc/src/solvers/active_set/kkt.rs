@@ -162,6 +162,34 @@ impl ActiveSet {
         }
     }
 
+    /// One step of iterative refinement: the KKT system solved again with the residuals
+    /// `(res_d, −res_p)` of the last [`ActiveSet::residuals`] as its right-hand side, the
+    /// correction added to `(y, λ)`.
+    pub(super) fn refinement_step(&mut self, d: DecisionLayout, wf: f64) {
+        let m = self.rows.len();
+        let (rd, mut rp) = (
+            std::mem::take(&mut self.res_d),
+            std::mem::take(&mut self.res_p),
+        );
+        rp[..m].iter_mut().for_each(|r| *r = -*r);
+        self.kkt_solve(d, wf, &rd, &rp[..m], true);
+        self.res_d = rd;
+        self.res_p = rp;
+    }
+
+    /// [`ActiveSet::residuals`] against the guess's own cost `c` and right-hand side `b`.
+    pub(super) fn own_residuals(
+        &mut self,
+        d: DecisionLayout,
+        stack: &StackedProblem,
+    ) -> (f64, f64) {
+        let m = self.rows.len();
+        let (c, b) = (std::mem::take(&mut self.c), std::mem::take(&mut self.b));
+        let r = self.residuals(d, stack, &c, &b[..m]);
+        (self.c, self.b) = (c, b);
+        r
+    }
+
     /// KKT residuals into `res_d = H y + c + Eᵀλ` and `res_p = E y − b`; returns their largest
     /// entries relative to max(1, ‖b‖∞) and max(1, ‖c‖∞) — for the relaxed problem also
     /// relative to its penalty term's largest entry (below).

@@ -273,27 +273,42 @@ impl ActiveSet {
             &self.cone,
             &self.curvature,
         );
-        self.torque.copy_from_slice(&other.torque);
-        self.qdd.copy_from_slice(&other.qdd);
-        self.normal.copy_from_slice(&other.normal);
-        self.cone.copy_from_slice(&other.cone);
-        self.curvature.copy_from_slice(&other.curvature);
+        self.set_guess(
+            &other.torque,
+            &other.qdd,
+            &other.normal,
+            &other.cone,
+            &other.curvature,
+        );
         true
     }
 
     /// Goes back to the guess the last [`ActiveSet::adopt_guess`] replaced; false (and nothing
     /// changed) when there is none of this set's shape.
     pub fn restore_guess(&mut self) -> bool {
-        let g = &self.saved;
-        if g.torque.len() != self.torque.len() || g.cone.len() != self.cone.len() {
-            return false;
+        let g = std::mem::take(&mut self.saved);
+        let fits = g.torque.len() == self.torque.len() && g.cone.len() == self.cone.len();
+        if fits {
+            self.set_guess(&g.torque, &g.qdd, &g.normal, &g.cone, &g.curvature);
         }
-        self.torque.copy_from_slice(&g.torque);
-        self.qdd.copy_from_slice(&g.qdd);
-        self.normal.copy_from_slice(&g.normal);
-        self.cone.copy_from_slice(&g.cone);
-        self.curvature.copy_from_slice(&g.curvature);
-        true
+        self.saved = g;
+        fits
+    }
+
+    /// Writes a guess of this set's shape: every bound's side, every cone's state and curvature.
+    fn set_guess(
+        &mut self,
+        torque: &[Bound],
+        qdd: &[Bound],
+        normal: &[Bound],
+        cone: &[ConeState],
+        curvature: &[f64],
+    ) {
+        self.torque.copy_from_slice(torque);
+        self.qdd.copy_from_slice(qdd);
+        self.normal.copy_from_slice(normal);
+        self.cone.copy_from_slice(cone);
+        self.curvature.copy_from_slice(curvature);
     }
 
     /// Limits the next solves to `rounds` rounds (at most [`MAX_ROUNDS`]; 0 restores it). For a
@@ -548,34 +563,26 @@ impl ActiveSet {
         h
     }
 
-    /// One KKT solve of the current guess, refined once when the residual asks for it; returns
-    /// the relative primal and dual residuals.
+    /// One KKT solve of the current guess, refined while the residual asks for it (and each
+    /// step at least halves it); returns the relative primal and dual residuals.
     fn solve_refined(&mut self, d: DecisionLayout, stack: &StackedProblem) -> (f64, f64) {
         let m = self.rows.len();
         let (c, b) = (std::mem::take(&mut self.c), std::mem::take(&mut self.b));
         self.kkt_solve(d, stack.force_weight, &c, &b[..m], false);
-        let (mut rp, mut rd) = self.residuals(d, stack, &c, &b[..m]);
+        (self.c, self.b) = (c, b);
+        let (mut rp, mut rd) = self.own_residuals(d, stack);
         for _ in 0..REFINEMENT_STEPS {
             if rp <= KKT_TOL * 1e-3 && rd <= KKT_TOL * 1e-3 {
                 break;
             }
-            let (rd_v, mut rp_v) = (
-                std::mem::take(&mut self.res_d),
-                std::mem::take(&mut self.res_p),
-            );
-            rp_v[..m].iter_mut().for_each(|r| *r = -*r);
-            self.kkt_solve(d, stack.force_weight, &rd_v, &rp_v[..m], true);
-            self.res_d = rd_v;
-            self.res_p = rp_v;
-            let (rp_new, rd_new) = self.residuals(d, stack, &c, &b[..m]);
+            self.refinement_step(d, stack.force_weight);
+            let (rp_new, rd_new) = self.own_residuals(d, stack);
             let stalled = rp_new.max(rd_new) > 0.5 * rp.max(rd);
             (rp, rd) = (rp_new, rd_new);
             if stalled {
                 break;
             }
         }
-        self.c = c;
-        self.b = b;
         (rp, rd)
     }
 }
