@@ -31,10 +31,17 @@ use crate::formulation::{DecisionLayout, StackedProblem};
 /// A Schur-complement pivot below this share of its diagonal entry makes its row a candidate
 /// dependency (its null direction is then checked on the rows themselves, [`NULL_TOL`]).
 pub const WEAK_PIVOT: f64 = 1e-4;
-/// `n` is a null direction of `Eᵀ` when `‖Eᵀn‖∞ ≤ NULL_TOL Σ_j |n_j| ‖E_j‖∞` (rounding: the
-/// dependent apex rows of Talos's hierarchy measured 1e-12–1e-11, the weak but independent
-/// rows beside them 1e-7 and more).
-pub const NULL_TOL: f64 = 1e-10;
+/// `n` is a null direction of `Eᵀ` when `‖Eᵀn‖∞ ≤ NULL_TOL Σ_j |n_j| ‖E_j‖∞` (rounding).
+/// Measured over the candidates of the biped's and Talos's three- and four-level closed loops
+/// and Talos's stress set (`wbc bench-tick --levels 3|4`, 1,500 ticks each): the rows the factor
+/// found dependent leave 1e-15–1e-8 (Talos's up to 1e-9, the biped's four levels 74 of 255 in
+/// 1e-9–1e-8), a few 1e-7; the weak rows that are not, 1e-13–1e-9 and then from 1e-6 on. At
+/// 1e-10 the directions of half the dependent rows were rejected for their rounding, and the
+/// dual check released an apex the optimum keeps: Talos's three levels cycled on 2 ticks of
+/// 1,500 (1.7–2.1 ms each with clarabel), the biped's three and four levels on 4.3 % and 5.3 %.
+/// A direction that is not quite null costs nothing but the try: the shifted multipliers are
+/// kept only when stationarity still holds to [`KKT_TOL`].
+pub const NULL_TOL: f64 = 1e-8;
 /// Most null directions searched per round.
 pub const MAX_NULL_DIRECTIONS: usize = 4;
 /// Golden-section and bisection steps per direction (0.618 and 0.5 per step: 1e-13 and 1e-19
