@@ -176,14 +176,24 @@ impl ActiveSet {
     }
 
     /// The shift `t` along null direction k: the smallest that makes the smallest dual slack
-    /// non-negative when one does, else the one that maximises it (golden section on a bracket
-    /// of 100 times the multipliers' size), else 0.
+    /// non-negative when one does (the end of [`ActiveSet::sign_interval`] nearest 0), else the
+    /// one that maximises it (golden section on a bracket of 100 times the multipliers' size),
+    /// else 0.
     fn best_shift(&self, stack: &StackedProblem, k: usize, m: usize) -> f64 {
         let n = &self.null[k * m..(k + 1) * m];
         let nmax = n.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         let lmax = self.lambda[..m].iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         if nmax == 0.0 || lmax == 0.0 {
             return 0.0;
+        }
+        if let Some((lo, hi)) = self.sign_interval(stack, n) {
+            return if lo > 0.0 {
+                lo
+            } else if hi < 0.0 {
+                hi
+            } else {
+                0.0
+            };
         }
         let slack = |t: f64| self.dual_slack(stack, Some(n), t);
         let phi = 0.5 * (5.0_f64.sqrt() - 1.0);
@@ -225,6 +235,45 @@ impl ActiveSet {
         hi
     }
 
+    /// The shifts `t` at which every active inequality's multiplier `λ + t n` has its sign: the
+    /// intersection of each inequality row's half-line `λ_j + t n_j ≥ 0` and each apex's
+    /// [`dual_cone_interval`]; `None` when it is empty (or a single point). The closed form of
+    /// what the golden section of [`ActiveSet::best_shift`] searches for, in one pass over the
+    /// rows: measured on Talos's three-level closed loop, the search took 25–28 µs per repair
+    /// (≈ 260 evaluations of the slack, two to three repairs on a tick at the push's end).
+    fn sign_interval(&self, stack: &StackedProblem, n: &[f64]) -> Option<(f64, f64)> {
+        let m = self.rows.len();
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        let mut j = 0;
+        while j < m {
+            match self.rows[j] {
+                Row::Base | Row::Motion | Row::Level => {}
+                Row::Torque(..) | Row::Qdd(..) | Row::Normal(..) | Row::Boundary(_) => {
+                    let (l, dl) = (self.lambda[j], n[j]);
+                    if dl > 0.0 {
+                        lo = lo.max(-l / dl);
+                    } else if dl < 0.0 {
+                        hi = hi.min(-l / dl);
+                    } else if l < 0.0 {
+                        return None;
+                    }
+                }
+                Row::Apex(p) => {
+                    if stack.fmax[p] > stack.fmin[p] {
+                        let z0 = [-self.lambda[j], -self.lambda[j + 1], -self.lambda[j + 2]];
+                        let dz = [-n[j], -n[j + 1], -n[j + 2]];
+                        let (a, b) = dual_cone_interval(z0, dz, stack.mu[p])?;
+                        (lo, hi) = (lo.max(a), hi.min(b));
+                    }
+                    j += 3;
+                    continue;
+                }
+            }
+            j += 1;
+        }
+        (lo < hi).then_some((lo, hi))
+    }
+
     /// The smallest dual slack of the active inequality rows at the multipliers `λ + t n`: an
     /// inequality's `λ_j`, an apex's `z_n − μ‖z_t‖` with `z = −λ_p` (a collapsed point's apex
     /// admits every multiplier and is skipped).
@@ -251,5 +300,127 @@ impl ActiveSet {
             j += 1;
         }
         slack
+    }
+}
+
+/// The shifts `t` that put `z(t) = z₀ + t Δz` (normal, t₁, t₂) in the cone `z_n ≥ μ‖z_t‖`: an
+/// interval, the cone being convex. Its slack `h(t) = z_n(t) − μ‖z_t(t)‖` vanishes only where
+/// `g(t) = z_n(t)² − μ²‖z_t(t)‖²`, a quadratic, does, so the interval's finite ends are roots of g,
+/// and between and beyond them the sign of h is that of one sample; `None` when no piece is in
+/// the cone (a line that only touches it, at one point, included).
+pub fn dual_cone_interval(z0: [f64; 3], dz: [f64; 3], mu: f64) -> Option<(f64, f64)> {
+    let m2 = mu * mu;
+    // g(t) = qa t² + 2 qb t + qc.
+    let qa = dz[0] * dz[0] - m2 * (dz[1] * dz[1] + dz[2] * dz[2]);
+    let qb = z0[0] * dz[0] - m2 * (z0[1] * dz[1] + z0[2] * dz[2]);
+    let qc = z0[0] * z0[0] - m2 * (z0[1] * z0[1] + z0[2] * z0[2]);
+    let mut roots = [0.0; 2];
+    let mut k = 0;
+    if qa != 0.0 {
+        let disc = qb * qb - qa * qc;
+        if disc >= 0.0 {
+            // The stable pair: q = −(qb + sign(qb)√disc), roots q/qa and qc/q.
+            let q = -(qb + qb.signum() * disc.sqrt());
+            roots[0] = q / qa;
+            k = 1;
+            if q != 0.0 {
+                roots[1] = qc / q;
+                k = 2;
+            }
+        }
+    } else if qb != 0.0 {
+        roots[0] = -qc / (2.0 * qb);
+        k = 1;
+    }
+    let roots = &mut roots[..k];
+    roots.sort_by(f64::total_cmp);
+    let inside = |t: f64| {
+        let zn = z0[0] + t * dz[0];
+        zn >= mu * (z0[1] + t * dz[1]).hypot(z0[2] + t * dz[2])
+    };
+    // The pieces between consecutive ends, each judged by a point inside it.
+    let mut ends = [f64::NEG_INFINITY; 4];
+    ends[1..=k].copy_from_slice(roots);
+    ends[k + 1] = f64::INFINITY;
+    let sample = |a: f64, b: f64| match (a.is_finite(), b.is_finite()) {
+        (true, true) => 0.5 * (a + b),
+        (true, false) => a + a.abs().max(1.0),
+        (false, true) => b - b.abs().max(1.0),
+        (false, false) => 0.0,
+    };
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for w in ends[..k + 2].windows(2) {
+        if w[0] < w[1] && inside(sample(w[0], w[1])) {
+            lo = lo.min(w[0]);
+            hi = hi.max(w[1]);
+        }
+    }
+    (lo < hi).then_some((lo, hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::dual_cone_interval;
+    use proptest::prelude::*;
+
+    fn slack(z0: [f64; 3], dz: [f64; 3], mu: f64, t: f64) -> f64 {
+        let z = [z0[0] + t * dz[0], z0[1] + t * dz[1], z0[2] + t * dz[2]];
+        z[0] - mu * z[1].hypot(z[2])
+    }
+
+    proptest! {
+        /// The interval is where the slack is non-negative: zero at its finite ends, non-negative
+        /// inside, negative outside; with none, negative on a grid across the roots' scale.
+        #[test]
+        fn the_dual_cone_interval_is_where_the_slack_holds(
+            z0 in prop::array::uniform3(-1.0..1.0_f64),
+            dz in prop::array::uniform3(-1.0..1.0_f64),
+            mu in 0.1..1.5_f64,
+        ) {
+            let scale = 1.0 + z0.iter().chain(&dz).fold(0.0_f64, |a, v| a.max(v.abs()));
+            let grid = |f: &dyn Fn(f64)| {
+                for i in -400..=400 {
+                    f(f64::from(i) * 0.05);
+                }
+            };
+            match dual_cone_interval(z0, dz, mu) {
+                Some((lo, hi)) => {
+                    prop_assert!(lo < hi);
+                    for end in [lo, hi].into_iter().filter(|e| e.is_finite()) {
+                        // The slack's rounding at a root: its terms times the end's size.
+                        let tol = 1e-9 * scale * (1.0 + end.abs());
+                        prop_assert!(slack(z0, dz, mu, end).abs() <= tol,
+                            "end {end}: slack {}", slack(z0, dz, mu, end));
+                    }
+                    grid(&|t| {
+                        let s = slack(z0, dz, mu, t);
+                        if t > lo + 1e-6 && t < hi - 1e-6 {
+                            assert!(s >= -1e-12, "t {t} inside [{lo}, {hi}]: slack {s}");
+                        } else if t < lo - 1e-6 || t > hi + 1e-6 {
+                            assert!(s < 1e-12, "t {t} outside [{lo}, {hi}]: slack {s}");
+                        }
+                    });
+                }
+                None => grid(&|t| {
+                    let s = slack(z0, dz, mu, t);
+                    assert!(s <= 1e-9, "t {t}: slack {s} with no interval");
+                }),
+            }
+        }
+    }
+
+    #[test]
+    fn a_line_through_the_cone_s_axis_enters_it_at_the_apex_side_root() {
+        // z(t) = (t, 0.3, 0): in the cone μ = 1 from t = 0.3 on.
+        let (lo, hi) = dual_cone_interval([0.0, 0.3, 0.0], [1.0, 0.0, 0.0], 1.0).unwrap();
+        assert!((lo - 0.3).abs() < 1e-15 && hi == f64::INFINITY, "{lo} {hi}");
+        // Outside the cone for every t: z(t) = (−1, t, 0).
+        assert!(dual_cone_interval([-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.5).is_none());
+        // Across it: z(t) = (1, t, 0), μ = 0.5, inside for |t| ≤ 2.
+        let (lo, hi) = dual_cone_interval([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.5).unwrap();
+        assert!(
+            (lo + 2.0).abs() < 1e-15 && (hi - 2.0).abs() < 1e-15,
+            "{lo} {hi}"
+        );
     }
 }
