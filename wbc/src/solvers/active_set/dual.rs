@@ -34,8 +34,8 @@ pub const WEAK_PIVOT: f64 = 1e-4;
 /// `n` is a null direction of `Eᵀ` when `‖Eᵀn‖∞ ≤ NULL_TOL Σ_j |n_j| ‖E_j‖∞` (rounding).
 /// Measured over the candidates of the biped's and Talos's three- and four-level closed loops
 /// and Talos's stress set (`wbc bench-tick --levels 3|4`, 1,500 ticks each): the rows the factor
-/// found dependent leave 1e-15–1e-8 (Talos's up to 1e-9, the biped's four levels 74 of 255 in
-/// 1e-9–1e-8), a few 1e-7; the weak rows that are not, 1e-13–1e-9 and then from 1e-6 on. At
+/// found dependent leave 1e-15–1e-6 (Talos's up to 1e-9; of the biped's four levels' 255, 65 in
+/// 1e-9–1e-8 and 9 above), the weak rows that are not, 1e-13–1e-8 and then from 1e-6 on. At
 /// 1e-10 the directions of half the dependent rows were rejected for their rounding, and the
 /// dual check released an apex the optimum keeps: Talos's three levels cycled on 2 ticks of
 /// 1,500 (1.7–2.1 ms each with clarabel), the biped's three and four levels on 4.3 % and 5.3 %.
@@ -238,9 +238,10 @@ impl ActiveSet {
     /// The shifts `t` at which every active inequality's multiplier `λ + t n` has its sign: the
     /// intersection of each inequality row's half-line `λ_j + t n_j ≥ 0` and each apex's
     /// [`dual_cone_interval`]; `None` when it is empty (or a single point). The closed form of
-    /// what the golden section of [`ActiveSet::best_shift`] searches for, in one pass over the
-    /// rows: measured on Talos's three-level closed loop, the search took 25–28 µs per repair
-    /// (≈ 260 evaluations of the slack, two to three repairs on a tick at the push's end).
+    /// what the golden section of [`ActiveSet::best_shift`] searches for (≈ 260 evaluations of
+    /// the slack, each a pass over the rows), in one pass: measured on Talos's three-level closed
+    /// loop, the same shifts, rounds and settled share, and a p99 of 179–191 µs against 187–197
+    /// µs (`wbc bench-tick --robot talos --push 100 --ticks 1500 --levels 3`, alternated).
     fn sign_interval(&self, stack: &StackedProblem, n: &[f64]) -> Option<(f64, f64)> {
         let m = self.rows.len();
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
