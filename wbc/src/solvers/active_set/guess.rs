@@ -57,9 +57,9 @@ impl ActiveSet {
         let near = |a: f64, b: f64| (a - b).abs() <= tol * b.abs().max(1.0);
         for i in 0..d.na {
             let (t, lim) = (x[d.tau().start + i], stack.tau_max[i]);
-            self.torque[i] = side(near(t, lim), near(t, -lim));
+            self.guess.torque[i] = side(near(t, lim), near(t, -lim));
             let a = x[d.actuated_dof(i)];
-            self.qdd[i] = if d.joint_limits && d.relaxed {
+            self.guess.qdd[i] = if d.joint_limits && d.relaxed {
                 // The soft bound's piece from the sign of its slack.
                 let s = x[d.joint_slack().start + i];
                 let at = tol * stack.qdd_hi[i].abs().max(stack.qdd_lo[i].abs()).max(1.0);
@@ -76,15 +76,15 @@ impl ActiveSet {
             let scale = stack.fmax[p].abs().max(1.0);
             // The cone's apex sits at the minimum normal force: `‖f_t‖ ≤ μ (f_n − f_min)`.
             let lift = fn_ - stack.fmin[p];
-            self.cone[p] = if lift.abs() + ftn <= tol * scale {
+            self.guess.cone[p] = if lift.abs() + ftn <= tol * scale {
                 ConeState::Apex
             } else if ftn > 0.0 && stack.mu[p] * lift - ftn <= tol * scale {
                 ConeState::Boundary([ft[0] / ftn, ft[1] / ftn])
             } else {
                 ConeState::Interior
             };
-            self.curvature[p] = ENTRY_CURVATURE;
-            self.normal[p] = if self.cone[p] == ConeState::Apex {
+            self.guess.curvature[p] = ENTRY_CURVATURE;
+            self.guess.normal[p] = if self.guess.cone[p] == ConeState::Apex {
                 Bound::Free
             } else {
                 side(
@@ -135,7 +135,7 @@ impl ActiveSet {
                 continue;
             };
             let (t, f) = (&self.perp[p], &self.y[d.force(p)]);
-            let pull = self.curvature[p] * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
+            let pull = self.guess.curvature[p] * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
             self.pulled[p] = pull.abs() > KKT_TOL * scale.max(self.lambda[j].abs());
             all &= !self.pulled[p];
         }
@@ -159,12 +159,12 @@ impl ActiveSet {
     /// Makes the inequality of an active row inactive: a bound freed, a cone to its interior.
     fn release(&mut self, row: Row) {
         match row {
-            Row::Torque(i, _) => self.torque[i] = Bound::Free,
-            Row::Qdd(i, _) => self.qdd[i] = Bound::Free,
-            Row::Normal(p, _) => self.normal[p] = Bound::Free,
+            Row::Torque(i, _) => self.guess.torque[i] = Bound::Free,
+            Row::Qdd(i, _) => self.guess.qdd[i] = Bound::Free,
+            Row::Normal(p, _) => self.guess.normal[p] = Bound::Free,
             Row::Apex(p) | Row::Boundary(p) => {
-                self.cone[p] = ConeState::Interior;
-                self.curvature[p] = 0.0;
+                self.guess.cone[p] = ConeState::Interior;
+                self.guess.curvature[p] = 0.0;
             }
             Row::Base | Row::Motion | Row::Level => {}
         }
@@ -207,7 +207,7 @@ impl ActiveSet {
                 }
                 Row::Boundary(p) => {
                     // ν, for the Newton curvature ν/‖f_t‖ of the next round.
-                    self.curvature[p] = lambda.max(0.0);
+                    self.guess.curvature[p] = lambda.max(0.0);
                     j += 1;
                     continue;
                 }
@@ -232,12 +232,12 @@ impl ActiveSet {
     fn leave_apex(&mut self, p: usize, mu: f64, z: [f64; 3]) {
         let zt = z[1].hypot(z[2]);
         self.released[p] = true;
-        self.cone[p] = if -z[0] * mu >= zt || zt == 0.0 {
+        self.guess.cone[p] = if -z[0] * mu >= zt || zt == 0.0 {
             ConeState::Interior
         } else {
             ConeState::Boundary([-z[1] / zt, -z[2] / zt])
         };
-        self.curvature[p] = ENTRY_CURVATURE;
+        self.guess.curvature[p] = ENTRY_CURVATURE;
     }
 
     /// Primal feasibility of the torque and acceleration bounds: a violated inactive one is a
@@ -269,9 +269,9 @@ impl ActiveSet {
     /// queued to enter with its score; returns false (the guess changes).
     fn enter(&mut self, entering: Entering, score: f64) -> bool {
         let (bound, side) = match entering {
-            Entering::Torque(i, side) => (&mut self.torque[i], side),
-            Entering::Qdd(i, side) => (&mut self.qdd[i], side),
-            Entering::Normal(p, side) => (&mut self.normal[p], side),
+            Entering::Torque(i, side) => (&mut self.guess.torque[i], side),
+            Entering::Qdd(i, side) => (&mut self.guess.qdd[i], side),
+            Entering::Normal(p, side) => (&mut self.guess.normal[p], side),
             Entering::Cone(..) => {
                 self.entering.push((score, entering));
                 return false;
@@ -288,15 +288,15 @@ impl ActiveSet {
     /// Makes a queued inequality active.
     fn apply_entering(&mut self, entering: Entering) {
         match entering {
-            Entering::Torque(i, side) => self.torque[i] = side,
-            Entering::Qdd(i, side) => self.qdd[i] = side,
-            Entering::Normal(p, side) => self.normal[p] = side,
+            Entering::Torque(i, side) => self.guess.torque[i] = side,
+            Entering::Qdd(i, side) => self.guess.qdd[i] = side,
+            Entering::Normal(p, side) => self.guess.normal[p] = side,
             Entering::Cone(p, state) => {
-                self.cone[p] = state;
+                self.guess.cone[p] = state;
                 if state == ConeState::Apex {
-                    self.normal[p] = Bound::Free;
+                    self.guess.normal[p] = Bound::Free;
                 }
-                self.curvature[p] = ENTRY_CURVATURE;
+                self.guess.curvature[p] = ENTRY_CURVATURE;
             }
         }
     }
@@ -325,7 +325,7 @@ impl ActiveSet {
             if collapsed(stack, p) {
                 // Its force is pinned at the apex, whatever the solution did (a new point starts
                 // in the interior).
-                if self.cone[p] != ConeState::Apex {
+                if self.guess.cone[p] != ConeState::Apex {
                     self.apply_entering(Entering::Cone(p, ConeState::Apex));
                     ok = false;
                 }
@@ -343,7 +343,7 @@ impl ActiveSet {
                     continue;
                 }
             }
-            if self.cone[p] == ConeState::Apex {
+            if self.guess.cone[p] == ConeState::Apex {
                 continue;
             }
             let excess = |v: f64, bound: f64| (v - bound) / bound.abs().max(1.0);
@@ -362,18 +362,18 @@ impl ActiveSet {
     fn check_cone(&mut self, p: usize, lift: f64, ft: [f64; 2], mu: f64) -> CheckedCone {
         let ftn = ft[0].hypot(ft[1]);
         let to_apex = |s: &mut Self| {
-            s.cone[p] = ConeState::Apex;
-            s.normal[p] = Bound::Free;
+            s.guess.cone[p] = ConeState::Apex;
+            s.guess.normal[p] = Bound::Free;
             CheckedCone::ToApex
         };
-        match self.cone[p] {
+        match self.guess.cone[p] {
             ConeState::Apex => CheckedCone::Settled,
             ConeState::Boundary(u) => {
                 // ν/‖f_t‖ taken at the radius the constraint gives, μ f_n: the same at the
                 // solution, and the right curvature while f_t is still far off the cone.
                 let radius = if mu * lift > 0.0 { mu * lift } else { ftn };
                 if radius > 0.0 {
-                    self.curvature[p] /= radius;
+                    self.guess.curvature[p] /= radius;
                 }
                 // Through the apex (negative normal force, or a tangential force that turned
                 // by more than a right angle), or at it (a lift within the primal tolerance, where
@@ -388,7 +388,7 @@ impl ActiveSet {
                     let un = [ft[0] / ftn, ft[1] / ftn];
                     let turn = (un[0] - u[0]).hypot(un[1] - u[1]);
                     if turn > 1e-9 || (self.pulled[p] && turn > 0.0) {
-                        self.cone[p] = ConeState::Boundary(damped_turn(u, un));
+                        self.guess.cone[p] = ConeState::Boundary(damped_turn(u, un));
                         return CheckedCone::Moved;
                     }
                 }

@@ -94,7 +94,13 @@ impl ActiveSet {
             };
             let zj = &mut self.hf_e[j * nf..(j + 1) * nf];
             zj.copy_from_slice(ej);
-            apply_force_hessian_inverse(wf, &self.cone, &self.curvature, &self.perp, zj);
+            apply_force_hessian_inverse(
+                wf,
+                &self.guess.cone,
+                &self.guess.curvature,
+                &self.perp,
+                zj,
+            );
         }
     }
 
@@ -116,8 +122,8 @@ impl ActiveSet {
         self.w[nv..ny].copy_from_slice(&c[nv..ny]);
         apply_force_hessian_inverse(
             wf,
-            &self.cone,
-            &self.curvature,
+            &self.guess.cone,
+            &self.guess.curvature,
             &self.perp,
             &mut self.w[nv..ny],
         );
@@ -210,9 +216,9 @@ impl ActiveSet {
             self.res_d[k] = c[k] + stack.force_weight * y[k];
         }
         for p in 0..d.np {
-            if let ConeState::Boundary(_) = self.cone[p] {
+            if let ConeState::Boundary(_) = self.guess.cone[p] {
                 let (t, f) = (&self.perp[p], &y[nv + 3 * p..nv + 3 * p + 3]);
-                let s = self.curvature[p] * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
+                let s = self.guess.curvature[p] * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
                 for l in 0..3 {
                     self.res_d[nv + 3 * p + l] += s * t[l];
                 }

@@ -106,9 +106,10 @@ pub(crate) enum Row {
     Boundary(usize),
 }
 
-/// A copy of a guess (see [`ActiveSet::adopt_guess`]).
+/// A guess: which side of each torque and acceleration bound and of each normal-force bound
+/// holds with equality, each cone's state, and each boundary cone's Newton curvature.
 #[derive(Clone, Debug, Default)]
-struct SavedGuess {
+struct Guess {
     torque: Vec<Bound>,
     qdd: Vec<Bound>,
     normal: Vec<Bound>,
@@ -116,8 +117,8 @@ struct SavedGuess {
     curvature: Vec<f64>,
 }
 
-impl SavedGuess {
-    /// Room for `na` joints and `np` points (no allocation in `keep` after it).
+impl Guess {
+    /// Room for `na` joints and `np` points (no allocation in `copy_from` after it).
     fn reserve(&mut self, na: usize, np: usize) {
         fn room<T>(v: &mut Vec<T>, n: usize) {
             if v.capacity() < n {
@@ -131,24 +132,22 @@ impl SavedGuess {
         room(&mut self.curvature, np);
     }
 
-    /// Copies a guess in (no allocation within the reserved room).
-    fn keep(
-        &mut self,
-        torque: &[Bound],
-        qdd: &[Bound],
-        normal: &[Bound],
-        cone: &[ConeState],
-        curvature: &[f64],
-    ) {
+    /// Becomes a copy of `other` (no allocation within the reserved room).
+    fn copy_from(&mut self, other: &Guess) {
         fn copy<T: Copy>(to: &mut Vec<T>, from: &[T]) {
             to.clear();
             to.extend_from_slice(from);
         }
-        copy(&mut self.torque, torque);
-        copy(&mut self.qdd, qdd);
-        copy(&mut self.normal, normal);
-        copy(&mut self.cone, cone);
-        copy(&mut self.curvature, curvature);
+        copy(&mut self.torque, &other.torque);
+        copy(&mut self.qdd, &other.qdd);
+        copy(&mut self.normal, &other.normal);
+        copy(&mut self.cone, &other.cone);
+        copy(&mut self.curvature, &other.curvature);
+    }
+
+    /// Whether `other` was made for as many joints and points.
+    fn same_shape(&self, other: &Guess) -> bool {
+        self.torque.len() == other.torque.len() && self.cone.len() == other.cone.len()
     }
 }
 
@@ -177,10 +176,8 @@ pub struct ActiveSet {
     point_body: Vec<usize>,
     /// The solution `x = [q̈ | F | τ]` of the last accepted solve.
     solution: Vec<f64>,
-    torque: Vec<Bound>,
-    qdd: Vec<Bound>,
-    normal: Vec<Bound>,
-    cone: Vec<ConeState>,
+    /// The current guess (after an accepted solve, its active set: the next tick's guess).
+    guess: Guess,
     /// The point states before a change of the contact set (see `adopt_shape`).
     prev_cone: Vec<ConeState>,
     prev_normal: Vec<Bound>,
@@ -189,7 +186,7 @@ pub struct ActiveSet {
     /// so the primal check leaves them alone until the next round's solution.
     released: Vec<bool>,
     /// The guess [`ActiveSet::adopt_guess`] replaced.
-    saved: SavedGuess,
+    saved: Guess,
     /// Whether the last adopted guess did not settle (the controller then keeps this set's own
     /// guess until it goes stale: `Controller::solve_level_by_active_set`).
     pub(crate) adoption_failed: bool,
@@ -198,7 +195,6 @@ pub struct ActiveSet {
     pulled: Vec<bool>,
     /// Violated inequalities queued to enter this round, with their scores.
     entering: Vec<(f64, guess::Entering)>,
-    curvature: Vec<f64>,
     perp: Vec<[f64; 3]>,
     rows: Vec<Row>,
     hf_e: Vec<f64>,
@@ -244,11 +240,14 @@ pub struct ActiveSet {
 impl ActiveSet {
     /// Forgets the active set (every inequality inactive).
     pub fn reset(&mut self) {
-        self.torque.iter_mut().for_each(|b| *b = Bound::Free);
-        self.qdd.iter_mut().for_each(|b| *b = Bound::Free);
-        self.normal.iter_mut().for_each(|b| *b = Bound::Free);
-        self.cone.iter_mut().for_each(|c| *c = ConeState::Interior);
-        self.curvature.iter_mut().for_each(|c| *c = 0.0);
+        self.guess.torque.iter_mut().for_each(|b| *b = Bound::Free);
+        self.guess.qdd.iter_mut().for_each(|b| *b = Bound::Free);
+        self.guess.normal.iter_mut().for_each(|b| *b = Bound::Free);
+        self.guess
+            .cone
+            .iter_mut()
+            .for_each(|c| *c = ConeState::Interior);
+        self.guess.curvature.iter_mut().for_each(|c| *c = 0.0);
     }
 
     /// Takes `other`'s guess — every bound's side, every cone's state and curvature — when both
@@ -260,55 +259,22 @@ impl ActiveSet {
     /// direction and curvature too: measured on Talos's three levels, keeping the level's own
     /// left 4.12 rounds per tick, against 3.43 with them taken.
     pub fn adopt_guess(&mut self, other: &ActiveSet) -> bool {
-        if self.point_body != other.point_body
-            || self.torque.len() != other.torque.len()
-            || self.cone.len() != other.cone.len()
-        {
+        if self.point_body != other.point_body || !self.guess.same_shape(&other.guess) {
             return false;
         }
-        self.saved.keep(
-            &self.torque,
-            &self.qdd,
-            &self.normal,
-            &self.cone,
-            &self.curvature,
-        );
-        self.set_guess(
-            &other.torque,
-            &other.qdd,
-            &other.normal,
-            &other.cone,
-            &other.curvature,
-        );
+        self.saved.copy_from(&self.guess);
+        self.guess.copy_from(&other.guess);
         true
     }
 
     /// Goes back to the guess the last [`ActiveSet::adopt_guess`] replaced; false (and nothing
     /// changed) when there is none of this set's shape.
     pub fn restore_guess(&mut self) -> bool {
-        let g = std::mem::take(&mut self.saved);
-        let fits = g.torque.len() == self.torque.len() && g.cone.len() == self.cone.len();
+        let fits = self.saved.same_shape(&self.guess);
         if fits {
-            self.set_guess(&g.torque, &g.qdd, &g.normal, &g.cone, &g.curvature);
+            self.guess.copy_from(&self.saved);
         }
-        self.saved = g;
         fits
-    }
-
-    /// Writes a guess of this set's shape: every bound's side, every cone's state and curvature.
-    fn set_guess(
-        &mut self,
-        torque: &[Bound],
-        qdd: &[Bound],
-        normal: &[Bound],
-        cone: &[ConeState],
-        curvature: &[f64],
-    ) {
-        self.torque.copy_from_slice(torque);
-        self.qdd.copy_from_slice(qdd);
-        self.normal.copy_from_slice(normal);
-        self.cone.copy_from_slice(cone);
-        self.curvature.copy_from_slice(curvature);
     }
 
     /// Limits the next solves to `rounds` rounds (at most [`MAX_ROUNDS`]; 0 restores it). For a
@@ -339,16 +305,16 @@ impl ActiveSet {
         let level_rows: usize = stack.earlier_levels().iter().map(|l| l.a.nrows()).sum();
         let n_fixed = d.actuated_offset + d.n_motion + level_rows;
         let max_rows = n_fixed + 2 * d.na + 3 * d.np;
-        grow(&mut self.torque, d.na, Bound::Free);
-        grow(&mut self.qdd, d.na, Bound::Free);
-        grow(&mut self.normal, d.np, Bound::Free);
-        grow(&mut self.cone, d.np, ConeState::Interior);
-        grow(&mut self.curvature, d.np, 0.0);
+        grow(&mut self.guess.torque, d.na, Bound::Free);
+        grow(&mut self.guess.qdd, d.na, Bound::Free);
+        grow(&mut self.guess.normal, d.np, Bound::Free);
+        grow(&mut self.guess.cone, d.np, ConeState::Interior);
+        grow(&mut self.guess.curvature, d.np, 0.0);
         grow(&mut self.released, d.np, false);
         grow(&mut self.pulled, d.np, false);
-        self.saved.reserve(d.na, self.cone.len());
+        self.saved.reserve(d.na, self.guess.cone.len());
         // The previous contact set may have had more points than this one (vectors only grow).
-        let most_points = self.cone.len().max(self.point_body.len());
+        let most_points = self.guess.cone.len().max(self.point_body.len());
         grow(&mut self.prev_cone, most_points, ConeState::Interior);
         grow(&mut self.prev_normal, most_points, Bound::Free);
         grow(&mut self.prev_curvature, most_points, 0.0);
@@ -422,13 +388,17 @@ impl ActiveSet {
             return;
         }
         let old = self.point_body.len();
-        self.prev_cone[..old].copy_from_slice(&self.cone[..old]);
-        self.prev_normal[..old].copy_from_slice(&self.normal[..old]);
-        self.prev_curvature[..old].copy_from_slice(&self.curvature[..old]);
+        self.prev_cone[..old].copy_from_slice(&self.guess.cone[..old]);
+        self.prev_normal[..old].copy_from_slice(&self.guess.normal[..old]);
+        self.prev_curvature[..old].copy_from_slice(&self.guess.curvature[..old]);
         for (p, &body) in stack.point_body.iter().enumerate() {
             let k = stack.point_body[..p].iter().filter(|&&b| b == body).count();
             let before = (0..old).filter(|&q| self.point_body[q] == body).nth(k);
-            (self.cone[p], self.normal[p], self.curvature[p]) = match before {
+            (
+                self.guess.cone[p],
+                self.guess.normal[p],
+                self.guess.curvature[p],
+            ) = match before {
                 Some(q) => (
                     self.prev_cone[q],
                     self.prev_normal[q],
@@ -541,15 +511,15 @@ impl ActiveSet {
             h ^= x;
             h = h.wrapping_mul(0x0000_0100_0000_01b3);
         };
-        for b in self.torque[..d.na]
+        for b in self.guess.torque[..d.na]
             .iter()
-            .chain(&self.qdd[..d.na])
-            .chain(&self.normal[..d.np])
+            .chain(&self.guess.qdd[..d.na])
+            .chain(&self.guess.normal[..d.np])
         {
             eat(*b as u64);
         }
         for p in 0..d.np {
-            match self.cone[p] {
+            match self.guess.cone[p] {
                 ConeState::Interior => eat(1),
                 ConeState::Apex => eat(2),
                 ConeState::Boundary(u) => {
@@ -558,7 +528,7 @@ impl ActiveSet {
                     eat(u[1].to_bits());
                 }
             }
-            eat(self.curvature[p].to_bits());
+            eat(self.guess.curvature[p].to_bits());
         }
         h
     }

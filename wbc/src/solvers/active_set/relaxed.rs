@@ -60,7 +60,7 @@ impl ActiveSet {
         }
         let wq = stack.relaxation.joint_weight;
         for i in 0..d.na {
-            let bound = match self.qdd[i] {
+            let bound = match self.guess.qdd[i] {
                 Bound::Free => continue,
                 Bound::Upper => stack.qdd_hi[i],
                 Bound::Lower => stack.qdd_lo[i],
@@ -93,7 +93,7 @@ impl ActiveSet {
         if d.joint_limits {
             let wq = stack.relaxation.joint_weight;
             for i in 0..d.na {
-                if self.qdd[i] != Bound::Free {
+                if self.guess.qdd[i] != Bound::Free {
                     let k = d.actuated_dof(i);
                     part[k] += wq * self.y[k];
                 }
@@ -121,7 +121,7 @@ impl ActiveSet {
         let mut ok = true;
         for i in 0..d.na {
             let (a, lo, hi) = (self.y[d.actuated_dof(i)], stack.qdd_lo[i], stack.qdd_hi[i]);
-            match self.qdd[i] {
+            match self.guess.qdd[i] {
                 Bound::Free if a > hi + tol(hi) => {
                     self.entering
                         .push((excess(a, hi), Entering::Qdd(i, Bound::Upper)));
@@ -133,11 +133,11 @@ impl ActiveSet {
                     ok = false;
                 }
                 Bound::Upper if a < hi - tol(hi) => {
-                    self.qdd[i] = Bound::Free;
+                    self.guess.qdd[i] = Bound::Free;
                     ok = false;
                 }
                 Bound::Lower if a > lo + tol(lo) => {
-                    self.qdd[i] = Bound::Free;
+                    self.guess.qdd[i] = Bound::Free;
                     ok = false;
                 }
                 _ => {}
@@ -156,7 +156,7 @@ impl ActiveSet {
         }
         for (i, s) in sq.enumerate() {
             let a = qdd[d.actuated_dof(i)];
-            self.solution[s] = match self.qdd[i] {
+            self.solution[s] = match self.guess.qdd[i] {
                 Bound::Free => 0.0,
                 Bound::Upper => a - stack.qdd_hi[i],
                 Bound::Lower => a - stack.qdd_lo[i],

@@ -104,7 +104,7 @@ impl ActiveSet {
         self.rows.truncate(n_fixed);
         let mut r = n_fixed;
         for i in 0..d.na {
-            let sign = match self.torque[i] {
+            let sign = match self.guess.torque[i] {
                 Bound::Free => continue,
                 Bound::Upper => 1.0,
                 Bound::Lower => -1.0,
@@ -117,7 +117,7 @@ impl ActiveSet {
         }
         // The relaxed problem's acceleration bounds are soft: cost terms (`relaxed`), not rows.
         for i in 0..if d.relaxed { 0 } else { d.na } {
-            let (sign, bound) = match self.qdd[i] {
+            let (sign, bound) = match self.guess.qdd[i] {
                 Bound::Free => continue,
                 Bound::Upper => (1.0, stack.qdd_hi[i]),
                 Bound::Lower => (-1.0, -stack.qdd_lo[i]),
@@ -132,7 +132,7 @@ impl ActiveSet {
         for p in 0..d.np {
             let [n, t1, t2] = stack.point_frames[p];
             let f0 = d.nv + 3 * p;
-            match self.cone[p] {
+            match self.guess.cone[p] {
                 ConeState::Apex => {
                     for (k, axis) in [n, t1, t2].into_iter().enumerate() {
                         let row = self.row_mut(d, r);
@@ -159,7 +159,7 @@ impl ActiveSet {
                 }
                 ConeState::Interior => {}
             }
-            let (sign, bound) = match self.normal[p] {
+            let (sign, bound) = match self.guess.normal[p] {
                 Bound::Free => continue,
                 Bound::Upper => (1.0, stack.fmax[p]),
                 Bound::Lower => (-1.0, -stack.fmin[p]),
