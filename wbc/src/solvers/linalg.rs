@@ -126,6 +126,47 @@ pub fn span_dot(a: &[f64], sa: (usize, usize), b: &[f64], sb: (usize, usize)) ->
     dot(&a[lo..hi], &b[lo..hi])
 }
 
+/// Row i of the Gram matrix of `x`'s rows (row-major, n entries each, `spans` their [`span`]s):
+/// `out[j − js.start] = x_iᵀx_j` for j in `js`, each entry [`span_dot`]'s to the bit (but for the
+/// sign of an exact zero). The products are taken four rows at a time by [`dot4`] over row i's
+/// span, where every other row is either nonzero or an exact zero whose chunks add nothing; rows
+/// whose spans miss row i's give 0 without a product. The Schur complement's `XᵀX` and its
+/// fixed block are made of these rows.
+pub fn gram_row(
+    x: &[f64],
+    n: usize,
+    spans: &[(usize, usize)],
+    i: usize,
+    js: std::ops::Range<usize>,
+    out: &mut [f64],
+) {
+    let (lo, hi) = spans[i];
+    let start = js.start;
+    let a = &x[i * n + lo..i * n + hi];
+    let row = |j: usize| &x[j * n + lo..j * n + hi];
+    let mut group = [0usize; 4];
+    let mut k = 0;
+    for j in js {
+        let (l, h) = spans[j];
+        if l.max(lo) >= h.min(hi) {
+            out[j - start] = 0.0;
+            continue;
+        }
+        group[k] = j;
+        k += 1;
+        if k == 4 {
+            let s = dot4(a, group.map(row));
+            for (g, v) in group.into_iter().zip(s) {
+                out[g - start] = v;
+            }
+            k = 0;
+        }
+    }
+    for &g in &group[..k] {
+        out[g - start] = dot(a, row(g));
+    }
+}
+
 /// In-place Cholesky `A = L Lᵀ` of a row-major n × n matrix (lower triangle read and written),
 /// skipping the zeros left of each row's [`envelope`] (written into `first`, for the solves).
 /// Fails on a pivot below `1e-13` of its diagonal entry (numerically singular).
@@ -402,6 +443,27 @@ mod tests {
                 forward_many(&a, n, &first, &mut alone, 1);
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                 assert_eq!(bits(&alone), bits(y), "count {count}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_gram_row_is_span_dot_s_to_the_bit() {
+        // Rows of 23 entries with assorted spans (one empty), each Gram entry against span_dot.
+        let (n, ranges) = (23, [(0, 23), (5, 9), (0, 0), (2, 20), (17, 22), (0, 4), (8, 23)]);
+        let mut x = vec![0.0; ranges.len() * n];
+        for (r, &(lo, hi)) in ranges.iter().enumerate() {
+            for c in lo..hi {
+                x[r * n + c] = ((r * n + c) as f64 * 0.71).sin() * 10f64.powi((c % 4) as i32 - 1);
+            }
+        }
+        let spans: Vec<_> = x.chunks_exact(n).map(span).collect();
+        for i in 0..ranges.len() {
+            let mut out = vec![f64::NAN; ranges.len()];
+            gram_row(&x, n, &spans, i, 0..ranges.len(), &mut out);
+            for (j, v) in out.iter().enumerate() {
+                let want = span_dot(&x[i * n..(i + 1) * n], spans[i], &x[j * n..(j + 1) * n], spans[j]);
+                assert_eq!(v.abs().to_bits(), want.abs().to_bits(), "({i}, {j})");
             }
         }
     }

@@ -5,10 +5,11 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::cones::apply_force_hessian_inverse;
-use super::{ActiveSet, ConeState, DEPENDENT_PIVOT};
+use super::{ActiveSet, ConeState, Row, DEPENDENT_PIVOT};
 use crate::formulation::{DecisionLayout, StackedProblem};
 use crate::solvers::linalg::{
-    axpy, backward, cholesky_semidefinite, dot, forward, forward_many, lanes, span, span_dot,
+    axpy, backward, cholesky_semidefinite, dot, forward, forward_many, gram_row, lanes, span,
+    span_dot,
 };
 
 impl ActiveSet {
@@ -20,37 +21,44 @@ impl ActiveSet {
         let (nv, ny, m, nf) = (d.nv, d.ny(), self.rows.len(), d.ny() - d.nv);
         let n_fixed = self.n_fixed;
         let first = if reuse_fixed { n_fixed } else { 0 };
-        for j in first..m {
+        // The active rows on q̈ (torque and acceleration bounds) come first; the point rows after
+        // them are on the forces alone, and their X is zero.
+        let q_end = n_fixed
+            + self.rows[n_fixed..]
+                .iter()
+                .take_while(|r| matches!(r, Row::Torque(..) | Row::Qdd(..)))
+                .count();
+        for j in first..q_end {
             self.x[j * nv..(j + 1) * nv].copy_from_slice(&self.e[j * ny..j * ny + nv]);
         }
         forward_many(
             &self.chol,
             nv,
             &self.chol_first,
-            &mut self.x[first * nv..m * nv],
-            m - first,
+            &mut self.x[first * nv..q_end * nv],
+            q_end - first,
         );
-        self.row_spans(d, wf, first);
-        let x = &self.x;
-        let x_row = |j: usize| &x[j * nv..(j + 1) * nv];
+        self.row_spans(d, wf, first, q_end);
         if !reuse_fixed {
             for i in 0..n_fixed {
-                for j in 0..=i {
-                    self.s_fixed[i * n_fixed + j] =
-                        span_dot(x_row(i), self.x_span[i], x_row(j), self.x_span[j]);
-                }
+                let out = &mut self.s_fixed[i * n_fixed..i * n_fixed + i + 1];
+                gram_row(&self.x, nv, &self.x_span, i, 0..i + 1, out);
             }
         }
         for i in 0..m {
-            for j in 0..=i {
+            let row = &mut self.s[i * m..i * m + i + 1];
+            if i < n_fixed {
+                row.copy_from_slice(&self.s_fixed[i * n_fixed..i * n_fixed + i + 1]);
+            } else {
+                gram_row(&self.x, nv, &self.x_span, i, 0..i + 1, row);
+            }
+            let fi = self.f_span[i];
+            if fi.0 < fi.1 {
                 let ei = &self.e[i * ny + nv..(i + 1) * ny];
-                let zj = &self.hf_e[j * nf..(j + 1) * nf];
-                let xx = if i < n_fixed {
-                    self.s_fixed[i * n_fixed + j]
-                } else {
-                    span_dot(x_row(i), self.x_span[i], x_row(j), self.x_span[j])
-                };
-                self.s[i * m + j] = xx + span_dot(ei, self.f_span[i], zj, self.z_span[j]);
+                for (j, sj) in row.iter_mut().enumerate() {
+                    let zj = &self.hf_e[j * nf..(j + 1) * nf];
+                    *sj += span_dot(ei, fi, zj, self.z_span[j]);
+                }
             }
         }
         // A row that depends on the rows before it constrains nothing new: a zero row (the free
@@ -72,34 +80,48 @@ impl ActiveSet {
         .is_some()
     }
 
-    /// Each row's nonzero spans (`linalg::span`), and `Z = H_F⁻¹ E_Fᵀ`: the span of E_j (for the
-    /// solves and residuals until the rows change), of X_j from row `first` on (a force-only
-    /// row's is empty), of its force part, and of Z_j (the point blocks of that, H_F being block
-    /// diagonal). A motion row has no force part, a cone row no q̈ part: [`Self::factor`] skips
-    /// their products, and every entry of S is the dense product's to the bit.
-    fn row_spans(&mut self, d: DecisionLayout, wf: f64, first: usize) {
+    /// Each row's nonzero spans (`linalg::span`), and `Z = H_F⁻¹ E_Fᵀ`: the span of X_j from row
+    /// `first` on (zero for the force-only rows from `q_end` on, whose X is not computed), and,
+    /// for the rows new to this level's solve (all on its first round, the active ones after),
+    /// the span of E_j (for the solves and residuals until the rows change), of its force part
+    /// and of Z_j (the point blocks of that, H_F being block diagonal). Z_j is computed on its
+    /// points alone, for every row (a boundary cone's curvature changes it). A motion row has no
+    /// force part, a cone row no q̈ part: [`Self::factor`] skips their products, and every entry
+    /// of S is the dense product's to the bit.
+    fn row_spans(&mut self, d: DecisionLayout, wf: f64, first: usize, q_end: usize) {
         let (nv, ny, m, nf) = (d.nv, d.ny(), self.rows.len(), d.ny() - d.nv);
         for j in first..m {
-            self.x_span[j] = span(&self.x[j * nv..(j + 1) * nv]);
-        }
-        for j in 0..m {
+            self.x_span[j] = if j < q_end {
+                span(&self.x[j * nv..(j + 1) * nv])
+            } else {
+                (0, 0)
+            };
             self.e_span[j] = span(&self.e[j * ny..(j + 1) * ny]);
-            let ej = &self.e[j * ny + nv..(j + 1) * ny];
-            let (lo, hi) = span(ej);
+            let (lo, hi) = span(&self.e[j * ny + nv..(j + 1) * ny]);
             self.f_span[j] = (lo, hi);
             self.z_span[j] = if lo < hi {
                 lanes(lo / 3 * 3, hi.div_ceil(3) * 3, nf)
             } else {
                 (0, 0)
             };
+        }
+        for j in 0..m {
+            let (zlo, zhi) = self.z_span[j];
+            if zlo >= zhi {
+                continue;
+            }
+            // The points the row touches, and the lanes' ends beyond them (zeros).
+            let (p0, p1) = (self.f_span[j].0 / 3, self.f_span[j].1.div_ceil(3));
             let zj = &mut self.hf_e[j * nf..(j + 1) * nf];
-            zj.copy_from_slice(ej);
+            zj[zlo..zhi].fill(0.0);
+            let ej = &self.e[j * ny + nv..(j + 1) * ny];
+            zj[3 * p0..3 * p1].copy_from_slice(&ej[3 * p0..3 * p1]);
             apply_force_hessian_inverse(
                 wf,
-                &self.guess.cone,
-                &self.guess.curvature,
-                &self.perp,
-                zj,
+                &self.guess.cone[p0..p1],
+                &self.guess.curvature[p0..p1],
+                &self.perp[p0..p1],
+                &mut zj[3 * p0..3 * p1],
             );
         }
     }
