@@ -4,7 +4,7 @@
 // The kernels index rows and columns as the formulas do.
 #![allow(clippy::needless_range_loop)]
 
-use super::cones::apply_force_hessian_inverse;
+use super::cones::{apply_force_hessian_inverse, apply_force_hessian_inverse_sqrt};
 use super::{ActiveSet, ConeState, Row, DEPENDENT_PIVOT};
 use crate::formulation::{DecisionLayout, StackedProblem};
 use crate::solvers::linalg::{
@@ -13,10 +13,11 @@ use crate::solvers::linalg::{
 };
 
 impl ActiveSet {
-    /// `X = L⁻¹ E_qᵀ`, `Z = H_F⁻¹ E_Fᵀ` and the Schur complement `S = XᵀX + E_F Z`, factorised.
+    /// `X = L⁻¹ E_qᵀ`, `G = H_F^{-1/2} E_Fᵀ` and the Schur complement `S = XᵀX + GᵀG`
+    /// (`= E H⁻¹ Eᵀ`), factorised: both parts Gram matrices (`linalg::gram_row`).
     /// With `reuse_fixed`, the fixed rows' `X` and their block of `XᵀX` (kept in `s_fixed`) are
     /// those of the tick's first round: only the active rows' are computed again, and `Z` (which
-    /// a boundary cone's curvature changes).
+    /// a boundary cone's curvature changes) and `G`.
     pub(super) fn factor(&mut self, d: DecisionLayout, wf: f64, reuse_fixed: bool) -> bool {
         let (nv, ny, m, nf) = (d.nv, d.ny(), self.rows.len(), d.ny() - d.nv);
         let n_fixed = self.n_fixed;
@@ -52,12 +53,12 @@ impl ActiveSet {
             } else {
                 gram_row(&self.x, nv, &self.x_span, i, 0..i + 1, row);
             }
-            let fi = self.f_span[i];
-            if fi.0 < fi.1 {
-                let ei = &self.e[i * ny + nv..(i + 1) * ny];
-                for (j, sj) in row.iter_mut().enumerate() {
-                    let zj = &self.hf_e[j * nf..(j + 1) * nf];
-                    *sj += span_dot(ei, fi, zj, self.z_span[j]);
+            let (lo, hi) = self.z_span[i];
+            if lo < hi {
+                let gg = &mut self.tmp[..i + 1];
+                gram_row(&self.hf_e, nf, &self.z_span, i, 0..i + 1, gg);
+                for (sj, g) in row.iter_mut().zip(gg.iter()) {
+                    *sj += g;
                 }
             }
         }
@@ -112,16 +113,16 @@ impl ActiveSet {
             }
             // The points the row touches, and the lanes' ends beyond them (zeros).
             let (p0, p1) = (self.f_span[j].0 / 3, self.f_span[j].1.div_ceil(3));
-            let zj = &mut self.hf_e[j * nf..(j + 1) * nf];
-            zj[zlo..zhi].fill(0.0);
+            let gj = &mut self.hf_e[j * nf..(j + 1) * nf];
+            gj.fill(0.0);
             let ej = &self.e[j * ny + nv..(j + 1) * ny];
-            zj[3 * p0..3 * p1].copy_from_slice(&ej[3 * p0..3 * p1]);
-            apply_force_hessian_inverse(
+            gj[3 * p0..3 * p1].copy_from_slice(&ej[3 * p0..3 * p1]);
+            apply_force_hessian_inverse_sqrt(
                 wf,
                 &self.guess.cone[p0..p1],
                 &self.guess.curvature[p0..p1],
                 &self.perp[p0..p1],
-                &mut zj[3 * p0..3 * p1],
+                &mut gj[3 * p0..3 * p1],
             );
         }
     }
@@ -172,14 +173,22 @@ impl ActiveSet {
         for k in nv..ny {
             dy[k] = -self.w[k];
         }
-        let nf = ny - nv;
+        // Force part: −w − H_F⁻¹ (E_Fᵀ λ).
+        let tf = &mut self.tmp[nv..ny];
+        tf.fill(0.0);
         for j in 0..m {
-            let (lo, hi) = self.z_span[j];
-            axpy(
-                -lam[j],
-                &self.hf_e[j * nf + lo..j * nf + hi],
-                &mut dy[nv + lo..nv + hi],
-            );
+            let (lo, hi) = self.f_span[j];
+            axpy(lam[j], &self.e[j * ny + nv + lo..j * ny + nv + hi], &mut tf[lo..hi]);
+        }
+        apply_force_hessian_inverse(
+            wf,
+            &self.guess.cone,
+            &self.guess.curvature,
+            &self.perp,
+            tf,
+        );
+        for (dk, tk) in dy[nv..ny].iter_mut().zip(tf.iter()) {
+            *dk -= tk;
         }
         if accumulate {
             axpy(1.0, dy, &mut self.y[..ny]);
