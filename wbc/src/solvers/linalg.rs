@@ -186,12 +186,14 @@ pub fn cholesky(a: &mut [f64], n: usize, first: &mut [usize]) -> bool {
     true
 }
 
-/// Column j of a Cholesky factor below its pivot `l_jj`, `L_ij = (A_ij − L_i L_jᵀ) / l_jj`,
-/// the product over both rows' [`envelope`]s (a row whose envelope starts right of j has
-/// `L_ij = 0`). Four rows whose envelopes start together take one [`dot4`] (every row of a
+/// Column j of a Cholesky factor below its pivot `l_jj`, `L_ij = (A_ij − L_i L_jᵀ) / l_jj`
+/// (times one reciprocal, as [`forward_many`]: a division per entry was the factorisation's
+/// latency), the product over both rows' [`envelope`]s (a row whose envelope starts right of j
+/// has `L_ij = 0`). Four rows whose envelopes start together take one [`dot4`] (every row of a
 /// dense matrix does).
 fn factor_column(a: &mut [f64], n: usize, j: usize, first: &[usize], ljj: f64) {
     let fj = first[j];
+    let inv = 1.0 / ljj;
     let start = |i: usize| first[i].max(fj);
     let mut i = j + 1;
     while i < n {
@@ -206,11 +208,11 @@ fn factor_column(a: &mut [f64], n: usize, j: usize, first: &[usize], ljj: f64) {
             let row = |k: usize| &rows[k * n + f..k * n + j];
             let s = dot4(lj, [row(0), row(1), row(2), row(3)]);
             for (k, sk) in s.into_iter().enumerate() {
-                rows[k * n + j] = (rows[k * n + j] - sk) / ljj;
+                rows[k * n + j] = (rows[k * n + j] - sk) * inv;
             }
             i += 4;
         } else {
-            rows[j] = (rows[j] - dot(&rows[f..j], lj)) / ljj;
+            rows[j] = (rows[j] - dot(&rows[f..j], lj)) * inv;
             i += 1;
         }
     }
@@ -324,7 +326,7 @@ mod tests {
             a[j * n + j] = d.sqrt();
             for i in j + 1..n {
                 let s = a[i * n + j] - dot(&a[i * n..i * n + j], &a[j * n..j * n + j]);
-                a[i * n + j] = s / a[j * n + j];
+                a[i * n + j] = s * (1.0 / a[j * n + j]);
             }
         }
     }
@@ -450,7 +452,10 @@ mod tests {
     #[test]
     fn a_gram_row_is_span_dot_s_to_the_bit() {
         // Rows of 23 entries with assorted spans (one empty), each Gram entry against span_dot.
-        let (n, ranges) = (23, [(0, 23), (5, 9), (0, 0), (2, 20), (17, 22), (0, 4), (8, 23)]);
+        let (n, ranges) = (
+            23,
+            [(0, 23), (5, 9), (0, 0), (2, 20), (17, 22), (0, 4), (8, 23)],
+        );
         let mut x = vec![0.0; ranges.len() * n];
         for (r, &(lo, hi)) in ranges.iter().enumerate() {
             for c in lo..hi {
@@ -462,7 +467,12 @@ mod tests {
             let mut out = vec![f64::NAN; ranges.len()];
             gram_row(&x, n, &spans, i, 0..ranges.len(), &mut out);
             for (j, v) in out.iter().enumerate() {
-                let want = span_dot(&x[i * n..(i + 1) * n], spans[i], &x[j * n..(j + 1) * n], spans[j]);
+                let want = span_dot(
+                    &x[i * n..(i + 1) * n],
+                    spans[i],
+                    &x[j * n..(j + 1) * n],
+                    spans[j],
+                );
                 assert_eq!(v.abs().to_bits(), want.abs().to_bits(), "({i}, {j})");
             }
         }

@@ -42,28 +42,41 @@ pub(super) fn apply_force_hessian_inverse(
     }
 }
 
-/// Applies `H_p^{-1/2}`, the symmetric square root of [`apply_force_hessian_inverse`]'s matrix,
-/// in place: `(I − α t⊥t⊥ᵀ)/√w_F` with `(1 − α)² = w_F/(w_F + κ)` (t⊥ a unit vector, so the
-/// square is `(I − κ/(w_F + κ) t⊥t⊥ᵀ)/w_F`). The Schur complement's force part is then the
-/// Gram matrix `GᵀG` of `G = H_F^{-1/2} E_Fᵀ`.
-pub(super) fn apply_force_hessian_inverse_sqrt(
+/// The factor `α_p` of [`apply_force_hessian_inverse_sqrt`] for each point, `1 − √(w_F/(w_F +
+/// κ_p))` on a boundary cone with κ_p > 0, else 0: computed once per factorisation, not once
+/// per row and point.
+pub(super) fn hessian_sqrt_factors(
     wf: f64,
     cone: &[ConeState],
     curvature: &[f64],
+    alpha: &mut [f64],
+) {
+    for ((a, c), k) in alpha.iter_mut().zip(cone).zip(curvature) {
+        *a = match c {
+            ConeState::Boundary(_) if *k > 0.0 => 1.0 - (wf / (wf + k)).sqrt(),
+            _ => 0.0,
+        };
+    }
+}
+
+/// Applies `H_p^{-1/2}`, the symmetric square root of [`apply_force_hessian_inverse`]'s matrix,
+/// in place: `(I − α_p t⊥t⊥ᵀ)/√w_F` with `(1 − α_p)² = w_F/(w_F + κ_p)` (t⊥ a unit vector, so
+/// the square is `(I − κ/(w_F + κ) t⊥t⊥ᵀ)/w_F`; `alpha` from [`hessian_sqrt_factors`]). The
+/// Schur complement's force part is then the Gram matrix `GᵀG` of `G = H_F^{-1/2} E_Fᵀ`.
+pub(super) fn apply_force_hessian_inverse_sqrt(
+    wf: f64,
+    alpha: &[f64],
     perp: &[[f64; 3]],
     v: &mut [f64],
 ) {
     let scale = 1.0 / wf.sqrt();
     for (p, f) in v.chunks_exact_mut(3).enumerate() {
-        if let ConeState::Boundary(_) = cone[p] {
-            let k = curvature[p];
-            if k > 0.0 {
-                let t = &perp[p];
-                let alpha = 1.0 - (wf / (wf + k)).sqrt();
-                let s = alpha * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
-                for l in 0..3 {
-                    f[l] -= s * t[l];
-                }
+        let a = alpha[p];
+        if a != 0.0 {
+            let t = &perp[p];
+            let s = a * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
+            for l in 0..3 {
+                f[l] -= s * t[l];
             }
         }
         for x in f.iter_mut() {

@@ -4,7 +4,9 @@
 // The kernels index rows and columns as the formulas do.
 #![allow(clippy::needless_range_loop)]
 
-use super::cones::{apply_force_hessian_inverse, apply_force_hessian_inverse_sqrt};
+use super::cones::{
+    apply_force_hessian_inverse, apply_force_hessian_inverse_sqrt, hessian_sqrt_factors,
+};
 use super::{ActiveSet, ConeState, Row, DEPENDENT_PIVOT};
 use crate::formulation::{DecisionLayout, StackedProblem};
 use crate::solvers::linalg::{
@@ -106,6 +108,12 @@ impl ActiveSet {
                 (0, 0)
             };
         }
+        hessian_sqrt_factors(
+            wf,
+            &self.guess.cone[..d.np],
+            &self.guess.curvature[..d.np],
+            &mut self.sqrt_alpha[..d.np],
+        );
         for j in 0..m {
             let (zlo, zhi) = self.z_span[j];
             if zlo >= zhi {
@@ -119,8 +127,7 @@ impl ActiveSet {
             gj[3 * p0..3 * p1].copy_from_slice(&ej[3 * p0..3 * p1]);
             apply_force_hessian_inverse_sqrt(
                 wf,
-                &self.guess.cone[p0..p1],
-                &self.guess.curvature[p0..p1],
+                &self.sqrt_alpha[p0..p1],
                 &self.perp[p0..p1],
                 &mut gj[3 * p0..3 * p1],
             );
@@ -178,15 +185,13 @@ impl ActiveSet {
         tf.fill(0.0);
         for j in 0..m {
             let (lo, hi) = self.f_span[j];
-            axpy(lam[j], &self.e[j * ny + nv + lo..j * ny + nv + hi], &mut tf[lo..hi]);
+            axpy(
+                lam[j],
+                &self.e[j * ny + nv + lo..j * ny + nv + hi],
+                &mut tf[lo..hi],
+            );
         }
-        apply_force_hessian_inverse(
-            wf,
-            &self.guess.cone,
-            &self.guess.curvature,
-            &self.perp,
-            tf,
-        );
+        apply_force_hessian_inverse(wf, &self.guess.cone, &self.guess.curvature, &self.perp, tf);
         for (dk, tk) in dy[nv..ny].iter_mut().zip(tf.iter()) {
             *dk -= tk;
         }

@@ -196,6 +196,8 @@ pub struct ActiveSet {
     /// Violated inequalities queued to enter this round, with their scores.
     entering: Vec<(f64, guess::Entering)>,
     perp: Vec<[f64; 3]>,
+    /// Each point's `α_p` of `H_p^{-1/2}` (`cones::hessian_sqrt_factors`, per factorisation).
+    sqrt_alpha: Vec<f64>,
     rows: Vec<Row>,
     hf_e: Vec<f64>,
     s_fixed: Vec<f64>,
@@ -326,6 +328,7 @@ impl ActiveSet {
             self.entering.reserve(queue - self.entering.len());
         }
         grow(&mut self.perp, d.np, [0.0; 3]);
+        grow(&mut self.sqrt_alpha, d.np, 0.0);
         grow(&mut self.hf_e, max_rows * 3 * d.np, 0.0);
         if self.rows.capacity() < max_rows {
             self.rows.reserve(max_rows - self.rows.len());
