@@ -17,7 +17,8 @@ pub enum ConeState {
 
 /// Applies the inverse of the force block of the Hessian in place: per point
 /// `H_p = w_F I + κ_p t⊥t⊥ᵀ` on a boundary cone (κ_p = ν_p/‖f_t‖), `w_F I` otherwise; by
-/// Sherman–Morrison `H_p⁻¹ = (I − κ/(w_F + κ) t⊥t⊥ᵀ) / w_F`.
+/// Sherman–Morrison `H_p⁻¹ = (I − κ/(w_F + κ) t⊥t⊥ᵀ) / w_F`. A point at its apex has its force
+/// pinned (no free variable): its block of the inverse is zero.
 pub(super) fn apply_force_hessian_inverse(
     wf: f64,
     cone: &[ConeState],
@@ -26,6 +27,10 @@ pub(super) fn apply_force_hessian_inverse(
     v: &mut [f64],
 ) {
     for (p, f) in v.chunks_exact_mut(3).enumerate() {
+        if cone[p] == ConeState::Apex {
+            f.fill(0.0);
+            continue;
+        }
         if let ConeState::Boundary(_) = cone[p] {
             let k = curvature[p];
             if k > 0.0 {
@@ -62,15 +67,21 @@ pub(super) fn hessian_sqrt_factors(
 /// Applies `H_p^{-1/2}`, the symmetric square root of [`apply_force_hessian_inverse`]'s matrix,
 /// in place: `(I − α_p t⊥t⊥ᵀ)/√w_F` with `(1 − α_p)² = w_F/(w_F + κ_p)` (t⊥ a unit vector, so
 /// the square is `(I − κ/(w_F + κ) t⊥t⊥ᵀ)/w_F`; `alpha` from [`hessian_sqrt_factors`]). The
-/// Schur complement's force part is then the Gram matrix `GᵀG` of `G = H_F^{-1/2} E_Fᵀ`.
+/// Schur complement's force part is then the Gram matrix `GᵀG` of `G = H_F^{-1/2} E_Fᵀ`. An
+/// apex point's block is zero, as its inverse's is.
 pub(super) fn apply_force_hessian_inverse_sqrt(
     wf: f64,
+    cone: &[ConeState],
     alpha: &[f64],
     perp: &[[f64; 3]],
     v: &mut [f64],
 ) {
     let scale = 1.0 / wf.sqrt();
     for (p, f) in v.chunks_exact_mut(3).enumerate() {
+        if cone[p] == ConeState::Apex {
+            f.fill(0.0);
+            continue;
+        }
         let a = alpha[p];
         if a != 0.0 {
             let t = &perp[p];

@@ -25,8 +25,9 @@
 // The kernels index rows as the formulas do.
 #![allow(clippy::needless_range_loop)]
 
-use super::{ActiveSet, Row, DUAL_TOL, KKT_TOL};
+use super::{ActiveSet, ConeState, DEPENDENT_PIVOT, DUAL_TOL, KKT_TOL};
 use crate::formulation::{DecisionLayout, StackedProblem};
+use crate::solvers::linalg::{backward, cholesky_semidefinite, dot, forward};
 
 /// A Schur-complement pivot below this share of its diagonal entry makes its row a candidate
 /// dependency (its null direction is then checked on the rows themselves, [`NULL_TOL`]).
@@ -55,24 +56,31 @@ impl ActiveSet {
     /// hold, when some member of the family has them (see the module documentation); leaves
     /// them as they are when the signs already hold or no such member is found.
     pub(super) fn repair_multipliers(&mut self, d: DecisionLayout, stack: &StackedProblem) {
-        let m = self.rows.len();
-        let lmax = self.lambda[..m].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+        let (m, np) = (self.rows.len(), d.np);
+        let lmax = self.multiplier_scale(np);
         let tol = DUAL_TOL * lmax;
         if self.dual_slack(stack, None, 0.0) >= -tol {
             return;
         }
-        let directions = self.null_directions(d, m);
+        let directions = self.null_directions(d, stack, m);
         if directions == 0 {
             return;
         }
         // The factorisation's λ, kept in the solve's scratch (rewritten by the next solve).
         self.dlambda[..m].copy_from_slice(&self.lambda[..m]);
+        self.apex_saved[..np].copy_from_slice(&self.apex_lambda[..np]);
         for _ in 0..SWEEPS {
             for k in 0..directions {
                 let t = self.best_shift(stack, k, m);
                 let n = &self.null[k * m..(k + 1) * m];
                 for (l, nj) in self.lambda[..m].iter_mut().zip(n) {
                     *l += t * nj;
+                }
+                let dz = &self.null_apex[k * np..(k + 1) * np];
+                for (l, dl) in self.apex_lambda[..np].iter_mut().zip(dz) {
+                    for i in 0..3 {
+                        l[i] += t * dl[i];
+                    }
                 }
             }
             if self.dual_slack(stack, None, 0.0) >= -tol {
@@ -85,6 +93,7 @@ impl ActiveSet {
         }
         // No member found: the dual check releases as before, from the factorisation's λ.
         self.lambda[..m].copy_from_slice(&self.dlambda[..m]);
+        self.apex_lambda[..np].copy_from_slice(&self.apex_saved[..np]);
     }
 
     /// After a shift along null directions: stationarity's residual `r_d = t Eᵀn` (the
@@ -98,13 +107,18 @@ impl ActiveSet {
     /// five and the level to clarabel; after the step, 8.8e-15 and 5.0e-15 with the signs
     /// holding, and the tick settles (99.80 → 99.87 % of the ticks settled on every level).
     fn polish_stationarity(&mut self, d: DecisionLayout, stack: &StackedProblem, m: usize) -> bool {
-        let ny = d.ny();
-        let lmax = self.lambda[..m].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
-        // Kept: y, the shifted λ and the factorisation's (in `dlambda`, which the solve reuses).
+        let (ny, np) = (d.ny(), d.np);
+        let lmax = self.multiplier_scale(np);
+        // Kept: y, the shifted λ and the factorisation's (in `dlambda`, which the solve reuses),
+        // and the shifted apex multipliers.
         let mut keep = std::mem::take(&mut self.polish);
         keep[..ny].copy_from_slice(&self.y[..ny]);
         keep[ny..ny + m].copy_from_slice(&self.lambda[..m]);
         keep[ny + m..ny + 2 * m].copy_from_slice(&self.dlambda[..m]);
+        let apex = ny + 2 * m;
+        for p in 0..np {
+            keep[apex + 3 * p..apex + 3 * p + 3].copy_from_slice(&self.apex_lambda[p]);
+        }
         self.refinement_step(d, stack.force_weight);
         let (rp, rd) = self.own_residuals(d, stack);
         let held =
@@ -114,19 +128,26 @@ impl ActiveSet {
         } else {
             self.y[..ny].copy_from_slice(&keep[..ny]);
             self.lambda[..m].copy_from_slice(&keep[ny..ny + m]);
+            for p in 0..np {
+                self.apex_lambda[p].copy_from_slice(&keep[apex + 3 * p..apex + 3 * p + 3]);
+            }
         }
         self.dlambda[..m].copy_from_slice(&keep[ny + m..ny + 2 * m]);
         self.polish = keep;
         held
     }
 
-    /// Fills `null` with up to [`MAX_NULL_DIRECTIONS`] null directions of `Eᵀ`, one per
-    /// dependent or weak active row of the factor (a fixed row's direction moves only fixed
-    /// rows' multipliers, which have no sign), each checked on the rows; returns their number.
-    fn null_directions(&mut self, d: DecisionLayout, m: usize) -> usize {
-        let ny = d.ny();
+    /// Fills `null` with up to [`MAX_NULL_DIRECTIONS`] null directions of `Eᵀ` on the free
+    /// variables, one per dependent or weak row of the factor, each checked on the rows; and
+    /// `null_apex` with each direction's change of the apex multipliers, `−Q_p Σ_i n_i E_i,pᵀ`
+    /// (the pinned points' columns are not rows' to cancel: their multipliers absorb them).
+    /// A fixed row's direction counts only when it moves a signed multiplier (an inequality's
+    /// or an apex's); returns their number.
+    fn null_directions(&mut self, d: DecisionLayout, stack: &StackedProblem, m: usize) -> usize {
+        let (ny, np) = (d.ny(), d.np);
         let mut count = 0;
-        for j in self.n_fixed..m {
+        self.scaled_row_gram(d, m);
+        for j in 0..m {
             if count == MAX_NULL_DIRECTIONS {
                 break;
             }
@@ -135,12 +156,12 @@ impl ActiveSet {
             }
             let mut n = std::mem::take(&mut self.null);
             let nk = &mut n[count * m..(count + 1) * m];
-            self.dependency(j, nk);
+            self.dependency_on_rows(j, m, nk);
             // Eᵀn = 0 to rounding, on the rows themselves.
             let r = &mut self.tmp[..ny];
             r.fill(0.0);
             let mut scale = 0.0;
-            for i in 0..=j {
+            for i in 0..m {
                 if nk[i] != 0.0 {
                     let row = &self.e[i * ny..(i + 1) * ny];
                     let emax = row.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
@@ -150,19 +171,116 @@ impl ActiveSet {
                     }
                 }
             }
+            // An inequality row's multiplier it moves (the fixed rows' have no sign).
+            let mut signed = (self.n_fixed..m).any(|i| nk[i] != 0.0);
+            for p in 0..np {
+                let dz = &mut self.null_apex[count * np + p];
+                *dz = [0.0; 3];
+                if self.guess.cone[p] != ConeState::Apex {
+                    continue;
+                }
+                let k = d.nv + 3 * p;
+                let rp = &mut r[k..k + 3];
+                let [a, t1, t2] = &stack.point_frames[p];
+                let along = |v: &nalgebra::Vector3<f64>| -(v.x * rp[0] + v.y * rp[1] + v.z * rp[2]);
+                *dz = [along(a), along(t1), along(t2)];
+                signed |= dz.iter().any(|v| *v != 0.0);
+                rp.fill(0.0);
+            }
             self.null = n;
             let residual = self.tmp[..ny].iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-            if residual <= NULL_TOL * scale {
+            if signed && residual <= NULL_TOL * scale {
                 count += 1;
             }
         }
         count
     }
 
+    /// The active rows scaled to unit ∞-norm (`Ê_i`, the pinned points' columns left out: their
+    /// multipliers absorb them) and their Gram matrix, for [`ActiveSet::dependency_on_rows`].
+    fn scaled_row_gram(&mut self, d: DecisionLayout, m: usize) {
+        let ny = d.ny();
+        let nr = &mut self.nullspace;
+        for i in 0..m {
+            let row = &mut nr.rows[i * ny..(i + 1) * ny];
+            row.copy_from_slice(&self.e[i * ny..(i + 1) * ny]);
+            for p in 0..d.np {
+                if self.guess.cone[p] == ConeState::Apex {
+                    row[d.nv + 3 * p..d.nv + 3 * p + 3].fill(0.0);
+                }
+            }
+            let emax = row.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            nr.scale[i] = if emax > 0.0 { 1.0 / emax } else { 0.0 };
+            let s = nr.scale[i];
+            row.iter_mut().for_each(|v| *v *= s);
+        }
+        for a in 0..m {
+            for b in 0..=a {
+                let g = dot(
+                    &nr.rows[a * ny..(a + 1) * ny],
+                    &nr.rows[b * ny..(b + 1) * ny],
+                );
+                nr.gram_all[a * m + b] = g;
+                nr.gram_all[b * m + a] = g;
+            }
+        }
+    }
+
+    /// The combination `n` of the active rows, `n_j = 1`, that comes nearest to vanishing on the
+    /// free variables in the rows' own metric: `n_{≠j}` minimises `‖Σ_{i≠j} n_i Ê_i + Ê_j‖₂`
+    /// over every other row (normal equations on [`ActiveSet::scaled_row_gram`], their factor
+    /// semidefinite so that rows dependent among themselves drop out). The factor of `S` flags
+    /// the row, but its combination ([`ActiveSet::dependency`], of the rows before it in `H⁻¹`'s
+    /// metric) is not the one to shift the multipliers along: measured on the biped's posture
+    /// level with six points at their apex, the earlier levels' six wrench rows have rank five
+    /// on the two loaded corners' forces (the moment about the line through them), `S` flags
+    /// the fourth, and its combination through `S`'s weak pivots (1e-5–1e-8, from `H⁻¹`'s 1e6
+    /// span) left `‖Eᵀn‖` at 6e-5 of its terms, the least-squares one over the rows before it
+    /// 1.5e-5, and over all the others rounding.
+    fn dependency_on_rows(&mut self, j: usize, m: usize, n: &mut [f64]) {
+        let nr = &mut self.nullspace;
+        let k = m - 1;
+        n[..m].fill(0.0);
+        n[j] = 1.0;
+        if k == 0 || nr.scale[j] == 0.0 {
+            return;
+        }
+        // The others in order, j last: the Gram of the others and their products with row j.
+        let other = |i: usize| if i < j { i } else { i + 1 };
+        for a in 0..k {
+            for b in 0..=a {
+                nr.gram[a * k + b] = nr.gram_all[other(a) * m + other(b)];
+            }
+            nr.rhs[a] = -nr.gram_all[other(a) * m + j];
+        }
+        if cholesky_semidefinite(
+            &mut nr.gram[..k * k],
+            k,
+            DEPENDENT_PIVOT,
+            &mut nr.dependent,
+            &mut nr.pivot,
+            &mut nr.first,
+        )
+        .is_none()
+        {
+            return;
+        }
+        forward(&nr.gram[..k * k], k, &nr.first, &mut nr.rhs[..k]);
+        backward(&nr.gram[..k * k], k, &nr.first, &mut nr.rhs[..k]);
+        for a in 0..k {
+            // Σ n'_i s_i E_i + s_j E_j ≈ 0, divided by s_j.
+            n[other(a)] = if nr.dependent[a] {
+                0.0
+            } else {
+                nr.rhs[a] * nr.scale[other(a)] / nr.scale[j]
+            };
+        }
+    }
+
     /// The combination `n` of rows 0..=j that (nearly) vanishes, `n_j = 1`, from the last factor
     /// `S = L Lᵀ`: `Lᵀ n = L_jj e_j` (a dependent row's pivot is 1 and its column zero, so it
     /// takes no part in a later row's combination). Entries past j are 0.
-    fn dependency(&self, j: usize, n: &mut [f64]) {
+    pub(super) fn dependency(&self, j: usize, n: &mut [f64]) {
         let m = self.rows.len();
         n.fill(0.0);
         n[j] = 1.0;
@@ -180,13 +298,18 @@ impl ActiveSet {
     /// one that maximises it (golden section on a bracket of 100 times the multipliers' size),
     /// else 0.
     fn best_shift(&self, stack: &StackedProblem, k: usize, m: usize) -> f64 {
+        let np = stack.layout.np;
         let n = &self.null[k * m..(k + 1) * m];
-        let nmax = n.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-        let lmax = self.lambda[..m].iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-        if nmax == 0.0 || lmax == 0.0 {
+        let dz = &self.null_apex[k * np..(k + 1) * np];
+        let nmax = n
+            .iter()
+            .chain(dz.iter().flatten())
+            .fold(0.0_f64, |a, v| a.max(v.abs()));
+        let lmax = self.multiplier_scale(np);
+        if nmax == 0.0 {
             return 0.0;
         }
-        if let Some((lo, hi)) = self.sign_interval(stack, n) {
+        if let Some((lo, hi)) = self.sign_interval(stack, k) {
             return if lo > 0.0 {
                 lo
             } else if hi < 0.0 {
@@ -195,7 +318,7 @@ impl ActiveSet {
                 0.0
             };
         }
-        let slack = |t: f64| self.dual_slack(stack, Some(n), t);
+        let slack = |t: f64| self.dual_slack(stack, Some(k), t);
         let phi = 0.5 * (5.0_f64.sqrt() - 1.0);
         let (mut a, mut b) = (-100.0 * lmax / nmax, 100.0 * lmax / nmax);
         let (mut x1, mut x2) = (b - phi * (b - a), a + phi * (b - a));
@@ -235,70 +358,58 @@ impl ActiveSet {
         hi
     }
 
-    /// The shifts `t` at which every active inequality's multiplier `λ + t n` has its sign: the
+    /// The shifts `t` at which every signed multiplier of direction k holds its sign: the
     /// intersection of each inequality row's half-line `λ_j + t n_j ≥ 0` and each apex's
     /// [`dual_cone_interval`]; `None` when it is empty (or a single point). The closed form of
     /// what the golden section of [`ActiveSet::best_shift`] searches for (≈ 260 evaluations of
     /// the slack, each a pass over the rows), in one pass: measured on Talos's three-level closed
     /// loop, the same shifts, rounds and settled share, and a p99 of 179–191 µs against 187–197
     /// µs (`wbc bench-tick --robot talos --push 100 --ticks 1500 --levels 3`, alternated).
-    fn sign_interval(&self, stack: &StackedProblem, n: &[f64]) -> Option<(f64, f64)> {
-        let m = self.rows.len();
+    fn sign_interval(&self, stack: &StackedProblem, k: usize) -> Option<(f64, f64)> {
+        let (m, np) = (self.rows.len(), stack.layout.np);
+        let n = &self.null[k * m..(k + 1) * m];
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-        let mut j = 0;
-        while j < m {
-            match self.rows[j] {
-                Row::Base | Row::Motion | Row::Level => {}
-                Row::Torque(..) | Row::Qdd(..) | Row::Normal(..) | Row::Boundary(_) => {
-                    let (l, dl) = (self.lambda[j], n[j]);
-                    if dl > 0.0 {
-                        lo = lo.max(-l / dl);
-                    } else if dl < 0.0 {
-                        hi = hi.min(-l / dl);
-                    } else if l < 0.0 {
-                        return None;
-                    }
-                }
-                Row::Apex(p) => {
-                    if stack.fmax[p] > stack.fmin[p] {
-                        let z0 = [-self.lambda[j], -self.lambda[j + 1], -self.lambda[j + 2]];
-                        let dz = [-n[j], -n[j + 1], -n[j + 2]];
-                        let (a, b) = dual_cone_interval(z0, dz, stack.mu[p])?;
-                        (lo, hi) = (lo.max(a), hi.min(b));
-                    }
-                    j += 3;
-                    continue;
-                }
+        for j in self.n_fixed..m {
+            let (l, dl) = (self.lambda[j], n[j]);
+            if dl > 0.0 {
+                lo = lo.max(-l / dl);
+            } else if dl < 0.0 {
+                hi = hi.min(-l / dl);
+            } else if l < 0.0 {
+                return None;
             }
-            j += 1;
+        }
+        for p in 0..np {
+            if self.guess.cone[p] == ConeState::Apex && stack.fmax[p] > stack.fmin[p] {
+                let (l, dl) = (self.apex_lambda[p], self.null_apex[k * np + p]);
+                let z0 = [-l[0], -l[1], -l[2]];
+                let dz = [-dl[0], -dl[1], -dl[2]];
+                let (a, b) = dual_cone_interval(z0, dz, stack.mu[p])?;
+                (lo, hi) = (lo.max(a), hi.min(b));
+            }
         }
         (lo < hi).then_some((lo, hi))
     }
 
-    /// The smallest dual slack of the active inequality rows at the multipliers `λ + t n`: an
-    /// inequality's `λ_j`, an apex's `z_n − μ‖z_t‖` with `z = −λ_p` (a collapsed point's apex
-    /// admits every multiplier and is skipped).
-    fn dual_slack(&self, stack: &StackedProblem, n: Option<&[f64]>, t: f64) -> f64 {
-        let m = self.rows.len();
-        let lambda = |j: usize| self.lambda[j] + n.map_or(0.0, |n| t * n[j]);
+    /// The smallest dual slack of the signed multipliers moved by `t` along direction k (none:
+    /// as they are): an inequality row's `λ_j`, an apex's `z_n − μ‖z_t‖` with `z = −λ_p` (a
+    /// collapsed point's apex admits every multiplier and is skipped).
+    fn dual_slack(&self, stack: &StackedProblem, k: Option<usize>, t: f64) -> f64 {
+        let (m, np) = (self.rows.len(), stack.layout.np);
+        let n = k.map(|k| &self.null[k * m..(k + 1) * m]);
         let mut slack = f64::INFINITY;
-        let mut j = 0;
-        while j < m {
-            match self.rows[j] {
-                Row::Base | Row::Motion | Row::Level => {}
-                Row::Torque(..) | Row::Qdd(..) | Row::Normal(..) | Row::Boundary(_) => {
-                    slack = slack.min(lambda(j));
-                }
-                Row::Apex(p) => {
-                    if stack.fmax[p] > stack.fmin[p] {
-                        let z = [-lambda(j), -lambda(j + 1), -lambda(j + 2)];
-                        slack = slack.min(z[0] - stack.mu[p] * z[1].hypot(z[2]));
-                    }
-                    j += 3;
-                    continue;
-                }
+        for j in self.n_fixed..m {
+            slack = slack.min(self.lambda[j] + n.map_or(0.0, |n| t * n[j]));
+        }
+        for p in 0..np {
+            if self.guess.cone[p] == ConeState::Apex && stack.fmax[p] > stack.fmin[p] {
+                let (l, dl) = (
+                    self.apex_lambda[p],
+                    k.map_or([0.0; 3], |k| self.null_apex[k * np + p]),
+                );
+                let z = [0, 1, 2].map(|i| -(l[i] + t * dl[i]));
+                slack = slack.min(z[0] - stack.mu[p] * z[1].hypot(z[2]));
             }
-            j += 1;
         }
         slack
     }
@@ -357,6 +468,35 @@ pub fn dual_cone_interval(z0: [f64; 3], dz: [f64; 3], mu: f64) -> Option<(f64, f
         }
     }
     (lo < hi).then_some((lo, hi))
+}
+
+/// Work space of [`ActiveSet::dependency_on_rows`]: the scaled rows, their Gram matrix and
+/// its factor's flags, the right-hand side, each row's scale.
+#[derive(Clone, Debug, Default)]
+pub(super) struct NullSpaceScratch {
+    rows: Vec<f64>,
+    gram_all: Vec<f64>,
+    gram: Vec<f64>,
+    rhs: Vec<f64>,
+    scale: Vec<f64>,
+    dependent: Vec<bool>,
+    pivot: Vec<f64>,
+    first: Vec<usize>,
+}
+
+impl NullSpaceScratch {
+    /// Room for `rows` rows of `ny` entries (no allocation after it).
+    pub(super) fn ensure(&mut self, rows: usize, ny: usize) {
+        use crate::solvers::linalg::grow;
+        grow(&mut self.rows, rows * ny, 0.0);
+        grow(&mut self.gram_all, rows * rows, 0.0);
+        grow(&mut self.gram, rows * rows, 0.0);
+        grow(&mut self.rhs, rows, 0.0);
+        grow(&mut self.scale, rows, 0.0);
+        grow(&mut self.dependent, rows, false);
+        grow(&mut self.pivot, rows, 0.0);
+        grow(&mut self.first, rows, 0);
+    }
 }
 
 #[cfg(test)]

@@ -144,14 +144,40 @@ impl ActiveSet {
 
     /// A guess whose equality system is inconsistent: active inequality rows that depend on the
     /// rows before them and that the solution misses (`|E y − b|` above the primal tolerance)
-    /// cannot hold with the others, so they are released. Returns whether any was.
-    pub(super) fn release_inconsistent(&mut self) -> bool {
+    /// cannot hold with the others, so they are released. A fixed row that does depends on the
+    /// forces pinned at apexes (the dependency leaves their columns only): those points are
+    /// released instead. Returns whether any was.
+    pub(super) fn release_inconsistent(&mut self, d: DecisionLayout) -> bool {
         let mut released = false;
-        for j in self.n_fixed..self.rows.len() {
-            if self.dependent[j] && self.res_p[j].abs() > PRIMAL_TOL * self.b[j].abs().max(1.0) {
+        for j in 0..self.rows.len() {
+            if !(self.dependent[j] && self.res_p[j].abs() > PRIMAL_TOL * self.b[j].abs().max(1.0)) {
+                continue;
+            }
+            if j >= self.n_fixed {
                 self.release(self.rows[j]);
                 released = true;
+                continue;
             }
+            // The apex points whose columns the dependency's combination of rows leaves.
+            let m = self.rows.len();
+            let mut n = std::mem::take(&mut self.null);
+            self.dependency(j, &mut n[..m]);
+            let ny = d.ny();
+            for p in 0..d.np {
+                if self.guess.cone[p] != ConeState::Apex {
+                    continue;
+                }
+                let k = d.nv + 3 * p;
+                let touched = (0..=j).any(|i| {
+                    n[i] != 0.0 && self.e[i * ny + k..i * ny + k + 3].iter().any(|v| *v != 0.0)
+                });
+                if touched {
+                    self.guess.cone[p] = ConeState::Interior;
+                    self.guess.curvature[p] = 0.0;
+                    released = true;
+                }
+            }
+            self.null = n;
         }
         released
     }
@@ -162,7 +188,7 @@ impl ActiveSet {
             Row::Torque(i, _) => self.guess.torque[i] = Bound::Free,
             Row::Qdd(i, _) => self.guess.qdd[i] = Bound::Free,
             Row::Normal(p, _) => self.guess.normal[p] = Bound::Free,
-            Row::Apex(p) | Row::Boundary(p) => {
+            Row::Boundary(p) => {
                 self.guess.cone[p] = ConeState::Interior;
                 self.guess.curvature[p] = 0.0;
             }
@@ -170,10 +196,21 @@ impl ActiveSet {
         }
     }
 
+    /// The multipliers' scale for the dual tolerances: max(1, |λ_j|, the apex multipliers').
+    pub(super) fn multiplier_scale(&self, np: usize) -> f64 {
+        let rows = self.lambda[..self.rows.len()].iter();
+        let apex = (0..np)
+            .filter(|&p| self.guess.cone[p] == ConeState::Apex)
+            .flat_map(|p| self.apex_lambda[p]);
+        rows.copied()
+            .chain(apex)
+            .fold(1.0_f64, |a, v| a.max(v.abs()))
+    }
+
     /// Multiplier signs of the active rows, and the dual-cone condition at an apex.
     fn check_multipliers(&mut self, stack: &StackedProblem) -> bool {
         let m = self.rows.len();
-        let lmax = self.lambda[..m].iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+        let lmax = self.multiplier_scale(stack.layout.np);
         let dual_ok = |l: f64| l >= -DUAL_TOL * lmax;
         let mut ok = true;
         let mut worst_apex: Option<(usize, f64, [f64; 3])> = None;
@@ -191,20 +228,6 @@ impl ActiveSet {
                     j += 1;
                     continue;
                 }
-                Row::Apex(p) => {
-                    // A collapsed point's feasible set is the apex alone, whose normal cone is
-                    // all of R³: every multiplier is valid there.
-                    let z = [-lambda, -self.lambda[j + 1], -self.lambda[j + 2]];
-                    if !collapsed(stack, p) {
-                        let excess = stack.mu[p] * z[1].hypot(z[2]) - z[0];
-                        if excess > DUAL_TOL * lmax && worst_apex.is_none_or(|(_, e, _)| excess > e)
-                        {
-                            worst_apex = Some((p, excess, z));
-                        }
-                    }
-                    j += 3;
-                    continue;
-                }
                 Row::Boundary(p) => {
                     // ν, for the Newton curvature ν/‖f_t‖ of the next round.
                     self.guess.curvature[p] = lambda.max(0.0);
@@ -216,6 +239,19 @@ impl ActiveSet {
                 ok = false;
             }
             j += 1;
+        }
+        for p in 0..stack.layout.np {
+            // A collapsed point's feasible set is the apex alone, whose normal cone is all of
+            // R³: every multiplier is valid there.
+            if self.guess.cone[p] != ConeState::Apex || collapsed(stack, p) {
+                continue;
+            }
+            let l = self.apex_lambda[p];
+            let z = [-l[0], -l[1], -l[2]];
+            let excess = stack.mu[p] * z[1].hypot(z[2]) - z[0];
+            if excess > DUAL_TOL * lmax && worst_apex.is_none_or(|(_, e, _)| excess > e) {
+                worst_apex = Some((p, excess, z));
+            }
         }
         if let Some((p, _, z)) = worst_apex {
             self.leave_apex(p, stack.mu[p], z);

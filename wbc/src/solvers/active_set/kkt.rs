@@ -127,6 +127,7 @@ impl ActiveSet {
             gj[3 * p0..3 * p1].copy_from_slice(&ej[3 * p0..3 * p1]);
             apply_force_hessian_inverse_sqrt(
                 wf,
+                &self.guess.cone[p0..p1],
                 &self.sqrt_alpha[p0..p1],
                 &self.perp[p0..p1],
                 &mut gj[3 * p0..3 * p1],
@@ -157,6 +158,16 @@ impl ActiveSet {
             &self.perp,
             &mut self.w[nv..ny],
         );
+        // A point at its apex has its force pinned, f_p = f_min n: −w_p = f_p enters the
+        // right-hand side below and is the solution's force (a correction's is zero).
+        if !accumulate {
+            for p in 0..d.np {
+                if self.guess.cone[p] == ConeState::Apex {
+                    let f = self.apex_force[p];
+                    self.w[nv + 3 * p..nv + 3 * p + 3].copy_from_slice(&[-f[0], -f[1], -f[2]]);
+                }
+            }
+        }
         // S λ = −b − E w.
         let lam = &mut self.dlambda[..m];
         for j in 0..m {
@@ -268,6 +279,7 @@ impl ActiveSet {
             self.res_p[j] = span_dot(row, (lo, hi), y, (0, ny)) - b[j];
             rp = rp.max(self.res_p[j].abs());
         }
+        self.apex_multipliers(d, stack);
         // The relaxed problem's penalty w_c J_cᵀJ_c q̈ is the cost term that stands for the hard
         // problem's contact-motion rows, 1e4 × the contact acceleration: its rounding is judged
         // against its own size (clarabel scales its dual residual by max(‖q‖, ‖Px‖, ‖Aᵀz‖)
@@ -281,6 +293,24 @@ impl ActiveSet {
         let scale_b = b.iter().fold(1.0_f64, |a, v| a.max(v.abs()));
         let scale_c = c[..ny].iter().fold(penalty.max(1.0), |a, v| a.max(v.abs()));
         (rp / scale_b, rd / scale_c)
+    }
+
+    /// The multipliers of the points at their apex, from their stationarity: a pinned point's
+    /// rows would be its frame `Q_p = [n; t₁; t₂]` (orthonormal), so `Q_pᵀλ_p = −r_p` with `r_p`
+    /// the point's part of `H y + c + Eᵀλ` over the other rows, `λ_p = −Q_p r_p`, and the
+    /// point's stationarity residual is zero (written so).
+    fn apex_multipliers(&mut self, d: DecisionLayout, stack: &StackedProblem) {
+        for p in 0..d.np {
+            if self.guess.cone[p] != ConeState::Apex {
+                continue;
+            }
+            let k = d.nv + 3 * p;
+            let r = &mut self.res_d[k..k + 3];
+            let [n, t1, t2] = &stack.point_frames[p];
+            let along = |a: &nalgebra::Vector3<f64>| -(a.x * r[0] + a.y * r[1] + a.z * r[2]);
+            self.apex_lambda[p] = [along(n), along(t1), along(t2)];
+            r.fill(0.0);
+        }
     }
 
     /// `τ = (M q̈ + h − J_cᵀ F)_a`.

@@ -102,7 +102,6 @@ pub(crate) enum Row {
     Torque(usize, f64),
     Qdd(usize, f64),
     Normal(usize, f64),
-    Apex(usize),
     Boundary(usize),
 }
 
@@ -154,7 +153,8 @@ impl Guess {
 /// The result of an accepted solve.
 #[derive(Clone, Copy, Debug)]
 pub struct ActiveSetInfo {
-    /// Number of active inequality rows at the solution.
+    /// Number of active inequality rows at the solution (a point at its apex counts its three,
+    /// `f = f_min n`, though its force is pinned rather than held by rows).
     pub active_rows: usize,
     /// Largest primal residual of the equality rows (relative).
     pub r_prim: f64,
@@ -196,6 +196,17 @@ pub struct ActiveSet {
     /// Violated inequalities queued to enter this round, with their scores.
     entering: Vec<(f64, guess::Entering)>,
     perp: Vec<[f64; 3]>,
+    /// The multipliers of each point at its apex, in its frame (normal, t₁, t₂): implied by
+    /// the point's stationarity, the point having no rows (`apex_multipliers`).
+    apex_lambda: Vec<[f64; 3]>,
+    /// Work space of the null directions in the rows' own metric (`dual::dependency_on_rows`).
+    nullspace: dual::NullSpaceScratch,
+    /// `apex_lambda` before a multiplier repair (`dual::repair_multipliers`).
+    apex_saved: Vec<[f64; 3]>,
+    /// The pinned force `f_min n` of each point at its apex (`build_active_rows`).
+    apex_force: Vec<[f64; 3]>,
+    /// Their change along each null direction of the rows (`dual::null_directions`).
+    null_apex: Vec<[f64; 3]>,
     /// Each point's `α_p` of `H_p^{-1/2}` (`cones::hessian_sqrt_factors`, per factorisation).
     sqrt_alpha: Vec<f64>,
     rows: Vec<Row>,
@@ -329,6 +340,15 @@ impl ActiveSet {
         }
         grow(&mut self.perp, d.np, [0.0; 3]);
         grow(&mut self.sqrt_alpha, d.np, 0.0);
+        grow(&mut self.apex_lambda, d.np, [0.0; 3]);
+        grow(&mut self.apex_force, d.np, [0.0; 3]);
+        grow(&mut self.apex_saved, d.np, [0.0; 3]);
+        self.nullspace.ensure(max_rows, d.ny());
+        grow(
+            &mut self.null_apex,
+            dual::MAX_NULL_DIRECTIONS * d.np,
+            [0.0; 3],
+        );
         grow(&mut self.hf_e, max_rows * 3 * d.np, 0.0);
         if self.rows.capacity() < max_rows {
             self.rows.reserve(max_rows - self.rows.len());
@@ -377,7 +397,7 @@ impl ActiveSet {
             grow(v, d.ny().max(max_rows), 0.0);
         }
         grow(&mut self.tau, d.na, 0.0);
-        grow(&mut self.polish, d.ny() + 2 * max_rows, 0.0);
+        grow(&mut self.polish, d.ny() + 2 * max_rows + 3 * d.np, 0.0);
         grow(&mut self.solution, d.n(), 0.0);
     }
 
@@ -477,7 +497,7 @@ impl ActiveSet {
             }
             let (rp, rd) = self.solve_refined(d, stack);
             if !(rp <= KKT_TOL && rd <= KKT_TOL) {
-                if self.release_inconsistent() {
+                if self.release_inconsistent(d) {
                     continue;
                 }
                 return Err(SolveError::Inaccurate {
@@ -486,8 +506,12 @@ impl ActiveSet {
             }
             self.compute_tau(d, stack);
             if self.update_guess(d, stack) {
+                let pinned = self.guess.cone[..d.np]
+                    .iter()
+                    .filter(|c| **c == ConeState::Apex)
+                    .count();
                 return Ok(ActiveSetInfo {
-                    active_rows: m - self.n_fixed,
+                    active_rows: m - self.n_fixed + 3 * pinned,
                     r_prim: rp,
                     r_dual: rd,
                 });

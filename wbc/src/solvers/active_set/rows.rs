@@ -98,7 +98,8 @@ impl ActiveSet {
         *r += 1;
     }
 
-    /// Appends the rows of the current guess's active inequalities after the fixed ones.
+    /// Appends the rows of the current guess's active inequalities after the fixed ones (a point
+    /// at its apex has none: its force is pinned instead).
     pub(super) fn build_active_rows(&mut self, d: DecisionLayout, stack: &StackedProblem) {
         let n_fixed = self.n_fixed;
         self.rows.truncate(n_fixed);
@@ -133,16 +134,11 @@ impl ActiveSet {
             let [n, t1, t2] = stack.point_frames[p];
             let f0 = d.nv + 3 * p;
             match self.guess.cone[p] {
+                // The apex, f = f_min n, is no row: the point's force is pinned there in the
+                // KKT solve (`kkt_solve`), and its multipliers follow from its stationarity.
                 ConeState::Apex => {
-                    for (k, axis) in [n, t1, t2].into_iter().enumerate() {
-                        let row = self.row_mut(d, r);
-                        row.fill(0.0);
-                        row[f0..f0 + 3].copy_from_slice(axis.as_slice());
-                        // The apex: f = f_min n.
-                        self.b[r] = if k == 0 { stack.fmin[p] } else { 0.0 };
-                        self.rows.push(Row::Apex(p));
-                        r += 1;
-                    }
+                    let f = n * stack.fmin[p];
+                    self.apex_force[p] = [f.x, f.y, f.z];
                     continue;
                 }
                 ConeState::Boundary(u) => {
