@@ -533,17 +533,19 @@ fn hierarchy_replay(robot: &Robot, levels: usize, states: &wbc::lab::states::Sta
 /// 1.6 % below the linear rows' on Talos (the epigraph admits task values O(√ε) off the
 /// optimum; `wbc::formulation::StackedProblem`), and clarabel at 1e-10 failed 568 of 1,000
 /// standing ticks (a 0.6 N push). Settled on every level, measured: Talos 1,000 of 1,000 ticks, the
-/// biped 1,171 of 1,200 (998 and 1,136 while null directions had to vanish to 1e-10 rather than
+/// biped 1,199 of 1,200 (1,171 while the null directions were the factor's of `S` and points at
+/// their apex were rows; 998 and 1,136 while null directions had to vanish to 1e-10 rather than
 /// `dual::NULL_TOL` = 1e-8; 978 and 1,052 before the earlier levels' rows were reduced by the
 /// unactuated dynamics and the multipliers of dependent rows searched for valid signs,
 /// `wbc::solvers::active_set`'s `dual` module). The hierarchies are degenerate: the CoM and
-/// angular-momentum level pins the total contact wrench, so the later levels' apex rows depend
-/// on its rows and their multipliers are not unique; on the biped, whose two fixed feet pin q̈
-/// too, the guess still cycles on some ticks (clarabel then solves them).
+/// angular-momentum level pins the total contact wrench, so with most points at their apex the
+/// earlier levels' wrench rows are dependent on the loaded points' forces and the multipliers
+/// are not unique; on the biped, whose two fixed feet pin q̈ too, the guess still cycles on a
+/// tick (clarabel then solves it).
 #[test]
 fn a_three_level_hierarchy_by_the_active_set_equals_clarabel_s_along_push_recoveries() {
     for (name, push, seconds, min_settled) in
-        [("talos", 100.0, 1.0, 0.999), ("biped", 120.0, 1.2, 0.97)]
+        [("talos", 100.0, 1.0, 0.999), ("biped", 120.0, 1.2, 0.995)]
     {
         hierarchy_closed_loop(name, 3, push, seconds)
             .check(&format!("{name}, three levels"), min_settled);
@@ -554,13 +556,14 @@ fn a_three_level_hierarchy_by_the_active_set_equals_clarabel_s_along_push_recove
 /// (`wbc::controller::ADOPTED_ROUNDS`): what changed since the last tick changed for every level,
 /// and is found once. Rounds per tick along Talos's push recovery (`wbc bench-tick --robot talos
 /// --push 100 --ticks 1500`; rounds are deterministic), measured: three levels 3.42 (4.15 when
-/// each level started from its own last set), four levels 4.71 (5.17); settled 100 % and 99.93 %
-/// (99.87 % and 99.53 % with `dual::NULL_TOL` at 1e-10).
+/// each level started from its own last set), four levels 4.70 (5.17); settled 100 % and 100 %
+/// (100 % and 99.93 % while points at their apex were rows; 99.87 % and 99.53 % with
+/// `dual::NULL_TOL` at 1e-10).
 #[test]
 fn later_levels_start_from_the_earlier_level_s_active_set() {
     use wbc::lab::tick_bench::{bench_tick, StateSet, TickBenchOptions};
     let talos = robots::Robot::builtin("talos").unwrap();
-    for (levels, most_rounds, least_settled) in [(3, 3.5, 0.999), (4, 4.8, 0.998)] {
+    for (levels, most_rounds, least_settled) in [(3, 3.5, 0.999), (4, 4.8, 0.999)] {
         let opts = TickBenchOptions {
             states: StateSet::ClosedLoop,
             ticks: 1500,
@@ -589,12 +592,12 @@ fn later_levels_start_from_the_earlier_level_s_active_set() {
 #[test]
 fn four_levels_and_random_states_by_the_active_set_equal_clarabel_s() {
     for (name, push, seconds, min_settled) in
-        [("talos", 100.0, 0.6, 0.99), ("biped", 120.0, 0.6, 0.95)]
+        [("talos", 100.0, 0.6, 0.998), ("biped", 120.0, 0.6, 0.99)]
     {
         hierarchy_closed_loop(name, 4, push, seconds)
             .check(&format!("{name}, four levels"), min_settled);
     }
-    for (name, seed, min_settled) in [("talos", 21, 0.98), ("biped", 22, 0.95)] {
+    for (name, seed, min_settled) in [("talos", 21, 0.98), ("biped", 22, 0.97)] {
         let robot = Robot::builtin(name).unwrap();
         let states = wbc::lab::states::random_standing_states(&robot, 150, seed).unwrap();
         for levels in [3, 4] {

@@ -9,7 +9,7 @@
 pub enum ConeState {
     /// Strictly inside (the cone constraint is inactive).
     Interior,
-    /// At the apex: `f_p = 0`.
+    /// At the apex, `f_p = f_min n`: the force pinned there (no rows; its multipliers implied).
     Apex,
     /// On the boundary `‖f_t‖ = μ f_n`, tangential force along the unit vector `u` (in (t₁, t₂)).
     Boundary([f64; 2]),

@@ -1,26 +1,29 @@
-//! Multipliers of a degenerate guess. When the active rows `E` are linearly dependent, the KKT
-//! system fixes `y` but not `λ`: every `λ + Σ t_k n_k` with `Eᵀn_k = 0` satisfies stationarity
-//! `H y + c + Eᵀλ = 0` as well, and the guess is optimal when *one* of them has the right signs
+//! Multipliers of a degenerate guess. When the active rows `E` are linearly dependent on the
+//! free variables, the KKT system fixes `y` but not `λ`: every `λ + Σ t_k n_k` with `Eᵀn_k = 0`
+//! there satisfies stationarity `H y + c + Eᵀλ = 0` as well, the multipliers of the points
+//! pinned at their apex moving with it (`λ_p = −Q_p r_p`, `kkt::apex_multipliers`, by
+//! `−Q_p Σ_i t n_i E_i,pᵀ`), and the guess is optimal when *one* of them has the right signs
 //! (an inequality's `λ ≥ 0`, an apex's `−λ_p` in the dual cone). The factorisation picks one
 //! member of the family, and checking that one alone rejects optimal guesses. On a strict
 //! hierarchy's later levels the earlier levels pin the centroidal momentum rate, and with it
-//! the total contact wrench (through the unactuated dynamics); the points at their apex and the
-//! two loaded corners of one of Talos's soles then leave the moment about the line through
-//! those two unproduced, the apex rows depend on the earlier levels' rows, and the dual check
-//! released an apex that the optimum keeps, then cycled (1.1 % of Talos's three-level
-//! closed-loop ticks, each then paying clarabel's 1.7 ms per level).
+//! the total contact wrench (through the unactuated dynamics); with the other points at their
+//! apex, the two loaded corners of one sole then leave the moment about the line through
+//! those two unproduced, the earlier levels' wrench rows are dependent on those corners'
+//! forces, and the dual check released an apex that the optimum keeps, then cycled (1.1 % of
+//! Talos's three-level closed-loop ticks, each then paying clarabel's 1.7 ms per level).
 //!
-//! So before the dual check, the directions `n` of the active rows the factorisation found
-//! dependent or nearly so (a pivot below [`WEAK_PIVOT`] of its diagonal: with `H⁻¹` spanning
-//! 1e5–1e6, rounding leaves exactly dependent rows pivots of 1e-7–1e-6 rather than zero) are
-//! computed from the factor (`Lᵀ n = e_j` over rows 0..=j) and kept only when `Eᵀn` vanishes to
-//! rounding on the rows themselves ([`NULL_TOL`]). Along each in turn, the smallest shift `t`
-//! that makes the smallest dual slack non-negative is found (the slack, a minimum of linear
-//! functions and of `z_n − μ‖z_t‖`, is concave in `t`: golden section for its maximum, then
-//! bisection to the crossing). The moved multipliers are kept only when the signs then hold and
-//! stationarity, recomputed on the rows, still does to [`KKT_TOL`] (if need be after one step of
-//! iterative refinement, which takes out the shift's rounding); the full KKT check that follows
-//! decides on them, as on any.
+//! So before the dual check, for each row the factorisation of `S` found dependent or nearly so
+//! (a pivot below [`WEAK_PIVOT`] of its diagonal: with `H⁻¹` spanning 1e5–1e6, rounding leaves
+//! exactly dependent rows pivots of 1e-7–1e-6 rather than zero), the combination of every other
+//! row that comes nearest to it in the rows' own metric is computed
+//! (`dependency_on_rows`) and kept only when `Eᵀn` vanishes to rounding on the free variables
+//! ([`NULL_TOL`]) and it moves a signed multiplier. Along each in turn, the smallest shift `t`
+//! that makes every sign hold is taken from the interval where they do (`sign_interval`, in
+//! closed form), else the one that maximises the smallest dual slack (concave in `t`: golden
+//! section). The moved multipliers are kept only when the signs then hold and stationarity,
+//! recomputed on the rows, still does to [`KKT_TOL`] (if need be after one step of iterative
+//! refinement, which takes out the shift's rounding); the full KKT check that follows decides on
+//! them, as on any.
 
 // The kernels index rows as the formulas do.
 #![allow(clippy::needless_range_loop)]

@@ -13,13 +13,20 @@
 //! subject to (M q̈ + h − J_cᵀF)_u = 0,  J_c q̈ = r_c                       (always)
 //!            W_j^{1/2} A_j q̈ = z_j*   for every earlier level j of a strict hierarchy   (always)
 //!            active rows aᵢᵀ y = bᵢ of the inequalities aᵢᵀ y ≤ bᵢ                 (multiplier λᵢ ≥ 0)
-//!            f_p = 0 for a cone at its apex                         (−λ_p in the dual cone: −λ_n ≥ μ‖λ_t‖)
+//!            f_p = f_min n for a cone at its apex                   (−λ_p in the dual cone: −λ_n ≥ μ‖λ_t‖)
 //!            uᵀ(t₁, t₂)ᵀ f_p − μ nᵀf_p ≤ 0 for a cone on its boundary, u = f_t/‖f_t‖      (λ ≥ 0)
 //! ```
 //!
 //! KKT by the Schur complement of the block-diagonal Hessian (Cholesky `H = L Lᵀ` once per tick):
 //! `S = E H⁻¹ Eᵀ`, `S λ = −b − E H⁻¹ c`, `y = −H⁻¹(c + Eᵀλ)`, with one step of iterative refinement
-//! when the residual asks for it. A cone on its boundary is the nonlinear case, `φ_p(f) = ‖f_t‖ − μ f_n
+//! when the residual asks for it. `S = XᵀX + GᵀG` is a sum of Gram matrices, `X = L⁻¹E_qᵀ` and
+//! `G = H_F^{-1/2}E_Fᵀ` (`kkt`). A point at its apex is not three rows `Q_p f_p = f_min e_n`: its
+//! force is pinned there and its variables leave the system (its block of `H_F⁻¹` is zero, its
+//! force moves the other rows' right-hand sides), and its multipliers follow from its
+//! stationarity, `λ_p = −Q_p (H_p f_p + c_p + Σ_i λ_i E_i,pᵀ)` — the same KKT point, with `S`
+//! smaller by three rows a point. Measured on Talos's three-level closed loop (`wbc bench-tick
+//! --robot talos --push 100 --ticks 1500 --levels 3`), the slowest 1 % of ticks carry 12–18 such
+//! rows beside 18–27 fixed ones. A cone on its boundary is the nonlinear case, `φ_p(f) = ‖f_t‖ − μ f_n
 //! = 0`, taken by Newton's method on the KKT system (SQP): since φ is positively homogeneous, its
 //! linearisation at the current force is the supporting half-space row `∇φᵀ f = ûᵀ f_t − μ f_n = 0`
 //! (û = f_t/‖f_t‖), and the Lagrangian's curvature `ν ∇²φ = (ν/‖f_t‖) t⊥t⊥ᵀ` (t⊥ the tangent
