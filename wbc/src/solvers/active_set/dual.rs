@@ -233,8 +233,8 @@ impl ActiveSet {
     /// free variables in the rows' own metric: `n_{≠j}` minimises `‖Σ_{i≠j} n_i Ê_i + Ê_j‖₂`
     /// over every other row (normal equations on [`ActiveSet::scaled_row_gram`], their factor
     /// semidefinite so that rows dependent among themselves drop out). The factor of `S` flags
-    /// the row, but its combination ([`ActiveSet::dependency`], of the rows before it in `H⁻¹`'s
-    /// metric) is not the one to shift the multipliers along: measured on the biped's posture
+    /// the row, but its combination ([`ActiveSet::dependency`], of the rows before it in `H⁻¹`'s metric)
+    /// is not the one to shift the multipliers along: measured on the biped's posture
     /// level with six points at their apex, the earlier levels' six wrench rows have rank five
     /// on the two loaded corners' forces (the moment about the line through them), `S` flags
     /// the fourth, and its combination through `S`'s weak pivots (1e-5–1e-8, from `H⁻¹`'s 1e6

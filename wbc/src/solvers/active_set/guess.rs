@@ -2,6 +2,7 @@
 //! against every KKT condition of the conic program, and corrected (violated constraints added,
 //! wrong-sign multipliers dropped, boundary directions re-aimed) until it holds.
 
+use super::dual::WEAK_PIVOT;
 use super::{
     ActiveSet, Bound, ConeState, Row, DUAL_TOL, ENTRY_CURVATURE, KKT_TOL, MAX_ENTERING, PRIMAL_TOL,
 };
@@ -145,40 +146,63 @@ impl ActiveSet {
     /// A guess whose equality system is inconsistent: active inequality rows that depend on the
     /// rows before them and that the solution misses (`|E y − b|` above the primal tolerance)
     /// cannot hold with the others, so they are released. A fixed row that does depends on the
-    /// forces pinned at apexes (the dependency leaves their columns only): those points are
-    /// released instead. Returns whether any was.
+    /// forces pinned at apexes: the pinned points its dependency touches are released instead
+    /// (`release_touched_points`). When no row is flagged dependent, a fixed row of the weakest
+    /// pivot below [`WEAK_PIVOT`] stands for them: measured on Talos's three-level stress set
+    /// (`wbc bench-tick --robot talos --states random --ticks 400 --levels 3`), a torso level
+    /// whose adopted guess pinned six corners left the earlier level's wrench rows pivots of
+    /// 2.5e-10 and 3.0e-9 of their diagonals (rank five on the two free corners), just above
+    /// [`DEPENDENT_PIVOT`](super::DEPENDENT_PIVOT), and primal residuals of 1e-2; released, the
+    /// level settles (99.25 → 99.5 % of the set's ticks settled on every level). Returns
+    /// whether any was released.
     pub(super) fn release_inconsistent(&mut self, d: DecisionLayout) -> bool {
+        let m = self.rows.len();
+        let missed = |s: &Self, j: usize| s.res_p[j].abs() > PRIMAL_TOL * s.b[j].abs().max(1.0);
         let mut released = false;
-        for j in 0..self.rows.len() {
-            if !(self.dependent[j] && self.res_p[j].abs() > PRIMAL_TOL * self.b[j].abs().max(1.0)) {
+        for j in 0..m {
+            if !(self.dependent[j] && missed(self, j)) {
                 continue;
             }
             if j >= self.n_fixed {
                 self.release(self.rows[j]);
                 released = true;
+            } else {
+                released |= self.release_touched_points(d, j);
+            }
+        }
+        if released || (0..m).any(|j| self.dependent[j]) {
+            return released;
+        }
+        let weakest =
+            (0..self.n_fixed).min_by(|&a, &b| self.pivot_ratio[a].total_cmp(&self.pivot_ratio[b]));
+        match weakest {
+            Some(j) if self.pivot_ratio[j] < WEAK_PIVOT => self.release_touched_points(d, j),
+            _ => false,
+        }
+    }
+
+    /// Sends to the interior every pinned point whose columns the combination of rows up to
+    /// fixed row j that `S`'s factor gives (`dual::dependency`) touches; whether any was.
+    fn release_touched_points(&mut self, d: DecisionLayout, j: usize) -> bool {
+        let (m, ny) = (self.rows.len(), d.ny());
+        let mut n = std::mem::take(&mut self.null);
+        self.dependency(j, &mut n[..m]);
+        let mut released = false;
+        for p in 0..d.np {
+            if self.guess.cone[p] != ConeState::Apex {
                 continue;
             }
-            // The apex points whose columns the dependency's combination of rows leaves.
-            let m = self.rows.len();
-            let mut n = std::mem::take(&mut self.null);
-            self.dependency(j, &mut n[..m]);
-            let ny = d.ny();
-            for p in 0..d.np {
-                if self.guess.cone[p] != ConeState::Apex {
-                    continue;
-                }
-                let k = d.nv + 3 * p;
-                let touched = (0..=j).any(|i| {
-                    n[i] != 0.0 && self.e[i * ny + k..i * ny + k + 3].iter().any(|v| *v != 0.0)
-                });
-                if touched {
-                    self.guess.cone[p] = ConeState::Interior;
-                    self.guess.curvature[p] = 0.0;
-                    released = true;
-                }
+            let k = d.nv + 3 * p;
+            let touched = (0..=j).any(|i| {
+                n[i] != 0.0 && self.e[i * ny + k..i * ny + k + 3].iter().any(|v| *v != 0.0)
+            });
+            if touched {
+                self.guess.cone[p] = ConeState::Interior;
+                self.guess.curvature[p] = 0.0;
+                released = true;
             }
-            self.null = n;
         }
+        self.null = n;
         released
     }
 
