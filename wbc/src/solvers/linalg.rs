@@ -280,6 +280,14 @@ pub fn forward_many(l: &[f64], n: usize, first: &[usize], b: &mut [f64], count: 
         let f = first[i];
         let row = &l[i * n + f..i * n + i];
         let inv = 1.0 / l[i * n + i];
+        if row.iter().all(|v| *v == 0.0) {
+            // A diagonal row (the envelope's lanes hold only zeros left of the pivot: the
+            // posture level's Hessian): the sum is an exact zero, the result the same bits.
+            for x in b[..count * n].chunks_exact_mut(n) {
+                x[i] *= inv;
+            }
+            continue;
+        }
         let mut four = b[..count * n].chunks_exact_mut(4 * n);
         for x in &mut four {
             let v = |k: usize| &x[k * n + f..k * n + i];
