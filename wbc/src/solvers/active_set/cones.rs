@@ -15,6 +15,13 @@ pub enum ConeState {
     Boundary([f64; 2]),
 }
 
+/// The multipliers of a point pinned at its apex that balance `r`, its block of stationarity
+/// over the other rows: its rows would be its frame `Q_p = [n; t₁; t₂]` (orthonormal), so
+/// `Q_pᵀλ_p = −r` gives `λ_p = −Q_p r` (normal, t₁, t₂).
+pub(super) fn apex_multipliers_for(frame: &[nalgebra::Vector3<f64>; 3], r: &[f64]) -> [f64; 3] {
+    frame.map(|a| -(a.x * r[0] + a.y * r[1] + a.z * r[2]))
+}
+
 /// Applies the inverse of the force block of the Hessian in place: per point
 /// `H_p = w_F I + κ_p t⊥t⊥ᵀ` on a boundary cone (κ_p = ν_p/‖f_t‖), `w_F I` otherwise; by
 /// Sherman–Morrison `H_p⁻¹ = (I − κ/(w_F + κ) t⊥t⊥ᵀ) / w_F`. A point at its apex has its force

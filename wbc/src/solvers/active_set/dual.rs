@@ -28,6 +28,7 @@
 // The kernels index rows as the formulas do.
 #![allow(clippy::needless_range_loop)]
 
+use super::cones::apex_multipliers_for;
 use super::{ActiveSet, ConeState, DEPENDENT_PIVOT, DUAL_TOL, KKT_TOL};
 use crate::formulation::{DecisionLayout, StackedProblem};
 use crate::solvers::linalg::{backward, cholesky_semidefinite, dot, forward};
@@ -184,9 +185,7 @@ impl ActiveSet {
                 }
                 let k = d.nv + 3 * p;
                 let rp = &mut r[k..k + 3];
-                let [a, t1, t2] = &stack.point_frames[p];
-                let along = |v: &nalgebra::Vector3<f64>| -(v.x * rp[0] + v.y * rp[1] + v.z * rp[2]);
-                *dz = [along(a), along(t1), along(t2)];
+                *dz = apex_multipliers_for(&stack.point_frames[p], rp);
                 signed |= dz.iter().any(|v| *v != 0.0);
                 rp.fill(0.0);
             }

@@ -5,7 +5,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::cones::{
-    apply_force_hessian_inverse, apply_force_hessian_inverse_sqrt, hessian_sqrt_factors,
+    apex_multipliers_for, apply_force_hessian_inverse, apply_force_hessian_inverse_sqrt,
+    hessian_sqrt_factors,
 };
 use super::{ActiveSet, ConeState, Row, DEPENDENT_PIVOT};
 use crate::formulation::{DecisionLayout, StackedProblem};
@@ -18,8 +19,8 @@ impl ActiveSet {
     /// `X = L⁻¹ E_qᵀ`, `G = H_F^{-1/2} E_Fᵀ` and the Schur complement `S = XᵀX + GᵀG`
     /// (`= E H⁻¹ Eᵀ`), factorised: both parts Gram matrices (`linalg::gram_row`).
     /// With `reuse_fixed`, the fixed rows' `X` and their block of `XᵀX` (kept in `s_fixed`) are
-    /// those of the tick's first round: only the active rows' are computed again, and `Z` (which
-    /// a boundary cone's curvature changes) and `G`.
+    /// those of the tick's first round: only the active rows' are computed again, and every
+    /// row's `G` (which a boundary cone's curvature changes).
     pub(super) fn factor(&mut self, d: DecisionLayout, wf: f64, reuse_fixed: bool) -> bool {
         let (nv, ny, m, nf) = (d.nv, d.ny(), self.rows.len(), d.ny() - d.nv);
         let n_fixed = self.n_fixed;
@@ -55,10 +56,10 @@ impl ActiveSet {
             } else {
                 gram_row(&self.x, nv, &self.x_span, i, 0..i + 1, row);
             }
-            let (lo, hi) = self.z_span[i];
+            let (lo, hi) = self.g_span[i];
             if lo < hi {
                 let gg = &mut self.tmp[..i + 1];
-                gram_row(&self.hf_e, nf, &self.z_span, i, 0..i + 1, gg);
+                gram_row(&self.g, nf, &self.g_span, i, 0..i + 1, gg);
                 for (sj, g) in row.iter_mut().zip(gg.iter()) {
                     *sj += g;
                 }
@@ -83,14 +84,13 @@ impl ActiveSet {
         .is_some()
     }
 
-    /// Each row's nonzero spans (`linalg::span`), and `Z = H_F⁻¹ E_Fᵀ`: the span of X_j from row
-    /// `first` on (zero for the force-only rows from `q_end` on, whose X is not computed), and,
-    /// for the rows new to this level's solve (all on its first round, the active ones after),
-    /// the span of E_j (for the solves and residuals until the rows change), of its force part
-    /// and of Z_j (the point blocks of that, H_F being block diagonal). Z_j is computed on its
-    /// points alone, for every row (a boundary cone's curvature changes it). A motion row has no
-    /// force part, a cone row no q̈ part: [`Self::factor`] skips their products, and every entry
-    /// of S is the dense product's to the bit.
+    /// Each row's nonzero spans (`linalg::span`), and `G = H_F^{-1/2} E_Fᵀ`: the span of X_j from
+    /// row `first` on (empty for the force-only rows from `q_end` on, whose X is not computed),
+    /// and, for the rows new to this level's solve (all on its first round, the active ones
+    /// after), the span of E_j (for the solves and residuals until the rows change), of its force
+    /// part and of G_j (the point blocks of that, H_F being block diagonal). G_j is computed on
+    /// its points alone, for every row (a boundary cone's curvature changes it). A motion row has
+    /// no force part, a cone row no q̈ part: [`Self::factor`] skips their products.
     fn row_spans(&mut self, d: DecisionLayout, wf: f64, first: usize, q_end: usize) {
         let (nv, ny, m, nf) = (d.nv, d.ny(), self.rows.len(), d.ny() - d.nv);
         for j in first..m {
@@ -102,7 +102,7 @@ impl ActiveSet {
             self.e_span[j] = span(&self.e[j * ny..(j + 1) * ny]);
             let (lo, hi) = span(&self.e[j * ny + nv..(j + 1) * ny]);
             self.f_span[j] = (lo, hi);
-            self.z_span[j] = if lo < hi {
+            self.g_span[j] = if lo < hi {
                 lanes(lo / 3 * 3, hi.div_ceil(3) * 3, nf)
             } else {
                 (0, 0)
@@ -115,13 +115,13 @@ impl ActiveSet {
             &mut self.sqrt_alpha[..d.np],
         );
         for j in 0..m {
-            let (zlo, zhi) = self.z_span[j];
+            let (zlo, zhi) = self.g_span[j];
             if zlo >= zhi {
                 continue;
             }
             // The points the row touches, and the lanes' ends beyond them (zeros).
             let (p0, p1) = (self.f_span[j].0 / 3, self.f_span[j].1.div_ceil(3));
-            let gj = &mut self.hf_e[j * nf..(j + 1) * nf];
+            let gj = &mut self.g[j * nf..(j + 1) * nf];
             gj.fill(0.0);
             let ej = &self.e[j * ny + nv..(j + 1) * ny];
             gj[3 * p0..3 * p1].copy_from_slice(&ej[3 * p0..3 * p1]);
@@ -176,7 +176,7 @@ impl ActiveSet {
         }
         forward(&self.s[..m * m], m, &self.s_first, lam);
         backward(&self.s[..m * m], m, &self.s_first, lam);
-        // y = −w − H⁻¹ Eᵀ λ: q̈ part −w − L⁻ᵀ (X λ), force part −w − E_Fᵀ λ / w_F.
+        // y = −w − H⁻¹ Eᵀ λ: q̈ part −w − L⁻ᵀ (X λ), force part −w − H_F⁻¹ (E_Fᵀ λ) (below).
         let t = &mut self.tmp[..nv];
         t.fill(0.0);
         for j in 0..m {
@@ -306,9 +306,7 @@ impl ActiveSet {
             }
             let k = d.nv + 3 * p;
             let r = &mut self.res_d[k..k + 3];
-            let [n, t1, t2] = &stack.point_frames[p];
-            let along = |a: &nalgebra::Vector3<f64>| -(a.x * r[0] + a.y * r[1] + a.z * r[2]);
-            self.apex_lambda[p] = [along(n), along(t1), along(t2)];
+            self.apex_lambda[p] = apex_multipliers_for(&stack.point_frames[p], r);
             r.fill(0.0);
         }
     }

@@ -217,18 +217,19 @@ pub struct ActiveSet {
     /// Each point's `α_p` of `H_p^{-1/2}` (`cones::hessian_sqrt_factors`, per factorisation).
     sqrt_alpha: Vec<f64>,
     rows: Vec<Row>,
-    hf_e: Vec<f64>,
+    /// `G = H_F^{-1/2} E_Fᵀ`, a row per active row (the force part of `S = XᵀX + GᵀG`).
+    g: Vec<f64>,
     s_fixed: Vec<f64>,
     chol: Vec<f64>,
     /// The envelopes of H's factor, S's and `base_gram`'s (`linalg::envelope`).
     chol_first: Vec<usize>,
     s_first: Vec<usize>,
     base_first: Vec<usize>,
-    /// Each row's nonzero spans: of E's row, of X's, of its force part, of Z's (`factor`).
+    /// Each row's nonzero spans: of E's row, of X's, of its force part, of G's (`factor`).
     e_span: Vec<(usize, usize)>,
     x_span: Vec<(usize, usize)>,
     f_span: Vec<(usize, usize)>,
-    z_span: Vec<(usize, usize)>,
+    g_span: Vec<(usize, usize)>,
     e: Vec<f64>,
     b: Vec<f64>,
     x: Vec<f64>,
@@ -356,7 +357,7 @@ impl ActiveSet {
             dual::MAX_NULL_DIRECTIONS * d.np,
             [0.0; 3],
         );
-        grow(&mut self.hf_e, max_rows * 3 * d.np, 0.0);
+        grow(&mut self.g, max_rows * 3 * d.np, 0.0);
         if self.rows.capacity() < max_rows {
             self.rows.reserve(max_rows - self.rows.len());
         }
@@ -368,7 +369,7 @@ impl ActiveSet {
             &mut self.e_span,
             &mut self.x_span,
             &mut self.f_span,
-            &mut self.z_span,
+            &mut self.g_span,
         ] {
             grow(v, max_rows, (0, 0));
         }
