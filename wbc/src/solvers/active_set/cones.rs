@@ -41,11 +41,7 @@ pub(super) fn apply_force_hessian_inverse(
         if let ConeState::Boundary(_) = cone[p] {
             let k = curvature[p];
             if k > 0.0 {
-                let t = &perp[p];
-                let s = k / (wf + k) * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
-                for l in 0..3 {
-                    f[l] -= s * t[l];
-                }
+                shrink_along(f, &perp[p], k / (wf + k));
             }
         }
         for x in f.iter_mut() {
@@ -89,16 +85,20 @@ pub(super) fn apply_force_hessian_inverse_sqrt(
             f.fill(0.0);
             continue;
         }
-        let a = alpha[p];
-        if a != 0.0 {
-            let t = &perp[p];
-            let s = a * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
-            for l in 0..3 {
-                f[l] -= s * t[l];
-            }
+        if alpha[p] != 0.0 {
+            shrink_along(f, &perp[p], alpha[p]);
         }
         for x in f.iter_mut() {
             *x *= scale;
         }
+    }
+}
+
+/// `f ← (I − a t tᵀ) f` for a point's force `f` and direction `t`: the boundary cone's part of
+/// `H_p⁻¹` and of `H_p^{-1/2}`.
+fn shrink_along(f: &mut [f64], t: &[f64; 3], a: f64) {
+    let s = a * (t[0] * f[0] + t[1] * f[1] + t[2] * f[2]);
+    for l in 0..3 {
+        f[l] -= s * t[l];
     }
 }
