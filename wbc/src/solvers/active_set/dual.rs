@@ -200,7 +200,7 @@ impl ActiveSet {
 
     /// The active rows scaled to unit ∞-norm (`Ê_i`, the pinned points' columns left out: their
     /// multipliers absorb them) and their Gram matrix, for [`ActiveSet::dependency_on_rows`].
-    fn scaled_row_gram(&mut self, d: DecisionLayout, m: usize) {
+    pub(super) fn scaled_row_gram(&mut self, d: DecisionLayout, m: usize) {
         let ny = d.ny();
         let nr = &mut self.nullspace;
         for i in 0..m {
@@ -232,14 +232,14 @@ impl ActiveSet {
     /// free variables in the rows' own metric: `n_{≠j}` minimises `‖Σ_{i≠j} n_i Ê_i + Ê_j‖₂`
     /// over every other row (normal equations on [`ActiveSet::scaled_row_gram`], their factor
     /// semidefinite so that rows dependent among themselves drop out). The factor of `S` flags
-    /// the row, but its combination ([`ActiveSet::dependency`], of the rows before it in `H⁻¹`'s metric)
-    /// is not the one to shift the multipliers along: measured on the biped's posture
-    /// level with six points at their apex, the earlier levels' six wrench rows have rank five
+    /// the row, but the combination that factor gives (`Lᵀn = L_jj e_j`, of the rows before it,
+    /// in `H⁻¹`'s metric) is not the one to shift the multipliers along: measured on the biped's
+    /// posture level with six points at their apex, the earlier levels' six wrench rows have rank five
     /// on the two loaded corners' forces (the moment about the line through them), `S` flags
     /// the fourth, and its combination through `S`'s weak pivots (1e-5–1e-8, from `H⁻¹`'s 1e6
     /// span) left `‖Eᵀn‖` at 6e-5 of its terms, the least-squares one over the rows before it
     /// 1.5e-5, and over all the others rounding.
-    fn dependency_on_rows(&mut self, j: usize, m: usize, n: &mut [f64]) {
+    pub(super) fn dependency_on_rows(&mut self, j: usize, m: usize, n: &mut [f64]) {
         let nr = &mut self.nullspace;
         let k = m - 1;
         n[..m].fill(0.0);
@@ -276,22 +276,6 @@ impl ActiveSet {
             } else {
                 nr.rhs[a] * nr.scale[other(a)] / nr.scale[j]
             };
-        }
-    }
-
-    /// The combination `n` of rows 0..=j that (nearly) vanishes, `n_j = 1`, from the last factor
-    /// `S = L Lᵀ`: `Lᵀ n = L_jj e_j` (a dependent row's pivot is 1 and its column zero, so it
-    /// takes no part in a later row's combination). Entries past j are 0.
-    pub(super) fn dependency(&self, j: usize, n: &mut [f64]) {
-        let m = self.rows.len();
-        n.fill(0.0);
-        n[j] = 1.0;
-        for k in (0..j).rev() {
-            let mut s = 0.0;
-            for i in k + 1..=j {
-                s += self.s[i * m + k] * n[i];
-            }
-            n[k] = -s / self.s[k * m + k];
         }
     }
 

@@ -181,19 +181,22 @@ impl ActiveSet {
         }
     }
 
-    /// Sends to the interior every pinned point whose columns the combination of rows up to
-    /// fixed row j that `S`'s factor gives (`dual::dependency`) touches; whether any was.
+    /// Sends to the interior every pinned point whose columns the combination of rows that
+    /// fixed row j depends on (`dual::dependency_on_rows`, the null directions' own) touches;
+    /// whether any was. (The combination from `S`'s factor, `Lᵀn = L_jj e_j`, released the
+    /// same points: the same shares on every active-set test and bench.)
     fn release_touched_points(&mut self, d: DecisionLayout, j: usize) -> bool {
         let (m, ny) = (self.rows.len(), d.ny());
         let mut n = std::mem::take(&mut self.null);
-        self.dependency(j, &mut n[..m]);
+        self.scaled_row_gram(d, m);
+        self.dependency_on_rows(j, m, &mut n[..m]);
         let mut released = false;
         for p in 0..d.np {
             if self.guess.cone[p] != ConeState::Apex {
                 continue;
             }
             let k = d.nv + 3 * p;
-            let touched = (0..=j).any(|i| {
+            let touched = (0..m).any(|i| {
                 n[i] != 0.0 && self.e[i * ny + k..i * ny + k + 3].iter().any(|v| *v != 0.0)
             });
             if touched {

@@ -212,7 +212,8 @@ pub struct ActiveSet {
     apex_saved: Vec<[f64; 3]>,
     /// The pinned force `f_min n` of each point at its apex (`build_active_rows`).
     apex_force: Vec<[f64; 3]>,
-    /// Their change along each null direction of the rows (`dual::null_directions`).
+    /// The apex multipliers' change along each null direction of the rows
+    /// (`dual::null_directions`).
     null_apex: Vec<[f64; 3]>,
     /// Each point's `α_p` of `H_p^{-1/2}` (`cones::hessian_sqrt_factors`, per factorisation).
     sqrt_alpha: Vec<f64>,
