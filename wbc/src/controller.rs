@@ -566,16 +566,29 @@ impl Controller {
         });
         let mut by_active_set = self.settings.active_set;
         let mut exact = true;
+        // Whether the level before this one was settled by its active set, whose check against
+        // every row waits until its solution becomes the command (`ActiveSet::solve`).
+        let mut unchecked = false;
         for level in 0..levels {
             self.formulation.prepare_level(level, eps);
             if by_active_set && self.solve_level_by_active_set(level, stats) {
+                unchecked = true;
                 continue;
             }
             by_active_set = false;
             match self.solve_level_by_clarabel(level, stats) {
-                Ok(level_exact) => exact &= level_exact,
+                Ok(level_exact) => {
+                    exact &= level_exact;
+                    unchecked = false;
+                }
                 Err(e) => {
-                    return if level == 0 {
+                    // The command holds level − 1's solution; this level's rows include all of
+                    // that level's (its own task rows at their value).
+                    let kept_violates = unchecked
+                        && self.active_sets[level - 1]
+                            .check_violation(self.formulation.problem())
+                            .is_err();
+                    return if level == 0 || kept_violates {
                         Outcome::Failed {
                             over_budget: matches!(e, SolveError::OverBudget { .. }),
                         }

@@ -289,7 +289,7 @@ impl InverseDynamics {
 
     /// Number of priority levels (1 + the highest level of any task).
     pub fn n_levels(&self) -> usize {
-        self.tasks.iter().map(|t| t.level + 1).max().unwrap_or(1)
+        n_levels(&self.tasks)
     }
 
     /// The stacked problem (what the solvers see).
@@ -366,6 +366,8 @@ impl InverseDynamics {
         // The terms wrote H's lower triangle (`Task::add_to_cost`): the upper one by symmetry.
         st.hessian.fill_upper_triangle_with_lower_triangle();
         st.level = level;
+        // The relaxed problem is level 0's alone, and its solution the command.
+        st.last_level = st.layout.relaxed || level + 1 >= n_levels(&self.tasks);
         for j in 0..level {
             let dim = level_dim(&self.tasks, j);
             let rows = level_rows(&mut st.hierarchy, j, dim, st.layout.nv);
@@ -435,6 +437,11 @@ pub struct TickInput<'a> {
 }
 
 /// Number of task rows at `level`.
+/// The number of priority levels of `tasks` (at least one).
+fn n_levels(tasks: &[TaskEntry]) -> usize {
+    tasks.iter().map(|t| t.level + 1).max().unwrap_or(1)
+}
+
 fn level_dim(tasks: &[TaskEntry], level: usize) -> usize {
     tasks
         .iter()

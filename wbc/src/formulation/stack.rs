@@ -91,6 +91,10 @@ pub struct StackedProblem {
     pub force_share: f64,
     /// The level being solved (0 the highest).
     pub level: usize,
+    /// Whether no level follows it: its solution is the command, where an earlier level's
+    /// optimum is held by the levels after it (its KKT solve is refined further:
+    /// [`crate::solvers::active_set::REFINE_ABOVE_HELD`]).
+    pub last_level: bool,
     /// The earlier levels' rows (`hierarchy[j]` for j < `level`; longer buffers are kept).
     pub hierarchy: Vec<LevelRows>,
     /// The slack penalties, read when `layout.relaxed`.
@@ -130,6 +134,7 @@ impl StackedProblem {
             force_weight: 0.0,
             force_share: 0.0,
             level: 0,
+            last_level: true,
             hierarchy: Vec::new(),
             relaxation: Relaxation::default(),
             spare_points: Vec::new(),

@@ -88,6 +88,18 @@ pub const DEPENDENT_PIVOT: f64 = 1e-10;
 pub const REFINEMENT_STEPS: usize = 3;
 /// Largest accepted KKT residual (relative).
 pub const KKT_TOL: f64 = 1e-9;
+/// A KKT solve whose residuals are at most this (relative) is not refined further, on a level
+/// whose optimum the later levels hold (its task value is their constraint): a thousandth of
+/// [`KKT_TOL`].
+pub const REFINE_ABOVE_HELD: f64 = 1e-3 * KKT_TOL;
+/// The same for the last level, whose solution is the command: a tenth of [`KKT_TOL`].
+/// Measured on Talos's three levels (`wbc bench-tick --robot talos --push 100 --levels 3`), the
+/// posture level's first solve leaves a primal residual of 1e-12–2e-11 on every tick (its
+/// Hessian is the posture weights and the 1e-6 regulariser on the base, whose inverse spans
+/// 1e6), and refining it to [`REFINE_ABOVE_HELD`] cost 2.6 µs of the 77 µs tick. A held level
+/// needs the margin: refined only to a tenth of [`KKT_TOL`] as well, Talos's four levels
+/// (the torso level held by the posture level) settled 99.67 % of their ticks, not 100 %.
+pub const REFINE_ABOVE_LAST: f64 = 0.1 * KKT_TOL;
 
 /// Which side of a two-sided bound holds with equality.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -448,10 +460,11 @@ impl ActiveSet {
     /// penalised ones (`relaxed::penalised_cost`).
     fn prepare_cost(&mut self, d: DecisionLayout, stack: &StackedProblem) -> bool {
         let nv = d.nv;
+        // Row i of H's lower triangle is the head of its column i (H is symmetric to the bit:
+        // `InverseDynamics::prepare_level`), contiguous in nalgebra's column-major storage.
         for i in 0..nv {
-            for j in 0..=i {
-                self.chol[i * nv + j] = stack.hessian[(i, j)];
-            }
+            self.chol[i * nv..i * nv + i + 1]
+                .copy_from_slice(&stack.hessian.column(i).as_slice()[..=i]);
         }
         self.c[..nv].copy_from_slice(stack.gradient.as_slice());
         if d.relaxed {
@@ -577,8 +590,13 @@ impl ActiveSet {
         self.kkt_solve(d, stack.force_weight, &c, &b[..m], false);
         (self.c, self.b) = (c, b);
         let (mut rp, mut rd) = self.own_residuals(d, stack);
+        let target = if stack.last_level {
+            REFINE_ABOVE_LAST
+        } else {
+            REFINE_ABOVE_HELD
+        };
         for _ in 0..REFINEMENT_STEPS {
-            if rp <= KKT_TOL * 1e-3 && rd <= KKT_TOL * 1e-3 {
+            if rp <= target && rd <= target {
                 break;
             }
             self.refinement_step(d, stack.force_weight);
@@ -590,6 +608,22 @@ impl ActiveSet {
             }
         }
         (rp, rd)
+    }
+}
+
+impl ActiveSet {
+    /// The last accepted solution against every row of `problem` (`StackedProblem::violation`),
+    /// or the violation as an error.
+    pub fn check_violation(&self, problem: &StackedProblem) -> Result<(), SolveError> {
+        let violation = problem.violation(&self.solution);
+        if violation.acceptable() {
+            Ok(())
+        } else {
+            Err(SolveError::Violated {
+                violation,
+                rounds: self.rounds,
+            })
+        }
     }
 }
 
@@ -616,12 +650,13 @@ impl HqpSolver for ActiveSet {
         if l.relaxed {
             self.write_slacks(l, problem);
         }
-        let violation = problem.violation(&self.solution);
-        if !violation.acceptable() {
-            return Err(SolveError::Violated {
-                violation,
-                rounds: self.rounds,
-            });
+        // The check against the conic program's rows (dynamics with τ, bounds, cones, earlier
+        // levels) guards the command. A level the later levels hold is checked by the caller
+        // only if its solution becomes the command (a later level failing:
+        // `Controller::solve`); otherwise the last level's check covers every hard row, and the
+        // held level's KKT conditions, checked above, are what make its task value optimal.
+        if problem.last_level {
+            self.check_violation(problem)?;
         }
         Ok(SolveReport {
             path: SolvePath::ActiveSet,
