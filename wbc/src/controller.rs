@@ -607,6 +607,12 @@ impl Controller {
     /// set when that does not settle; after such a failure it keeps to its own set until that
     /// goes stale (takes more than one round).
     fn solve_level_by_active_set(&mut self, level: usize, stats: &mut Stats) -> bool {
+        if level > 0 {
+            // The level before settled by its active set this tick (else this level would
+            // go to clarabel): its fixed rows are this level's first.
+            let (done, rest) = self.active_sets.split_at_mut(level);
+            rest[0].adopt_fixed_rows(&done[level - 1], self.formulation.problem());
+        }
         let adopted = level > 0 && !self.active_sets[level].adoption_failed && {
             let (done, rest) = self.active_sets.split_at_mut(level);
             rest[0].adopt_guess(&done[level - 1])

@@ -12,7 +12,25 @@ use crate::solvers::linalg::{axpy, backward, cholesky, dot, forward};
 impl ActiveSet {
     /// Writes the rows every guess shares, the unactuated dynamics, the contact motion and each
     /// earlier level's `W^{1/2} A q̈ = z*`, into `e` (row-major, ny per row).
+    /// Rows taken from the level before ([`ActiveSet::adopt_fixed_rows`]) are kept: only that
+    /// level's own rows are written after them.
     pub(super) fn build_fixed_rows(&mut self, d: DecisionLayout, stack: &StackedProblem) {
+        let adopted = std::mem::take(&mut self.adopted_fixed);
+        let levels = stack.earlier_levels();
+        if let Some((last, before)) = levels.split_last() {
+            let held: usize = before.iter().map(|l| l.a.nrows()).sum();
+            if !d.relaxed && adopted == d.actuated_offset + d.n_motion + held {
+                self.rows.truncate(adopted);
+                let mut r = adopted;
+                for k in 0..last.a.nrows() {
+                    let (a, b) = (last.a.row(k), last.value[k]);
+                    self.push_qdd_row(d, &mut r, |col| a[col], b, Row::Level);
+                }
+                self.n_fixed = r;
+                self.reduce_level_rows(d, adopted);
+                return;
+            }
+        }
         self.rows.clear();
         let mut r = 0;
         // Unactuated dynamics rows: (M q̈ − J_cᵀ F)_k = −h_k.
