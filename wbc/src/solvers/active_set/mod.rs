@@ -89,16 +89,20 @@ pub const REFINEMENT_STEPS: usize = 3;
 /// Largest accepted KKT residual (relative).
 pub const KKT_TOL: f64 = 1e-9;
 /// A KKT solve whose residuals are at most this (relative) is not refined further, on a level
-/// whose optimum the later levels hold (its task value is their constraint): a thousandth of
+/// whose optimum the later levels hold (its task value is their constraint), or whose guess has
+/// active inequality rows (their multipliers' signs decide the next guess): a thousandth of
 /// [`KKT_TOL`].
 pub const REFINE_ABOVE_HELD: f64 = 1e-3 * KKT_TOL;
-/// The same for the last level, whose solution is the command: a tenth of [`KKT_TOL`].
-/// Measured on Talos's three levels (`wbc bench-tick --robot talos --push 100 --levels 3`), the
-/// posture level's first solve leaves a primal residual of 1e-12–2e-11 on every tick (its
-/// Hessian is the posture weights and the 1e-6 regulariser on the base, whose inverse spans
-/// 1e6), and refining it to [`REFINE_ABOVE_HELD`] cost 2.6 µs of the 77 µs tick. A held level
-/// needs the margin: refined only to a tenth of [`KKT_TOL`] as well, Talos's four levels
-/// (the torso level held by the posture level) settled 99.67 % of their ticks, not 100 %.
+/// The same for the last level with no active inequality row, whose solution is the command:
+/// a tenth of [`KKT_TOL`]. Measured on Talos's three levels (`wbc bench-tick --robot talos
+/// --push 100 --levels 3`), the posture level's first solve leaves a primal residual of
+/// 1e-12–2e-11 on every tick (its Hessian is the posture weights and the 1e-6 regulariser on
+/// the base, whose inverse spans 1e6), and refining it to [`REFINE_ABOVE_HELD`] cost 2.6 µs of
+/// the 77 µs tick. The other cases need the margin: a held level refined only to a tenth of
+/// [`KKT_TOL`] left Talos's four levels (the torso level held by the posture level) 99.67 %
+/// settled, not 100 %; a last level with active rows so refined sent 2 and 3 of the biped's
+/// 1,200 three- and four-level ticks at 120 N to clarabel, not 1 (`wbc bench-tick --robot
+/// biped --push 120 --ticks 1200 --levels 3|4`).
 pub const REFINE_ABOVE_LAST: f64 = 0.1 * KKT_TOL;
 
 /// Which side of a two-sided bound holds with equality.
@@ -614,7 +618,8 @@ impl ActiveSet {
         self.kkt_solve(d, stack.force_weight, &c, &b[..m], false);
         (self.c, self.b) = (c, b);
         let (mut rp, mut rd) = self.own_residuals(d, stack);
-        let target = if stack.last_level {
+        let only_fixed_rows = self.rows.len() == self.n_fixed;
+        let target = if stack.last_level && only_fixed_rows {
             REFINE_ABOVE_LAST
         } else {
             REFINE_ABOVE_HELD
