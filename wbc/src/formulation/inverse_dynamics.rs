@@ -436,12 +436,12 @@ pub struct TickInput<'a> {
     pub force_weight: f64,
 }
 
-/// Number of task rows at `level`.
 /// The number of priority levels of `tasks` (at least one).
 fn n_levels(tasks: &[TaskEntry]) -> usize {
     tasks.iter().map(|t| t.level + 1).max().unwrap_or(1)
 }
 
+/// Number of task rows at `level`.
 fn level_dim(tasks: &[TaskEntry], level: usize) -> usize {
     tasks
         .iter()

@@ -91,9 +91,11 @@ pub struct StackedProblem {
     pub force_share: f64,
     /// The level being solved (0 the highest).
     pub level: usize,
-    /// Whether no level follows it: its solution is the command, where an earlier level's
-    /// optimum is held by the levels after it (its KKT solve is refined further:
-    /// [`crate::solvers::active_set::REFINE_ABOVE_HELD`]).
+    /// Whether no level follows it: its solution is the command (the active set checks it
+    /// against every row), where an earlier level's optimum is held by the levels after it (its
+    /// KKT solve is refined further, [`crate::solvers::active_set::REFINE_ABOVE_HELD`], and it
+    /// is checked only if a later level fails: `Controller`). The relaxed problem's level is
+    /// always the last.
     pub last_level: bool,
     /// The earlier levels' rows (`hierarchy[j]` for j < `level`; longer buffers are kept).
     pub hierarchy: Vec<LevelRows>,

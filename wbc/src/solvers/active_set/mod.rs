@@ -317,6 +317,7 @@ impl ActiveSet {
     /// bench-tick --robot talos --push 100 --levels 3`): building and reducing the posture
     /// level's fixed rows took 3.3 µs, the torso level's 2.6 µs, the first level's 0.7 µs.
     pub fn adopt_fixed_rows(&mut self, other: &ActiveSet, stack: &StackedProblem) {
+        self.adopted_fixed = 0;
         let (n, ny) = (other.n_fixed, stack.layout.ny());
         if stack.layout.relaxed || other.rows.len() < n || other.e.len() < n * ny {
             return;
@@ -515,6 +516,9 @@ impl ActiveSet {
     /// the problem grew.
     pub fn solve_stack(&mut self, stack: &StackedProblem) -> Result<ActiveSetInfo, SolveError> {
         let d = stack.layout;
+        // Rows adopted for this solve only (a solve that stops before building its rows must
+        // not leave them for the next tick's).
+        let adopted = std::mem::take(&mut self.adopted_fixed);
         self.ensure(stack);
         self.adopt_shape(stack);
         self.rounds = 0;
@@ -525,7 +529,7 @@ impl ActiveSet {
         {
             return Err(SolveError::NotApplicable);
         }
-        self.build_fixed_rows(d, stack);
+        self.build_fixed_rows(d, stack, adopted);
         let mut seen = [0u64; MAX_ROUNDS];
         let limit = match self.round_limit {
             0 => MAX_ROUNDS,

@@ -12,10 +12,15 @@ use crate::solvers::linalg::{axpy, backward, cholesky, dot, forward};
 impl ActiveSet {
     /// Writes the rows every guess shares, the unactuated dynamics, the contact motion and each
     /// earlier level's `W^{1/2} A q̈ = z*`, into `e` (row-major, ny per row).
-    /// Rows taken from the level before ([`ActiveSet::adopt_fixed_rows`]) are kept: only that
-    /// level's own rows are written after them.
-    pub(super) fn build_fixed_rows(&mut self, d: DecisionLayout, stack: &StackedProblem) {
-        let adopted = std::mem::take(&mut self.adopted_fixed);
+    /// The first `adopted` rows, when they are the ones taken from the level before
+    /// ([`ActiveSet::adopt_fixed_rows`]), are kept: only that level's own rows are written
+    /// after them.
+    pub(super) fn build_fixed_rows(
+        &mut self,
+        d: DecisionLayout,
+        stack: &StackedProblem,
+        adopted: usize,
+    ) {
         let levels = stack.earlier_levels();
         if let Some((last, before)) = levels.split_last() {
             let held: usize = before.iter().map(|l| l.a.nrows()).sum();
