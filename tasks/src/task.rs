@@ -37,6 +37,15 @@ pub trait Task: Send {
         let _ = reference;
         false
     }
+    /// Weights row r of the task by `mask[r]` ∈ [0, 1] (TSID's `TaskMotion::setMask`, with
+    /// weights for booleans): the row becomes `√mask[r] (a_r q̈ − b_r)`, so its cost term is
+    /// `mask[r] (a_r q̈ − b_r)²`; 0 takes the row out of the cost, 1 keeps it whole. Returns
+    /// `false` when the task has no row mask, `mask.len() != dim()` or an entry is outside
+    /// [0, 1] (the mask is then unchanged). Takes effect at the next [`Task::update`].
+    fn set_mask(&mut self, mask: &[f64]) -> bool {
+        let _ = mask;
+        false
+    }
     /// `A` (dim × nv).
     fn matrix(&self) -> &DMatrix<f64> {
         &self.rows().a

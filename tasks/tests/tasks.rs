@@ -58,6 +58,19 @@ fn structured_cost_terms_equal_the_generic_formula() {
             20.0,
         )),
     ];
+    // A masked posture (TSID's setMask with weights): its rows are scaled, so the same formulas
+    // must hold with the scaled A and b.
+    let mut masked = PostureTask::new(model, q0.as_slice(), 30.0);
+    let mask: Vec<f64> = (0..model.n_actuated())
+        .map(|i| [0.0, 0.1, 1.0][i % 3])
+        .collect();
+    assert!(tasks::Task::set_mask(&mut masked, &mask));
+    list.push(Box::new(masked));
+    let mut com = ComTask::new(model.nv, Vector3::new(0.01, 0.0, 0.7), 40.0);
+    assert!(!tasks::Task::set_mask(&mut com, &[1.0, 1.0]));
+    assert!(!tasks::Task::set_mask(&mut com, &[1.0, 1.0, 2.0]));
+    assert!(tasks::Task::set_mask(&mut com, &[1.0, 0.3, 0.0]));
+    list.push(Box::new(com));
     for task in &mut list {
         task.update(&ctx);
         let (a, b) = (task.matrix(), task.vector());
@@ -88,6 +101,58 @@ fn structured_cost_terms_equal_the_generic_formula() {
             task.name()
         );
     }
+}
+
+#[test]
+fn a_posture_mask_weights_each_joints_cost_term_and_rejects_bad_masks() {
+    // Row j of a mask m costs m_j (q̈_j − q̈_j*)², q̈_j* the unmasked row's target: the masked
+    // task's residual is the unmasked one's, joint by joint, times m_j.
+    let robot = biped();
+    let model = &robot.model;
+    let q0 = robot.standing_configuration();
+    let (q, v) = perturbed_state(&robot, &q0, 11, 0.05);
+    let mut data = Data::new(model);
+    dynamics::compute_all_terms(model, &mut data, q.as_slice(), v.as_slice()).unwrap();
+    let ctx = tasks::TaskContext {
+        model,
+        data: &data,
+        q: q.as_slice(),
+        v: v.as_slice(),
+        time: 0.0,
+    };
+    let na = model.n_actuated();
+    let off = model.actuated_offset();
+    let mut plain = PostureTask::new(model, q0.as_slice(), 30.0);
+    let mut masked = PostureTask::new(model, q0.as_slice(), 30.0);
+    use tasks::Task;
+    // Bad masks leave the task as it was.
+    assert!(!masked.set_mask(&vec![1.0; na + 1]));
+    assert!(!masked.set_mask(&vec![1.5; na]));
+    assert!(!masked.set_mask(&vec![f64::NAN; na]));
+    assert!(!masked.set_mask(&vec![-0.1; na]));
+    let mask: Vec<f64> = (0..na).map(|i| i as f64 / (na - 1) as f64).collect();
+    assert!(masked.set_mask(&mask));
+    plain.update(&ctx);
+    masked.update(&ctx);
+    for j in 0..na {
+        let mut qdd = vec![0.0; model.nv];
+        qdd[off + j] = 0.3;
+        // Only joint j's row differs between the two vectors' residuals.
+        let zero = vec![0.0; model.nv];
+        let row = |t: &PostureTask, x: &[f64]| t.residual_squared(x);
+        let plain_j = row(&plain, &qdd) - row(&plain, &zero);
+        let masked_j = row(&masked, &qdd) - row(&masked, &zero);
+        assert!(
+            (masked_j - mask[j] * plain_j).abs() <= 1e-12 * plain_j.abs().max(1.0),
+            "joint {j}: {masked_j} against {} × {plain_j}",
+            mask[j]
+        );
+    }
+    // All ones is the unmasked task, bit for bit.
+    assert!(masked.set_mask(&vec![1.0; na]));
+    masked.update(&ctx);
+    assert_eq!(masked.matrix(), plain.matrix());
+    assert_eq!(masked.vector(), plain.vector());
 }
 
 #[test]

@@ -31,7 +31,17 @@ fn push(robot: &Robot, angle_deg: f64, ratio: f64, strategy: Strategy) -> TrialS
 /// tick stayed an active-set tick through the contact switches: #16's floor of 98 % of the ticks
 /// settled (measured 99.6–99.9 % on these four trials; 93 % and 26 % on the biped's and Talos's
 /// forward trials before a collapsed point's apex was taken as always dual-feasible).
-fn assert_one_step_recovery(s: &TrialSummary, failures: usize) {
+fn assert_one_step_recovery(robot: &Robot, s: &TrialSummary, failures: usize) {
+    let limits = robot.step_limits().expect("a biped's step limits");
+    let peak_descent = (0..=1000)
+        .map(|i| {
+            wbc::lab::stepping::swing::lift_profile(i as f64 / 1000.0)
+                .1
+                .abs()
+        })
+        .fold(0.0, f64::max)
+        * limits.lift_height
+        / limits.swing_time;
     assert_eq!(
         s.recovered,
         Some(true),
@@ -48,6 +58,14 @@ fn assert_one_step_recovery(s: &TrialSummary, failures: usize) {
     assert!(miss < 0.03, "landed {miss} m from the plan");
     let swing = st.touchdown_s.unwrap() - st.liftoff_s;
     assert!((0.2..0.45).contains(&swing), "swing of {swing} s");
+    // The sole meets the ground descending, slower than its reference's fastest descent
+    // (`h max|b'| / T`, 0.49 m/s on the biped, 0.51 on Talos): a foot that lags its reference
+    // catches up on the way down (measured 0.23–0.41 m/s; #17's 0.1 m/s is not met).
+    let impact = st.impact_speed_mps.expect("the impact was sensed");
+    assert!(
+        impact > 0.0 && impact < peak_descent,
+        "impact at {impact} m/s"
+    );
     assert!(s.push.impulse_ns < s.bounds_ns.one_step.unwrap());
     assert!(
         s.qp_failures <= failures,
@@ -138,7 +156,7 @@ fn beyond_the_ankles_bound_the_biped_recovers_forward_and_backward_by_one_step()
         );
         assert!(ankle.steps.is_empty());
         let step = push(&biped, angle, 1.5, Strategy::Step);
-        assert_one_step_recovery(&step, 0);
+        assert_one_step_recovery(&biped, &step, 0);
         assert_landing_within_limits(&biped, &step);
     }
 }
@@ -170,8 +188,8 @@ fn a_push_during_the_swing_moves_the_landing_and_the_robot_recovers() {
         duration: 0.05,
     }]);
     let landed = |s: &TrialSummary| s.steps[0].landed_xy.expect("the step landed");
-    assert_one_step_recovery(&plain, 0);
-    assert_one_step_recovery(&pushed, 0);
+    assert_one_step_recovery(&biped, &plain, 0);
+    assert_one_step_recovery(&biped, &pushed, 0);
     assert_landing_within_limits(&biped, &pushed);
     let (a, b) = (landed(&plain), landed(&pushed));
     // The right foot swings (y < 0); the capture point runs towards −y after the second push,
@@ -203,7 +221,7 @@ fn talos_recovers_one_and_a_half_bounds_forward_and_backward_by_stepping() {
     // measured 4 forward, 0 backward.
     for (angle, failures) in [(0.0, 4), (180.0, 0)] {
         let step = push(&talos, angle, 1.5, Strategy::Step);
-        assert_one_step_recovery(&step, failures);
+        assert_one_step_recovery(&talos, &step, failures);
         assert_landing_within_limits(&talos, &step);
     }
 }
@@ -239,4 +257,34 @@ fn a_stepping_trial_records_its_footsteps() {
     assert!(n("/world/steps/reach") >= 40);
     assert!(n("/world/steps/landed") >= 100);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn masking_the_swinging_legs_posture_lands_the_sole_nearer_its_plan() {
+    // The posture task's pull toward the standing angles is most of the swing foot's lag
+    // (`StepperSettings::swing_posture_share`): keeping a tenth of it on the swinging leg's
+    // joints lands the 1.5 × forward step nearer its final plan (measured 13.0 mm → 5.1 mm;
+    // backward 5.8 → 2.8 mm), and the robot still recovers.
+    let biped = Robot::builtin("biped").unwrap();
+    let bound = wbc::lab::bounds::standing_bounds(&biped, &Vector2::x(), 0.1).finite_push;
+    let miss = |share: f64| {
+        let mut opts = TrialOptions {
+            push_force: Vector3::new(1.5 * bound / 0.1, 0.0, 0.0),
+            push_start: 0.5,
+            duration: 3.6,
+            strategy: Strategy::Step,
+            ..TrialOptions::default()
+        };
+        opts.stepper.swing_posture_share = share;
+        let s = run_trial(&biped, &opts, None).unwrap();
+        assert_eq!(s.recovered, Some(true), "share {share}: {:?}", s.recovery);
+        let st = &s.steps[0];
+        let landed = st.landed_xy.expect("the step landed");
+        (landed[0] - st.planned_xy[0]).hypot(landed[1] - st.planned_xy[1])
+    };
+    let (whole, masked) = (miss(1.0), miss(0.1));
+    assert!(
+        masked < 0.6 * whole && masked < 0.006,
+        "landed {masked} m from the plan with the leg's posture masked, {whole} m without"
+    );
 }

@@ -414,6 +414,23 @@ impl Controller {
         }
     }
 
+    /// Weights the rows of a task by name ([`tasks::Task::set_mask`], TSID's `setMask`): row r
+    /// costs `mask[r] (a_r q̈ − b_r)²`. The posture task takes one entry per actuated joint, so
+    /// a joint another task moves (a swinging leg's) can be left to that task. Allocates nothing.
+    pub fn set_task_mask(&mut self, name: &str, mask: &[f64]) -> Result<(), ControlError> {
+        let entry = self
+            .task_mut(name)
+            .ok_or_else(|| ControlError::UnknownName(name.to_string()))?;
+        if entry.task.set_mask(mask) {
+            Ok(())
+        } else {
+            Err(ControlError::TaskMask {
+                task: name.to_string(),
+                len: mask.len(),
+            })
+        }
+    }
+
     /// The tasks.
     pub fn tasks(&self) -> &[TaskEntry] {
         self.formulation.tasks()

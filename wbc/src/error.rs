@@ -50,6 +50,15 @@ pub enum ControlError {
         /// The reference's dimension.
         dim: usize,
     },
+    /// The task has no row mask ([`tasks::Task::set_mask`]), or the mask's length is not its
+    /// dimension, or an entry is outside [0, 1].
+    #[error("task '{task}' does not take a row mask of {len} entries in [0, 1]")]
+    TaskMask {
+        /// Task name.
+        task: String,
+        /// Length of the mask given.
+        len: usize,
+    },
     /// A task whose rows do not have the model's nv columns (or whose `A` and `b` disagree).
     #[error(
         "task '{task}': rows of {rows} × {cols} with {b} targets, but the model has nv = {nv}"

@@ -213,7 +213,13 @@ pub fn describe(s: &TrialSummary) -> String {
         .iter()
         .map(|st| {
             let landed = st.landed_xy.map_or("not landed".to_string(), |l| {
-                format!("landed ({:.3}, {:.3})", l[0], l[1])
+                let impact = st
+                    .impact_speed_mps
+                    .map_or(String::new(), |v| format!(" at {v:.3} m/s"));
+                let at = st.touchdown_s.map_or(String::new(), |t| {
+                    format!(" {:.3} s after lift-off", t - st.liftoff_s)
+                });
+                format!("landed ({:.3}, {:.3}){at}{impact}", l[0], l[1])
             });
             format!(
                 "{} off at {:.3} s, planned ({:.3}, {:.3}), {landed}",

@@ -48,6 +48,11 @@ use tasks::{Contact, FrameTask, VectorReference};
 /// name, [`Controller::restore_task`], so that a step allocates nothing).
 pub const SWING_TASK: &str = "swing_foot";
 
+/// The posture task the stepper masks during a swing ([`crate::lab::scenario`]'s, a
+/// `tasks::PostureTask`): the swinging leg's joints are the swing task's, and the posture's pull
+/// toward the standing angles would make the foot lag its reference.
+pub const POSTURE_TASK: &str = "posture";
+
 /// How the stepper decides and moves (defaults measured on the built-in biped; see the README's
 /// stepping figures).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,6 +73,16 @@ pub struct StepperSettings {
     pub swing_kp: f64,
     /// The swing task's weight.
     pub swing_weight: f64,
+    /// During a swing, the posture task's rows on the joints that carry the swing foot keep
+    /// this share of their weight ([`Controller::set_task_mask`]); 1 (the default) leaves the
+    /// posture whole. The posture's pull toward the standing angles is most of the swing foot's
+    /// lag (on the biped's 1.5 × forward step, 17 mm high at the apex with 1, 10 mm with 0.1).
+    /// Measured on the built-in biped and Talos (README, Stepping): 0.1 halved the landing miss
+    /// of the four 1.5 × trials (13–18 mm → 3–7 mm) and raised the biped's 135° and 180° sweep
+    /// results by 17 % and 6 %, but the biped's step-adjustment trial (a side push during the
+    /// swing) fell; 0.15 and 0.25 cost Talos's backward sweep (1.57 → 1.48, 1.15); 0 cost the
+    /// biped's backward 38 %. No share was better everywhere, so the default keeps the posture.
+    pub swing_posture_share: f64,
     /// Touchdown: the foot's sensed normal force exceeds this share of the robot's weight.
     pub touchdown_load_share: f64,
     /// After touchdown, the capture point is brought to the landed sole's centre at this rate
@@ -93,6 +108,7 @@ impl Default for StepperSettings {
             max_steps: 4,
             swing_kp: 400.0,
             swing_weight: 1.0,
+            swing_posture_share: 1.0,
             touchdown_load_share: 0.05,
             capture_gain: 2.0,
             capture_tolerance: 0.01,
@@ -117,6 +133,9 @@ pub struct StepRecord {
     pub planned_xy: [f64; 2],
     /// Where the sole's centre landed (m, world).
     pub landed_xy: Option<[f64; 2]>,
+    /// The sole centre's downward speed at the first tick the plant sensed a load on the foot in
+    /// the second half of the swing (m/s): the speed of the impact. `None`: no contact yet.
+    pub impact_speed_mps: Option<f64>,
 }
 
 /// The stepper's phase.
@@ -227,6 +246,10 @@ struct Foot {
     name: Arc<str>,
     /// Its swing task's name (`SWING_TASK` + `_` + contact).
     swing_task: String,
+    /// The posture mask of its swing (`swing_posture_share` on the joints that carry the foot,
+    /// 1 elsewhere), or
+    /// empty when the controller has no posture task over the actuated joints.
+    posture_mask: Vec<f64>,
 }
 
 /// Reactive stepping beside a controller (see the module documentation).
@@ -249,6 +272,23 @@ pub struct Stepper {
     capture: Option<CaptureTarget>,
     reach: Vec<Vector2<f64>>,
     capture_point: Vector2<f64>,
+    /// The posture mask outside a swing (all ones; empty without a posture task).
+    posture_unmasked: Vec<f64>,
+}
+
+/// The posture mask that leaves the joints carrying `frame` (those on its path to the root) to
+/// the swing task: `share` on them, 1 on every other actuated joint.
+fn leg_mask(model: &dynamics::Model, frame: usize, share: f64) -> Vec<f64> {
+    let body = model.frames[frame].parent;
+    (0..model.n_actuated())
+        .map(|i| {
+            let joint = model.dof_joint[model.actuated_offset() + i];
+            match body {
+                Some(b) if model.is_ancestor(joint, b) => share,
+                _ => 1.0,
+            }
+        })
+        .collect()
 }
 
 impl Stepper {
@@ -261,12 +301,26 @@ impl Stepper {
     /// A stepper for `ctrl`'s two feet named by `limits.feet` (contacts of the controller now).
     /// Each foot's swing task ([`SWING_TASK`]) is made here, with `settings.swing_kp` and
     /// `swing_weight`, and kept removed until its lift-off restores it: after this, stepping
-    /// allocates nothing.
+    /// allocates nothing. A posture task named [`POSTURE_TASK`] over the actuated joints is
+    /// masked during each swing (`settings.swing_posture_share` on the swinging leg) and unmasked
+    /// (all ones) at touchdown: the stepper owns that task's mask. An error when the share is
+    /// outside [0, 1].
     pub fn with_settings(
         ctrl: &mut Controller,
         limits: StepLimits,
         settings: StepperSettings,
     ) -> Result<Stepper, ControlError> {
+        let na = ctrl.model().n_actuated();
+        let has_posture = ctrl
+            .tasks()
+            .iter()
+            .any(|t| t.task.name() == POSTURE_TASK && t.task.dim() == na);
+        if has_posture && !(0.0..=1.0).contains(&settings.swing_posture_share) {
+            return Err(ControlError::TaskMask {
+                task: POSTURE_TASK.to_string(),
+                len: na,
+            });
+        }
         let foot = |name: &str| -> Result<Foot, ControlError> {
             let c = ctrl
                 .contacts()
@@ -277,11 +331,17 @@ impl Stepper {
             let centre = pts.iter().sum::<Vector3<f64>>() / pts.len().max(1) as f64;
             let mut contact = c.clone();
             contact.reference = None;
+            let posture_mask = if has_posture {
+                leg_mask(ctrl.model(), c.frame, settings.swing_posture_share)
+            } else {
+                Vec::new()
+            };
             Ok(Foot {
                 name: Arc::from(name),
                 swing_task: format!("{SWING_TASK}_{name}"),
                 contact,
                 centre,
+                posture_mask,
             })
         };
         let feet = [foot(&limits.feet[0])?, foot(&limits.feet[1])?];
@@ -303,6 +363,11 @@ impl Stepper {
             capture: None,
             reach: Vec::with_capacity(planner::REACH_SAMPLES + 1),
             capture_point: Vector2::zeros(),
+            posture_unmasked: if has_posture {
+                vec![1.0; na]
+            } else {
+                Vec::new()
+            },
         };
         for foot in 0..2 {
             stepper.make_swing_task(ctrl, foot)?;
@@ -524,6 +589,16 @@ impl Stepper {
         (m.act_point(&f.centre), m.rotation.column(0).into_owned())
     }
 
+    /// The downward speed of foot k's sole centre (m/s, world), from the state of the
+    /// controller's last tick: `−e_zᵀ R (v + ω × c)` with the frame's local twist `(v, ω)`.
+    fn sole_descent_speed(&self, ctrl: &Controller, k: usize) -> f64 {
+        let f = &self.feet[k];
+        let (model, data) = (ctrl.model(), ctrl.data());
+        let m = dynamics::kinematics::frame_placement_of(model, data, f.contact.frame);
+        let twist = dynamics::kinematics::frame_velocity_local(model, data, f.contact.frame);
+        -(m.rotation * (twist.linear + twist.angular.cross(&f.centre))).z
+    }
+
     /// Standing: starts a step when the predicted capture point leaves the polygon.
     fn watch(
         &mut self,
@@ -673,12 +748,16 @@ impl Stepper {
             // active task of that name makes `add_task` fail with `DuplicateName`).
             self.make_swing_task(ctrl, foot)?;
         }
+        if !self.feet[foot].posture_mask.is_empty() {
+            ctrl.set_task_mask(POSTURE_TASK, &self.feet[foot].posture_mask)?;
+        }
         self.steps.push(StepRecord {
             foot: Arc::clone(&self.feet[foot].name),
             liftoff_s: t,
             touchdown_s: None,
             planned_xy: [c_swing.x, c_swing.y],
             landed_xy: None,
+            impact_speed_mps: None,
         });
         self.phase = Phase::Swinging { foot, side };
         Ok(())
@@ -704,7 +783,14 @@ impl Stepper {
         let (t0, duration, touchdown) = (swing.t0, swing.duration, swing.touchdown_time());
         let rotation = swing.rotation;
         let weight = self.mass * -ctrl.model().gravity.z;
-        if t - t0 > 0.5 * duration && loads[foot] > self.settings.touchdown_load_share * weight {
+        let late = t - t0 > 0.5 * duration;
+        if late && loads[foot] > 0.0 {
+            let speed = self.sole_descent_speed(ctrl, foot);
+            if let Some(r) = self.steps.last_mut() {
+                r.impact_speed_mps.get_or_insert(speed);
+            }
+        }
+        if late && loads[foot] > self.settings.touchdown_load_share * weight {
             return self.touch_down(ctrl, foot, com_height);
         }
         let remaining = touchdown - t;
@@ -754,6 +840,9 @@ impl Stepper {
     ) -> Result<(), ControlError> {
         let t = ctrl.time();
         ctrl.remove_task(&self.feet[foot].swing_task)?;
+        if !self.posture_unmasked.is_empty() {
+            ctrl.set_task_mask(POSTURE_TASK, &self.posture_unmasked)?;
+        }
         // The contact holds the sole where it landed, flat: a sole that touches down on an edge
         // is brought onto its face by the contact's own stiffness. It is the contact broken at
         // lift-off, made again (no allocation); a controller that no longer keeps it gets the
