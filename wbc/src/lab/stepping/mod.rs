@@ -76,7 +76,8 @@ pub struct StepperSettings {
     /// During a swing, the posture task's rows on the joints that carry the swing foot keep
     /// this share of their weight ([`Controller::set_task_mask`]); 1 (the default) leaves the
     /// posture whole. The posture's pull toward the standing angles is most of the swing foot's
-    /// lag (on the biped's 1.5 × forward step, 17 mm high at the apex with 1, 10 mm with 0.1).
+    /// lag at the apex (on the biped's 1.5 × forward step, 17 mm low with 1, 10 mm with 0.1),
+    /// not of its lag at touchdown (the CoM task's share of the trade-off).
     /// Measured on the built-in biped and Talos (README, Stepping): 0.1 halved the landing miss
     /// of the four 1.5 × trials (13–18 mm → 3–7 mm) and raised the biped's 135° and 180° sweep
     /// results by 17 % and 6 %, but the biped's step-adjustment trial (a side push during the
