@@ -26,6 +26,33 @@ fn perturbed_state(
     (q, v)
 }
 
+/// A perturbed state of `robot` about `q0` with its dynamics terms computed, for a
+/// [`tasks::TaskContext`] ([`Evaluated::ctx`]).
+struct Evaluated {
+    q: DVector<f64>,
+    v: DVector<f64>,
+    data: Data,
+}
+
+impl Evaluated {
+    fn new(robot: &Robot, q0: &DVector<f64>, seed: u64, scale: f64) -> Evaluated {
+        let (q, v) = perturbed_state(robot, q0, seed, scale);
+        let mut data = Data::new(&robot.model);
+        dynamics::compute_all_terms(&robot.model, &mut data, q.as_slice(), v.as_slice()).unwrap();
+        Evaluated { q, v, data }
+    }
+
+    fn ctx<'a>(&'a self, model: &'a dynamics::Model) -> tasks::TaskContext<'a> {
+        tasks::TaskContext {
+            model,
+            data: &self.data,
+            q: self.q.as_slice(),
+            v: self.v.as_slice(),
+            time: 0.0,
+        }
+    }
+}
+
 #[test]
 fn structured_cost_terms_equal_the_generic_formula() {
     // Each task's `add_to_cost` (a diagonal for the posture, sparse rank-1 rows for the others)
@@ -34,16 +61,8 @@ fn structured_cost_terms_equal_the_generic_formula() {
     let robot = biped();
     let model = &robot.model;
     let q0 = robot.standing_configuration();
-    let (q, v) = perturbed_state(&robot, &q0, 5, 0.05);
-    let mut data = Data::new(model);
-    dynamics::compute_all_terms(model, &mut data, q.as_slice(), v.as_slice()).unwrap();
-    let ctx = tasks::TaskContext {
-        model,
-        data: &data,
-        q: q.as_slice(),
-        v: v.as_slice(),
-        time: 0.0,
-    };
+    let state = Evaluated::new(&robot, &q0, 5, 0.05);
+    let ctx = state.ctx(model);
     let torso = model.frame_id(&robot.config.torso_frame).unwrap();
     let mut list: Vec<Box<dyn tasks::Task>> = vec![
         Box::new(PostureTask::new(model, q0.as_slice(), 30.0)),
@@ -110,16 +129,8 @@ fn a_posture_mask_weights_each_joints_cost_term_and_rejects_bad_masks() {
     let robot = biped();
     let model = &robot.model;
     let q0 = robot.standing_configuration();
-    let (q, v) = perturbed_state(&robot, &q0, 11, 0.05);
-    let mut data = Data::new(model);
-    dynamics::compute_all_terms(model, &mut data, q.as_slice(), v.as_slice()).unwrap();
-    let ctx = tasks::TaskContext {
-        model,
-        data: &data,
-        q: q.as_slice(),
-        v: v.as_slice(),
-        time: 0.0,
-    };
+    let state = Evaluated::new(&robot, &q0, 11, 0.05);
+    let ctx = state.ctx(model);
     let na = model.n_actuated();
     let off = model.actuated_offset();
     let mut plain = PostureTask::new(model, q0.as_slice(), 30.0);
@@ -572,16 +583,8 @@ fn a_frame_tasks_feed_forward_enters_its_desired_acceleration() {
     let robot = biped();
     let model = &robot.model;
     let q0 = robot.standing_configuration();
-    let (q, v) = perturbed_state(&robot, &q0, 9, 0.05);
-    let mut data = Data::new(model);
-    dynamics::compute_all_terms(model, &mut data, q.as_slice(), v.as_slice()).unwrap();
-    let ctx = tasks::TaskContext {
-        model,
-        data: &data,
-        q: q.as_slice(),
-        v: v.as_slice(),
-        time: 0.0,
-    };
+    let state = Evaluated::new(&robot, &q0, 9, 0.05);
+    let ctx = state.ctx(model);
     let foot = model.frame_id("l_sole").unwrap();
     let (p, theta) = (Vector3::new(0.1, 0.2, 0.05), Vector3::new(0.02, -0.03, 0.1));
     let make = || {

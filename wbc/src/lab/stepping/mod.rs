@@ -785,10 +785,14 @@ impl Stepper {
         let rotation = swing.rotation;
         let weight = self.mass * -ctrl.model().gravity.z;
         let late = t - t0 > 0.5 * duration;
-        if late && loads[foot] > 0.0 {
+        let unsensed = self
+            .steps
+            .last()
+            .is_some_and(|r| r.impact_speed_mps.is_none());
+        if late && loads[foot] > 0.0 && unsensed {
             let speed = self.sole_descent_speed(ctrl, foot);
             if let Some(r) = self.steps.last_mut() {
-                r.impact_speed_mps.get_or_insert(speed);
+                r.impact_speed_mps = Some(speed);
             }
         }
         if late && loads[foot] > self.settings.touchdown_load_share * weight {
