@@ -7,11 +7,29 @@
 
 use nalgebra::{Vector2, Vector3};
 use robots::Robot;
+use wbc::lab::stepping::{SoftLanding, StepperSettings};
 use wbc::lab::trial::{run_trial, LaterPush, Strategy, TrialOptions, TrialSummary};
 
 /// A 0.1 s push through the CoM at `angle_deg` of `ratio` times the direction's finite-push
 /// 0-step bound, from 0.5 s, judged 3 s after it ends.
 fn push(robot: &Robot, angle_deg: f64, ratio: f64, strategy: Strategy) -> TrialSummary {
+    push_with(
+        robot,
+        angle_deg,
+        ratio,
+        strategy,
+        StepperSettings::default(),
+    )
+}
+
+/// [`push`] with the stepper's `settings`.
+fn push_with(
+    robot: &Robot,
+    angle_deg: f64,
+    ratio: f64,
+    strategy: Strategy,
+    settings: StepperSettings,
+) -> TrialSummary {
     let a = angle_deg.to_radians();
     let dir = Vector2::new(a.cos(), a.sin());
     let bound = wbc::lab::bounds::standing_bounds(robot, &dir, 0.1).finite_push;
@@ -21,6 +39,7 @@ fn push(robot: &Robot, angle_deg: f64, ratio: f64, strategy: Strategy) -> TrialS
         push_start: 0.5,
         duration: 3.6,
         strategy,
+        stepper: settings,
         ..TrialOptions::default()
     };
     run_trial(robot, &opts, None).unwrap()
@@ -60,7 +79,8 @@ fn assert_one_step_recovery(robot: &Robot, s: &TrialSummary, failures: usize) {
     assert!((0.2..0.45).contains(&swing), "swing of {swing} s");
     // The sole meets the ground descending, slower than its reference's fastest descent
     // (`h max|b'| / T`, 0.49 m/s on the biped, 0.51 on Talos): a foot that lags its reference
-    // catches up on the way down (measured 0.23–0.41 m/s; #17's 0.1 m/s is not met).
+    // catches up on the way down (measured 0.19–0.38 m/s; a soft landing meets #17's 0.1 m/s,
+    // `a_soft_landing_puts_the_sole_on_its_plan_slowly`).
     let impact = st.impact_speed_mps.expect("the impact was sensed");
     assert!(
         impact > 0.0 && impact < peak_descent,
@@ -263,8 +283,9 @@ fn a_stepping_trial_records_its_footsteps() {
 fn masking_the_swinging_legs_posture_lands_the_sole_nearer_its_plan() {
     // The posture task's pull toward the standing angles is most of the swing foot's lag
     // (`StepperSettings::swing_posture_share`): keeping a tenth of it on the swinging leg's
-    // joints lands the 1.5 × forward step nearer its final plan (measured 13.0 mm → 5.1 mm;
-    // backward 5.8 → 2.8 mm), and the robot still recovers.
+    // joints lands the 1.5 × forward step nearer its final plan (measured 9.2 mm → 4.0 mm;
+    // 13.0 → 5.1 mm before the swing's horizontal window widened to 90 %), and the robot still
+    // recovers.
     let biped = Robot::builtin("biped").unwrap();
     let bound = wbc::lab::bounds::standing_bounds(&biped, &Vector2::x(), 0.1).finite_push;
     let miss = |share: f64| {
@@ -287,4 +308,60 @@ fn masking_the_swinging_legs_posture_lands_the_sole_nearer_its_plan() {
         masked < 0.6 * whole && masked < 0.006,
         "landed {masked} m from the plan with the leg's posture masked, {whole} m without"
     );
+}
+
+#[test]
+fn a_soft_landing_puts_the_sole_on_its_plan_slowly() {
+    // #17's touchdown: within 5 mm of the final planned point, at a normal speed below
+    // 0.1 m/s, on the four 1.5 × trials (biped and Talos, forward and backward) with
+    // `StepperSettings::soft_landing` at its default 0.05 m/s (measured 0.0–3.2 mm at
+    // 0.04–0.09 m/s; the default stepper misses by 7.6–11.2 mm at 0.19–0.38 m/s). Each still
+    // recovers with one step.
+    let settings = StepperSettings {
+        soft_landing: Some(SoftLanding::default()),
+        ..StepperSettings::default()
+    };
+    for name in ["biped", "talos"] {
+        let robot = Robot::builtin(name).unwrap();
+        for angle in [0.0, 180.0] {
+            let s = push_with(&robot, angle, 1.5, Strategy::Step, settings);
+            assert_eq!(s.recovered, Some(true), "{name} {angle}°: {:?}", s.recovery);
+            assert_eq!(s.steps.len(), 1, "{name} {angle}°: {:?}", s.steps);
+            let st = &s.steps[0];
+            let landed = st.landed_xy.expect("the step landed");
+            let miss = (landed[0] - st.planned_xy[0]).hypot(landed[1] - st.planned_xy[1]);
+            let impact = st.impact_speed_mps.expect("the impact was sensed");
+            assert!(
+                miss < 0.005,
+                "{name} {angle}°: landed {miss} m from the plan"
+            );
+            assert!(
+                impact > 0.0 && impact < 0.1,
+                "{name} {angle}°: touched down at {impact} m/s"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_soft_landing_out_of_range_is_refused() {
+    let biped = Robot::builtin("biped").unwrap();
+    for (speed, weight) in [
+        (0.0, 10.0),
+        (f64::NAN, 10.0),
+        (0.05, 0.5),
+        (0.05, f64::INFINITY),
+    ] {
+        let mut opts = TrialOptions {
+            strategy: Strategy::Step,
+            duration: 0.1,
+            ..TrialOptions::default()
+        };
+        opts.stepper.soft_landing = Some(SoftLanding {
+            touchdown_speed: speed,
+            weight,
+        });
+        let e = run_trial(&biped, &opts, None).expect_err("refused");
+        assert!(e.to_string().contains("soft_landing"), "{e}");
+    }
 }

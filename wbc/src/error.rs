@@ -59,6 +59,14 @@ pub enum ControlError {
         /// Length of the mask given.
         len: usize,
     },
+    /// A stepper setting outside its range (`crate::lab::stepping::StepperSettings`).
+    #[error("stepper setting '{key}' = {value} is out of its range")]
+    StepperSetting {
+        /// The setting.
+        key: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// A task whose rows do not have the model's nv columns (or whose `A` and `b` disagree).
     #[error(
         "task '{task}': rows of {rows} × {cols} with {b} targets, but the model has nv = {nv}"

@@ -54,6 +54,10 @@ pub struct BalanceArgs {
     /// feet). Default: step for a robot whose config has a `[stepping]` table, else ankle.
     #[arg(long, value_enum)]
     strategy: Option<Strategy>,
+    /// Step with a soft landing (`StepperSettings::soft_landing`): the sole meets the ground at
+    /// this speed (m/s; 0.05 without a value) on its planned point, at some cost in recovery.
+    #[arg(long, value_name = "M/S", num_args = 0..=1, default_missing_value = "0.05")]
+    soft_landing: Option<f64>,
     /// The gain K (1/s) of the controller's disturbance observer, which estimates the push from
     /// the generalised momentum and the feet's contact forces (time constant 1/K).
     #[arg(long, default_value_t = crate::estimation::DEFAULT_OBSERVER_GAIN, conflicts_with = "no_observer")]
@@ -116,6 +120,7 @@ impl BalanceArgs {
             strategy: self
                 .strategy
                 .unwrap_or_else(|| Strategy::default_for(robot)),
+            stepper: super::stepper_settings(self.soft_landing),
             ..Default::default()
         })
     }

@@ -48,6 +48,18 @@ pub enum CliError {
     Json(#[from] serde_json::Error),
 }
 
+/// The stepper's settings: the defaults, with a soft landing at `soft_landing` m/s if given
+/// (`--soft-landing`).
+fn stepper_settings(soft_landing: Option<f64>) -> crate::lab::stepping::StepperSettings {
+    crate::lab::stepping::StepperSettings {
+        soft_landing: soft_landing.map(|touchdown_speed| crate::lab::stepping::SoftLanding {
+            touchdown_speed,
+            ..Default::default()
+        }),
+        ..Default::default()
+    }
+}
+
 /// The plant of a run: `--plant FILE` if given, else the robot config's `[plant]` table (else the
 /// model's twin); `--noise` adds typical sensor noise, `--delay N` N control periods of latency.
 fn plant_config(

@@ -55,6 +55,10 @@ pub struct SweepArgs {
     /// robot whose config has a `[stepping]` table, else ankle.
     #[arg(long, value_enum)]
     strategy: Option<Strategy>,
+    /// Step with a soft landing (`StepperSettings::soft_landing`): the sole meets the ground at
+    /// this speed (m/s; 0.05 without a value) on its planned point, at some cost in recovery.
+    #[arg(long, value_name = "M/S", num_args = 0..=1, default_missing_value = "0.05")]
+    soft_landing: Option<f64>,
     /// Another sweep's `sweep.json` (e.g. the other strategy's) whose recovered curve the
     /// recovery map draws beside this one's.
     #[arg(long, value_name = "SWEEP.json")]
@@ -202,6 +206,7 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
         push_point: a.push_point,
         observer_gain: (!a.no_observer).then_some(crate::estimation::DEFAULT_OBSERVER_GAIN),
         strategy: a.strategy.unwrap_or_else(|| Strategy::default_for(&robot)),
+        stepper: super::stepper_settings(a.soft_landing),
         ..SweepOptions::default()
     };
     let t = std::time::Instant::now();

@@ -33,6 +33,7 @@ pub mod planner;
 pub mod swing;
 
 use crate::{ControlError, Controller};
+use dynamics::ReferenceFrame;
 use nalgebra::{DVector, Vector2, Vector3};
 use planner::{
     landing_point, nearest_point, predicted_capture_point, HullScratch, Landing, Soles, StanceFrame,
@@ -78,12 +79,21 @@ pub struct StepperSettings {
     /// posture whole. The posture's pull toward the standing angles is most of the swing foot's
     /// lag at the apex (on the biped's 1.5 × forward step, 17 mm low with 1, 10 mm with 0.1),
     /// not of its lag at touchdown (the CoM task's share of the trade-off).
-    /// Measured on the built-in biped and Talos (README, Stepping): 0.1 halved the landing miss
+    /// Measured on the built-in biped and Talos (README, Stepping; before the swing's
+    /// horizontal window widened to 90 %, after which 0.1 took the biped's 1.5 × forward
+    /// landing from 9.2 to 4.0 mm): 0.1 halved the landing miss
     /// of the four 1.5 × trials (13–18 mm → 3–7 mm) and raised the biped's 135° and 180° sweep
     /// results by 17 % and 6 %, but the biped's step-adjustment trial (a side push during the
     /// swing) fell; 0.15 and 0.25 cost Talos's backward sweep (1.57 → 1.48, 1.15); 0 cost the
     /// biped's backward 38 %. No share was better everywhere, so the default keeps the posture.
     pub swing_posture_share: f64,
+    /// A soft landing (`None`, the default: the time-based descent only). Measured (README,
+    /// Stepping): it brings the four 1.5 × trials' landings within 3.2 mm of the plan at
+    /// 0.04–0.09 m/s, where the default misses by 7.6–11.2 mm at 0.19–0.38 m/s, but it costs
+    /// recovery (the 8-direction sweeps forward: the biped 2.02 → 1.68 × the 0-step bound,
+    /// Talos 1.69 → 1.58): late in the swing the CoM task uses the swinging leg as a reaction
+    /// mass, and a foot held to its reference lends it less.
+    pub soft_landing: Option<SoftLanding>,
     /// Touchdown: the foot's sensed normal force exceeds this share of the robot's weight.
     pub touchdown_load_share: f64,
     /// After touchdown, the capture point is brought to the landed sole's centre at this rate
@@ -110,6 +120,7 @@ impl Default for StepperSettings {
             swing_kp: 400.0,
             swing_weight: 1.0,
             swing_posture_share: 1.0,
+            soft_landing: None,
             touchdown_load_share: 0.05,
             capture_gain: 2.0,
             capture_tolerance: 0.01,
@@ -117,6 +128,31 @@ impl Default for StepperSettings {
         }
     }
 }
+
+/// A landing that puts the sole down on its planned point at a chosen speed: over the swing's
+/// shares [`LANDING_RAMP`] the swing task's weight rises smoothly (`3u² − 2u³`) from
+/// `swing_weight` to `weight × swing_weight`, and the descent follows the approach of
+/// [`swing::Approach`] (never faster than `touchdown_speed + 20 h` at the sole's height `h`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SoftLanding {
+    /// The speed at which the sole meets the ground (m/s, > 0).
+    pub touchdown_speed: f64,
+    /// The swing task's weight at touchdown, as a multiple of `swing_weight` (≥ 1).
+    pub weight: f64,
+}
+
+impl Default for SoftLanding {
+    /// 0.05 m/s and × 10: the four 1.5 × trials land at 0.04–0.09 m/s (README, Stepping).
+    fn default() -> Self {
+        SoftLanding {
+            touchdown_speed: 0.05,
+            weight: 10.0,
+        }
+    }
+}
+
+/// The shares of the swing over which a soft landing raises the swing task's weight.
+pub const LANDING_RAMP: (f64, f64) = (0.6, 0.9);
 
 /// Step records kept without allocating (more allocate).
 const STEP_RECORDS: usize = 16;
@@ -305,7 +341,7 @@ impl Stepper {
     /// allocates nothing. A posture task named [`POSTURE_TASK`] over the actuated joints is
     /// masked during each swing (`settings.swing_posture_share` on the swinging leg) and unmasked
     /// (all ones) at touchdown: the stepper owns that task's mask. An error when the share is
-    /// outside [0, 1].
+    /// outside [0, 1], or a soft landing's speed is not > 0 or its weight not ≥ 1.
     pub fn with_settings(
         ctrl: &mut Controller,
         limits: StepLimits,
@@ -321,6 +357,20 @@ impl Stepper {
                 task: POSTURE_TASK.to_string(),
                 len: na,
             });
+        }
+        if let Some(l) = settings.soft_landing {
+            if !(l.touchdown_speed.is_finite() && l.touchdown_speed > 0.0) {
+                return Err(ControlError::StepperSetting {
+                    key: "soft_landing.touchdown_speed",
+                    value: l.touchdown_speed,
+                });
+            }
+            if !(l.weight.is_finite() && l.weight >= 1.0) {
+                return Err(ControlError::StepperSetting {
+                    key: "soft_landing.weight",
+                    value: l.weight,
+                });
+            }
         }
         let foot = |name: &str| -> Result<Foot, ControlError> {
             let c = ctrl
@@ -734,6 +784,10 @@ impl Stepper {
         ));
         let name = &self.feet[foot].swing_task;
         if ctrl.restore_task(name).is_ok() {
+            // A soft landing left its weight raised.
+            if let Some(entry) = ctrl.task_mut(name) {
+                entry.weight = self.settings.swing_weight;
+            }
             // The foot's swing task from an earlier step: held where the foot is now.
             let r = &mut self.frame_reference;
             let theta = dynamics::spatial::log3(&m.rotation);
@@ -818,10 +872,31 @@ impl Stepper {
             self.landing = Some(landing);
         }
         let dt = ctrl.settings.dt;
+        let approach = self.settings.soft_landing.map(|l| {
+            let frame = self.feet[foot].contact.frame;
+            let (model, data) = (ctrl.model(), ctrl.data());
+            let m = dynamics::kinematics::frame_placement_of(model, data, frame);
+            let v = dynamics::frame_velocity(model, data, frame, ReferenceFrame::LocalWorldAligned);
+            let kp = self.settings.swing_kp;
+            swing::Approach {
+                z: m.translation.z,
+                vz: v.linear.z,
+                touchdown_speed: l.touchdown_speed,
+                gain_ratio: kp / (2.0 * kp.sqrt()),
+            }
+        });
+        if let Some(l) = self.settings.soft_landing {
+            let (a, b) = LANDING_RAMP;
+            let u = (((t + dt - t0) / duration - a) / (b - a)).clamp(0.0, 1.0);
+            let w = self.settings.swing_weight * (1.0 + (l.weight - 1.0) * u * u * (3.0 - 2.0 * u));
+            if let Some(entry) = ctrl.task_mut(&self.feet[foot].swing_task) {
+                entry.weight = w;
+            }
+        }
         let Some(swing) = self.swing.as_mut() else {
             return Ok(());
         };
-        let (p, v, a) = swing.advance(t, dt);
+        let (p, v, a) = swing.advance(t, dt, approach);
         let theta = dynamics::spatial::log3(&swing.rotation);
         let r = &mut self.frame_reference;
         for k in 0..3 {

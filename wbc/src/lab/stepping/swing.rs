@@ -62,20 +62,52 @@ pub fn lift_profile(s: f64) -> (f64, f64, f64) {
 pub const TOUCHDOWN_DEPTH: f64 = 0.005;
 
 /// Speed at which a late foot keeps descending after its planned touchdown until the ground is
-/// sensed (m/s).
+/// sensed (m/s), without a soft landing ([`Approach`]).
 pub const SEARCH_SPEED: f64 = 0.15;
 
 /// The share of the swing at whose start the foot only rises, and at whose end it only descends:
-/// the horizontal motion runs over `s ∈ [HORIZONTAL_WINDOW, 1 − HORIZONTAL_WINDOW]`, so the sole
-/// is clear of the ground (`b(0.15) = 0.13`: 5 mm of a 4 cm lift) before it moves along it, and
-/// sets down vertically (a foot dragged along the ground slides).
-pub const HORIZONTAL_WINDOW: f64 = 0.15;
+/// the horizontal motion runs over `s ∈ [HORIZONTAL_WINDOW, 1 − HORIZONTAL_WINDOW]`. Its
+/// minimum-jerk start and end keep the sole near the vertical there all the same: at
+/// `s = 0.1` it has risen `b(0.1) = 0.047` of the lift (2 mm of 4 cm) and moved 0.2 % of the
+/// step. Measured (README, Stepping): 0.15 left the horizontal motion 70 % of the swing and
+/// asked a 0.3 m step for a peak acceleration the stance foot could not react (the foot fell
+/// 25–40 m/s² short of its reference, lagged and landed late); 0.05 gives it 90 % (peak
+/// acceleration × 0.6) and raised the biped's sweep 1.90 → 2.02 × the 0-step bound forward,
+/// 2.06 → 2.27 backward, 0.92 → 1.03 at 135°, Talos's 1.57 → 1.64 backward; 0 (moving along
+/// the ground from the first instant) made the biped's 1.5 × forward and backward trials fail.
+pub const HORIZONTAL_WINDOW: f64 = 0.05;
+
+/// The rate `k` (1/s) of the soft landing's approach: a foot that descends at
+/// [`approach_speed`] lands at the touchdown speed, `ḣ = −(v_td + k h)` (time constant 50 ms).
+pub const APPROACH_RATE: f64 = 20.0;
+
+/// The fastest descent a soft landing allows at `height` above the landing height (m/s):
+/// `v_td + k max(height, 0)` with `k` = [`APPROACH_RATE`] and `v_td` the touchdown speed.
+pub fn approach_speed(height: f64, touchdown_speed: f64) -> f64 {
+    touchdown_speed + APPROACH_RATE * height.max(0.0)
+}
+
+/// A soft landing's sensed state for [`SwingTrajectory::advance`]: the frame origin's measured
+/// height `z` and vertical speed `vz` (world), the touchdown speed (m/s), and the swing task's
+/// `kp / kd` (1/s), with which its feedback turns a position error into a velocity target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Approach {
+    /// Measured height of the frame origin (m, world).
+    pub z: f64,
+    /// Measured vertical speed of the frame origin (m/s, world).
+    pub vz: f64,
+    /// The speed at which the sole meets the ground (m/s).
+    pub touchdown_speed: f64,
+    /// The swing task's `kp / kd` (1/s).
+    pub gain_ratio: f64,
+}
 
 /// A swing foot's reference from lift-off to touchdown: the sole frame's origin moves
 /// horizontally along [`quintic_to_rest`] toward the goal within the [`HORIZONTAL_WINDOW`],
 /// vertically by `lift · b(s)` above the lift-off height (`s` the share of the swing time), and
 /// after the planned touchdown descends at [`SEARCH_SPEED`] until touchdown; its orientation is
-/// held.
+/// held. With an [`Approach`] (a soft landing) the descent is never asked to be faster than
+/// [`approach_speed`] at the foot's sensed height, and a late foot keeps to that speed.
 #[derive(Clone, Debug)]
 pub struct SwingTrajectory {
     /// Lift-off time (s).
@@ -126,8 +158,17 @@ impl SwingTrajectory {
     }
 
     /// Advances the horizontal reference by `h` to time `t + h` and returns the frame's reference
-    /// at `t + h`: position, twist `[ṗ; 0]` and its rate `[p̈; 0]` (world axes).
-    pub fn advance(&mut self, t: f64, h: f64) -> (Vector3<f64>, Vector6<f64>, Vector6<f64>) {
+    /// at `t + h`: position, twist `[ṗ; 0]` and its rate `[p̈; 0]` (world axes). Over the descent
+    /// (`s > ½`), with `approach`: when the velocity the swing task drives the foot toward,
+    /// `ż_ref + (kp/kd)(z_ref − z)`, is a faster descent than `v = approach_speed(z − z_ground)`,
+    /// the vertical reference becomes the approach itself: `z_ref = z`, `ż_ref = −v`,
+    /// `z̈_ref = −k ż` (the rate of `−v` along the sensed motion).
+    pub fn advance(
+        &mut self,
+        t: f64,
+        h: f64,
+        approach: Option<Approach>,
+    ) -> (Vector3<f64>, Vector6<f64>, Vector6<f64>) {
         let start = self.t0 + HORIZONTAL_WINDOW * self.duration;
         if t + h > start {
             let end = self.t0 + (1.0 - HORIZONTAL_WINDOW) * self.duration;
@@ -140,7 +181,7 @@ impl SwingTrajectory {
         }
         let tn = t + h;
         let s = (tn - self.t0) / self.duration;
-        let (z, vz, az) = if s <= 1.0 {
+        let (mut z, mut vz, mut az) = if s <= 1.0 {
             let (b, db, ddb) = lift_profile(s.max(0.0));
             // Over the second half, a minimum-jerk descent to TOUCHDOWN_DEPTH below the ground.
             let (m, dm, ddm) = if s > 0.5 {
@@ -167,6 +208,14 @@ impl SwingTrajectory {
                 0.0,
             )
         };
+        if let Some(a) = approach.filter(|a| s > 0.5 && a.z.is_finite() && a.vz.is_finite()) {
+            let v = approach_speed(a.z - self.ground_z, a.touchdown_speed);
+            if vz + a.gain_ratio * (z - a.z) < -v {
+                z = a.z;
+                vz = -v;
+                az = -APPROACH_RATE * a.vz;
+            }
+        }
         let [x, y] = self.horizontal;
         self.reference = Vector3::new(x.x, y.x, z);
         (
