@@ -365,3 +365,39 @@ fn a_soft_landing_out_of_range_is_refused() {
         assert!(e.to_string().contains("soft_landing"), "{e}");
     }
 }
+
+#[test]
+fn the_bipeds_stepping_sweep_keeps_its_figures_in_eight_directions() {
+    // #17's sweep regression (`wbc push-sweep --strategy step --directions 8`), each direction
+    // against the yardstick that fits it. Measured: 2.02 / 2.27 × the finite-push 0-step bound
+    // forward / backward (#17's target 2.0), 0.94 / 0.96 of the 1-step bound there, 0.97 of the
+    // (0-step) bound sideways, and on the diagonals 1.03–1.04 × the 0-step bound, 0.73–0.85 of
+    // the planar 1-step bound (0.62–0.71 of the 1-step bound along the push: #17's 0.8 is not
+    // met there).
+    let biped = Robot::builtin("biped").unwrap();
+    let opts = wbc::lab::sweep::SweepOptions {
+        directions: 8,
+        strategy: Strategy::Step,
+        ..Default::default()
+    };
+    let r = wbc::lab::sweep::run_sweep(&biped, &opts, &()).unwrap();
+    for d in &r.directions {
+        let a = d.angle_deg;
+        let one_step = d.ratio_one_step.unwrap();
+        let planar = d.ratio_one_step_planar.unwrap();
+        // Stepping never does worse than the ankle's yardstick by more than the ankle itself
+        // (0.97 of the 0-step bound in every direction).
+        assert!(d.ratio >= 0.95, "{a}°: {:.3} × the 0-step bound", d.ratio);
+        if a % 180.0 == 0.0 {
+            assert!(d.ratio >= 2.0, "{a}°: {:.3} × the 0-step bound", d.ratio);
+            assert!(one_step >= 0.9, "{a}°: {one_step:.3} of the 1-step bound");
+        } else if a % 90.0 == 0.0 {
+            assert!(one_step >= 0.95, "{a}°: {one_step:.3} of the 1-step bound");
+        } else {
+            assert!(
+                planar >= 0.7,
+                "{a}°: {planar:.3} of the planar 1-step bound"
+            );
+        }
+    }
+}
