@@ -102,57 +102,41 @@ fn assert_one_step_recovery(robot: &Robot, s: &TrialSummary, failures: usize) {
     );
 }
 
-/// The step's planned landing is inside the robot's reach (`StepLimits::ellipse_norm` ≤ 1 about
-/// the swing foot's standing place, in the stance foot's frame), and where the sole landed the
+/// The step's planned landing is inside the robot's reach (`StepLimits::ellipse_norm` ≤ 1
+/// about the swing foot's home `(0, ±w₀)` in the frame of the stance sole the landing was last
+/// planned beside, `StepRecord::stance_xy` and `stance_heading_rad`: the planner keeps it on or
+/// inside the ellipse, so only rounding separates the norm from 1), and where the sole landed the
 /// two soles do not intersect and are no closer across than `min_step_width` less the 3 cm
-/// landing tolerance of [`assert_one_step_recovery`]. The robot starts facing +x with the stance
-/// foot where it stood (it slides at most 1 cm): the stance frame is the world's, to within the
-/// stance sole's yaw during the step (a few mrad, ≈ 2 mm over a 0.4 m step: hence 1.01; measured
-/// 0.975–1.005, every step at its reach).
+/// landing tolerance of [`assert_one_step_recovery`].
 fn assert_landing_within_limits(robot: &Robot, s: &TrialSummary) {
     let limits = robot.step_limits().expect("a biped's step limits");
-    let model = &robot.model;
-    let mut data = dynamics::Data::new(model);
-    let q0 = robot.standing_configuration();
-    dynamics::update_placements(model, &mut data, q0.as_slice()).unwrap();
-    let sole = |name: &str| {
-        let c = robot
-            .config
-            .contacts
-            .iter()
-            .find(|c| c.name == name)
-            .unwrap();
-        let x = dynamics::kinematics::frame_placement_of(
-            model,
-            &data,
-            model.frame_id(&c.frame).unwrap(),
-        );
-        // The sole's centre as `Robot::step_limits` takes it: the mean of its contact points.
-        let points = c.points();
-        let centre =
-            points.iter().map(|p| x.act_point(p)).sum::<Vector3<f64>>() / points.len() as f64;
-        (centre, c.size.expect("a surface sole"))
-    };
     let st = &s.steps[0];
-    let stance_name = limits
-        .feet
+    let size = robot
+        .config
+        .contacts
         .iter()
-        .find(|f| f.as_str() != &*st.foot)
-        .unwrap();
-    let ((home, size), (stance, _)) = (sole(&st.foot), sole(stance_name));
-    let side = (home.y - stance.y).signum();
-    let d = [
-        st.planned_xy[0] - home.x,
-        (st.planned_xy[1] - home.y) * side,
-    ];
-    let norm = limits.ellipse_norm(d);
+        .find(|c| c.name == *st.foot)
+        .and_then(|c| c.size)
+        .expect("a surface sole");
+    let (c, h) = (Vector2::from(st.stance_xy), st.stance_heading_rad);
+    let (forward, left) = (
+        Vector2::new(h.cos(), h.sin()),
+        Vector2::new(-h.sin(), h.cos()),
+    );
+    let local = |p: [f64; 2]| {
+        let d = Vector2::from(p) - c;
+        (d.dot(&forward), d.dot(&left))
+    };
+    let (x, y) = local(st.planned_xy);
+    let side = y.signum();
+    let norm = limits.ellipse_norm([x, (y - side * limits.geometry.standing_width) * side]);
     assert!(
-        norm <= 1.01,
+        norm <= 1.0 + 1e-9,
         "planned landing {:?} outside the reach ({norm})",
         st.planned_xy
     );
-    let landed = st.landed_xy.unwrap();
-    let (across, along) = ((landed[1] - stance.y) * side, (landed[0] - stance.x).abs());
+    let (along, across) = local(st.landed_xy.unwrap());
+    let (along, across) = (along.abs(), across * side);
     assert!(
         across >= limits.min_step_width - 0.03,
         "the soles {across} m apart across (least {})",

@@ -58,8 +58,8 @@ impl PyStepper {
         }
     }
 
-    /// The steps taken: foot, liftoff_s, touchdown_s, planned_xy, landed_xy, impact_speed_mps
-    /// each (as in `wbc balance --json`).
+    /// The steps taken: foot, liftoff_s, touchdown_s, planned_xy, stance_xy,
+    /// stance_heading_rad, landed_xy, impact_speed_mps each (as in `wbc balance --json`).
     fn steps<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         convert::plain(py, &self.inner.steps().to_vec())
     }

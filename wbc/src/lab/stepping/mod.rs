@@ -168,6 +168,12 @@ pub struct StepRecord {
     pub touchdown_s: Option<f64>,
     /// The last planned landing point of the sole's centre (m, world).
     pub planned_xy: [f64; 2],
+    /// The stance sole's centre when the landing was last planned (m, world): the reach
+    /// ellipse of `StepLimits` is about the swing foot's home beside it.
+    pub stance_xy: [f64; 2],
+    /// The stance sole's heading then (rad, its x axis from the world's +x about +z): the
+    /// ellipse's forward axis.
+    pub stance_heading_rad: f64,
     /// Where the sole's centre landed (m, world).
     pub landed_xy: Option<[f64; 2]>,
     /// The sole centre's downward speed at the first tick the plant sensed a load on the foot in
@@ -811,6 +817,8 @@ impl Stepper {
             liftoff_s: t,
             touchdown_s: None,
             planned_xy: [c_swing.x, c_swing.y],
+            stance_xy: [stance.centre.x, stance.centre.y],
+            stance_heading_rad: stance.forward.y.atan2(stance.forward.x),
             landed_xy: None,
             impact_speed_mps: None,
         });
@@ -868,6 +876,8 @@ impl Stepper {
             if let (Some(s), Some(r)) = (self.swing.as_mut(), self.steps.last_mut()) {
                 s.goal = goal;
                 r.planned_xy = [landing.point.x, landing.point.y];
+                r.stance_xy = [landing.stance.centre.x, landing.stance.centre.y];
+                r.stance_heading_rad = landing.stance.forward.y.atan2(landing.stance.forward.x);
             }
             self.landing = Some(landing);
         }

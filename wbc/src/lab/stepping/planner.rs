@@ -98,6 +98,8 @@ pub struct Landing {
     /// The capture point's margin at touchdown inside the support the landing makes (m;
     /// negative: this step alone does not capture).
     pub margin: f64,
+    /// The stance foot's frame the landing was planned in (the reach ellipse's).
+    pub stance: StanceFrame,
 }
 
 /// Buffers for convex hulls computed every tick (no allocation once they have grown to the
@@ -222,6 +224,7 @@ pub fn landing_point(
             point,
             clipped: false,
             margin: soles.capture_margin(&point, xi_touchdown),
+            stance: *stance,
         };
     }
     let mut best = Landing {
@@ -229,6 +232,7 @@ pub fn landing_point(
         point: world(&Vector2::zeros()),
         clipped: true,
         margin: f64::NEG_INFINITY,
+        stance: *stance,
     };
     let mut best_distance = f64::INFINITY;
     for k in 0..REACH_SAMPLES {
