@@ -60,12 +60,14 @@ pub enum ControlError {
         len: usize,
     },
     /// A stepper setting outside its range (`crate::lab::stepping::StepperSettings`).
-    #[error("stepper setting '{key}' = {value} is out of its range")]
+    #[error("stepper setting '{key}' = {value}: must be {range}")]
     StepperSetting {
         /// The setting.
         key: &'static str,
         /// Its value.
         value: f64,
+        /// Its range, in words.
+        range: &'static str,
     },
     /// A task whose rows do not have the model's nv columns (or whose `A` and `b` disagree).
     #[error(

@@ -247,6 +247,30 @@ fn an_unwritable_recording_path_fails_before_the_run() {
 }
 
 #[test]
+fn a_soft_landing_speed_out_of_range_is_refused_by_name() {
+    for speed in ["0", "-0.1", "nan", "inf"] {
+        let out = wbc()
+            .args([
+                "balance",
+                "--strategy",
+                "step",
+                "--no-save",
+                "--duration",
+                "0.2",
+            ])
+            .arg(format!("--soft-landing={speed}"))
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "--soft-landing={speed} accepted");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("soft_landing.touchdown_speed") && err.contains("must be"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
 fn an_interrupted_run_leaves_a_readable_recording() {
     let rrd = tmp("interrupted.rrd");
     let child = wbc()

@@ -369,12 +369,14 @@ impl Stepper {
                 return Err(ControlError::StepperSetting {
                     key: "soft_landing.touchdown_speed",
                     value: l.touchdown_speed,
+                    range: "finite and > 0 (m/s)",
                 });
             }
             if !(l.weight.is_finite() && l.weight >= 1.0) {
                 return Err(ControlError::StepperSetting {
                     key: "soft_landing.weight",
                     value: l.weight,
+                    range: "finite and ≥ 1 (a multiple of swing_weight)",
                 });
             }
         }
