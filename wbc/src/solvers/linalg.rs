@@ -4,7 +4,7 @@
 // The kernels index rows and columns as the formulas do.
 #![allow(clippy::needless_range_loop)]
 
-use wide::f64x4;
+use wide::{f64x4, CmpEq};
 
 /// Grows `v` to at least `n` entries (allocates only when it is shorter).
 pub fn grow<T: Clone>(v: &mut Vec<T>, n: usize, value: T) {
@@ -91,9 +91,21 @@ pub fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
 /// whole row, to the bit (but for the sign of an exact zero). A dense row costs one comparison.
 pub fn envelope(a: &[f64], n: usize, first: &mut [usize]) {
     for (i, f) in first[..n].iter_mut().enumerate() {
-        let row = &a[i * n..i * n + i];
-        *f = row.iter().position(|x| *x != 0.0).unwrap_or(i) & !3;
+        let (chunks, _) = a[i * n..i * n + i].as_chunks::<4>();
+        // The first nonzero's lane-rounded index is its chunk's start; one in the tail (or
+        // none) rounds down to the tail's start, `i & !3`.
+        *f = chunks
+            .iter()
+            .position(nonzero_chunk)
+            .map_or(i & !3, |k| 4 * k);
     }
+}
+
+/// Whether a chunk of four holds an entry that is not an exact zero (NaN counts: it is not
+/// equal to zero), in one vector comparison.
+#[inline(always)]
+fn nonzero_chunk(c: &[f64; 4]) -> bool {
+    !f64x4::from(*c).cmp_eq(f64x4::ZERO).all()
 }
 
 /// The range of `v` outside which it is exactly zero, widened to [`dot`]'s lanes: the first
@@ -102,13 +114,25 @@ pub fn envelope(a: &[f64], n: usize, first: &mut [usize]) {
 /// their spans (see [`span_dot`]) is their whole dot product to the bit: what it leaves out are
 /// whole chunks of exact zeros, and the tail it keeps is the whole one's or zeros.
 pub fn span(v: &[f64]) -> (usize, usize) {
-    match v.iter().position(|x| *x != 0.0) {
-        None => (0, 0),
-        Some(lo) => {
-            let hi = v.len() - v.iter().rev().position(|x| *x != 0.0).unwrap_or(0);
-            lanes(lo, hi, v.len())
-        }
-    }
+    // Chunks of four from index 0: the lane-rounded ends of the nonzeros are the ends of the
+    // first and the last chunk that holds one (the tail is a chunk of its own, ending at the
+    // length).
+    let (chunks, tail) = v.as_chunks::<4>();
+    let tail_nonzero = tail.iter().any(|x| *x != 0.0);
+    let Some(lo) = chunks.iter().position(nonzero_chunk) else {
+        return if tail_nonzero {
+            (4 * chunks.len(), v.len())
+        } else {
+            (0, 0)
+        };
+    };
+    let hi = if tail_nonzero {
+        v.len()
+    } else {
+        // Some chunk holds a nonzero (the first one found).
+        4 * (chunks.len() - chunks.iter().rev().position(nonzero_chunk).unwrap_or(0))
+    };
+    (4 * lo, hi)
 }
 
 /// The range `lo..hi` of a vector of length `n` widened to [`dot`]'s lanes: `lo` rounded down to
@@ -366,6 +390,32 @@ mod tests {
     }
 
     #[test]
+    fn the_envelope_is_each_rows_first_nonzero_rounded_to_lanes() {
+        // Every row of 0–12 entries left of the diagonal with its one nonzero (or a NaN) at each
+        // place, and none: the definition, `position(≠ 0) or i`, rounded down to 4.
+        for n in 1..14 {
+            for at in 0..n {
+                for v in [1.0, f64::NAN, -0.0] {
+                    let mut a = vec![0.0; n * n];
+                    for i in 0..n {
+                        a[i * n + i] = 1.0;
+                        if at < i {
+                            a[i * n + at] = v;
+                        }
+                    }
+                    let mut first = vec![usize::MAX; n];
+                    envelope(&a, n, &mut first);
+                    for i in 0..n {
+                        let row = &a[i * n..i * n + i];
+                        let want = row.iter().position(|x| *x != 0.0).unwrap_or(i) & !3;
+                        assert_eq!(first[i], want, "n {n}, at {at}, row {i}, {v}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn the_envelope_skips_only_exact_zeros() {
         // A 23 × 23 matrix that is diagonal but for a dense 5 × 5 block at rows 3–7, an arrow
         // row 14 coupled to rows 9–13, and a dense last row (a level's Hessian: a posture
@@ -503,6 +553,24 @@ mod tests {
         assert_eq!(span(&v(0, 23, 23)), (0, 23));
         assert_eq!(span(&v(17, 22, 23)), (16, 23));
         assert_eq!(span(&[0.0; 7]), (0, 0));
+        // The tail's nonzeros, a NaN (not an exact zero), a negative zero (one).
+        assert_eq!(span(&[0.0, 0.0, 0.0, 0.0, 0.0, 2.0]), (4, 6));
+        assert_eq!(
+            span(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, f64::NAN]),
+            (8, 9)
+        );
+        assert_eq!(
+            span(&[0.0, 1.0, 0.0, 0.0, -0.0, 0.0, 0.0, 0.0, 0.0]),
+            (0, 4)
+        );
+        assert_eq!(span(&[0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 3.0, 0.0, 0.0]), (0, 8));
+        for len in 0..13 {
+            for at in 0..len {
+                let mut v = vec![0.0; len];
+                v[at] = 1.0;
+                assert_eq!(span(&v), lanes(at, at + 1, len), "len {len}, at {at}");
+            }
+        }
         for n in [7, 23, 24] {
             for (la, ha, lb, hb) in [(0, n, 0, n), (3, 6, 1, 5), (2, n, 0, n / 2), (1, 3, 5, 7)] {
                 let (a, b) = (v(la, ha, n), v(lb, hb, n));
