@@ -193,8 +193,9 @@ fn stepping_does_not_allocate() {
     // makes the contact again at touchdown (`Controller::restore_contact`), and the stacked
     // problem takes back the buffers of the contact sets it has seen: nothing allocates on an
     // active-set tick, the two contact switches included; a tick the active set leaves to
-    // clarabel adds clarabel's own per-solve allocation and no more (measured: 2 of 2,498 ticks
-    // go to clarabel).
+    // clarabel adds clarabel's own per-solve allocation and no more (measured: 1 of 2,498 ticks
+    // goes to clarabel, the touchdown's, on the standing contact set whose clarabel program the
+    // setup built: `Controller::solve` prepares each level's program at its first tick).
     let (n, n_clarabel, settled, unsettled, switches, switches_settled, steps) =
         stepping_allocations();
     assert_eq!(steps, 1, "one step");

@@ -353,11 +353,11 @@ fn a_soft_landing_out_of_range_is_refused() {
 #[test]
 fn the_bipeds_stepping_sweep_keeps_its_figures_in_eight_directions() {
     // #17's sweep regression (`wbc push-sweep --strategy step --directions 8`), each direction
-    // against the yardstick that fits it. Measured: 2.02 / 2.27 × the finite-push 0-step bound
-    // forward / backward (#17's target 2.0), 0.94 / 0.96 of the 1-step bound there, 0.97 of the
-    // (0-step) bound sideways, and on the diagonals 1.03–1.04 × the 0-step bound, 0.73–0.85 of
-    // the planar 1-step bound (0.62–0.71 of the 1-step bound along the push: #17's 0.8 is not
-    // met there).
+    // against the yardstick that fits it. Measured: 2.07 / 2.25 × the finite-push 0-step bound
+    // forward / backward (#17's target 2.0), 0.97 / 0.95 of the 1-step bound there, 0.97 of the
+    // (0-step) bound sideways, and on the diagonals 1.07–1.20 × the 0-step bound, 0.85–0.87 of
+    // the planar 1-step bound (0.73 of the 1-step bound along the push, which a diagonal step
+    // cannot reach: README, Stepping). #17's 0.8 holds against the fitting bound everywhere.
     let biped = Robot::builtin("biped").unwrap();
     let opts = wbc::lab::sweep::SweepOptions {
         directions: 8,
@@ -379,7 +379,7 @@ fn the_bipeds_stepping_sweep_keeps_its_figures_in_eight_directions() {
             assert!(one_step >= 0.95, "{a}°: {one_step:.3} of the 1-step bound");
         } else {
             assert!(
-                planar >= 0.7,
+                planar >= 0.8,
                 "{a}°: {planar:.3} of the planar 1-step bound"
             );
         }

@@ -249,6 +249,10 @@ pub struct Controller {
     formulation: InverseDynamics,
     /// One active set per priority level (its guess is that level's last active set).
     active_sets: Vec<ActiveSet>,
+    /// Levels whose clarabel program of the shape they had at their first tick is built (the
+    /// setup of `solvers::conic`'s cache: a fallback to clarabel on that shape later, e.g. the
+    /// standing contact set given back at a step's touchdown, builds nothing).
+    conic_prepared: usize,
     /// The relaxed problem's active set (its guess kept from the last relaxed tick).
     relaxed_set: ActiveSet,
     conic: ConicSolver,
@@ -286,6 +290,7 @@ impl Controller {
             data: Data::new(&model),
             formulation: InverseDynamics::new(&model),
             active_sets: vec![ActiveSet::default()],
+            conic_prepared: 0,
             relaxed_set: ActiveSet::default(),
             conic: ConicSolver::new(settings.solver),
             settings,
@@ -444,7 +449,8 @@ impl Controller {
 
     /// Makes a broken contact again by name, without allocating: holding `reference` (world
     /// position and rotation of its frame; `None`: where the frame is at the next tick), its
-    /// force bounds ramping up from zero over `ramp_time` (at once when `ramp_time ≤ 0`).
+    /// force bounds ramping up from zero over `ramp_time` (at once when `ramp_time ≤ 0`), at the
+    /// place among [`Controller::contacts`] it had when broken.
     /// A contact broken with [`Controller::remove_contact`] is kept for this (the last
     /// [`crate::formulation::MAX_PARKED`]).
     pub fn restore_contact(
@@ -588,6 +594,12 @@ impl Controller {
         let mut unchecked = false;
         for level in 0..levels {
             self.formulation.prepare_level(level, eps);
+            if self.conic_prepared <= level {
+                // Setup (a level's first tick): its program of this shape. A setup error is
+                // met again, and reported, by the solve that needs the program.
+                let _ = self.conic.prepare(&self.model, self.formulation.problem());
+                self.conic_prepared = level + 1;
+            }
             if by_active_set && self.solve_level_by_active_set(level, stats) {
                 unchecked = true;
                 continue;

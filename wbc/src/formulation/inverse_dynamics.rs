@@ -31,7 +31,9 @@ pub struct InverseDynamics {
     contacts: Vec<Contact>,
     /// Removed tasks and broken contacts, kept so that restoring one allocates nothing.
     parked_tasks: Vec<TaskEntry>,
-    parked_contacts: Vec<Contact>,
+    /// Contacts broken, each with the place it had in `contacts` (a restored contact takes it
+    /// back: the contact set, and so the problem's shape, is the one it was before the break).
+    parked_contacts: Vec<(Contact, usize)>,
     actuation: ActuationBounds,
     level_optimum: [f64; MAX_LEVELS],
     /// Each level's solution q̈* (filled by [`InverseDynamics::record_optimum`]).
@@ -211,7 +213,10 @@ impl InverseDynamics {
 
     /// Makes a broken contact again by name ([`Contact::remake`]: holding `reference`, or the
     /// frame's placement at the next tick when `None`; its force bounds ramping up over
-    /// `ramp_time`), without allocating.
+    /// `ramp_time`), without allocating, at the place among the contacts it had when broken: a
+    /// step's touchdown gives back the contact set of before its lift-off, in the same order,
+    /// so that the problem has the shape it had (and clarabel's program of that shape, if one
+    /// was built, serves it: `solvers::conic`'s cache is by shape).
     pub fn restore_contact(
         &mut self,
         name: &str,
@@ -227,20 +232,23 @@ impl InverseDynamics {
         let i = self
             .parked_contacts
             .iter()
-            .position(|c| c.name == name)
+            .position(|(c, _)| c.name == name)
             .ok_or_else(|| ControlError::UnknownName(name.into()))?;
-        let mut contact = self.parked_contacts.swap_remove(i);
+        let (mut contact, at) = self.parked_contacts.swap_remove(i);
         contact.remake(reference, ramp_time);
-        self.contacts.push(contact);
+        self.contacts.insert(at.min(self.contacts.len()), contact);
         Ok(())
     }
 
     /// Removes contact i and keeps it for [`InverseDynamics::restore_contact`].
     fn break_contact(&mut self, i: usize) {
         let name = &self.contacts[i].name;
-        let kept = self.parked_contacts.iter().position(|c| &c.name == name);
+        let kept = self
+            .parked_contacts
+            .iter()
+            .position(|(c, _)| &c.name == name);
         let contact = self.contacts.remove(i);
-        park(&mut self.parked_contacts, contact, kept);
+        park(&mut self.parked_contacts, (contact, i), kept);
     }
 
     /// The external generalised force `τ_ext` (nv) the dynamics rows account for from the next

@@ -88,10 +88,10 @@ pub struct StepperSettings {
     /// biped's backward 38 %. No share was better everywhere, so the default keeps the posture.
     pub swing_posture_share: f64,
     /// A soft landing (`None`, the default: the time-based descent only). Measured (README,
-    /// Stepping): it brings the four 1.5 × trials' landings within 3.2 mm of the plan at
-    /// 0.04–0.09 m/s, where the default misses by 7.6–11.2 mm at 0.19–0.38 m/s, but it costs
-    /// recovery (the 8-direction sweeps forward: the biped 2.02 → 1.68 × the 0-step bound,
-    /// Talos 1.69 → 1.58): late in the swing the CoM task uses the swinging leg as a reaction
+    /// Stepping): it brings the four 1.5 × trials' landings within 3.5 mm of the plan at
+    /// 0.04–0.09 m/s, where the default misses by 7.9–11.1 mm at 0.19–0.38 m/s, but it costs
+    /// recovery (the 8-direction sweeps forward: the biped 2.07 → 1.66 × the 0-step bound,
+    /// Talos 1.70 → 1.58): late in the swing the CoM task uses the swinging leg as a reaction
     /// mass, and a foot held to its reference lends it less.
     pub soft_landing: Option<SoftLanding>,
     /// Touchdown: the foot's sensed normal force exceeds this share of the robot's weight.

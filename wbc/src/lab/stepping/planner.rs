@@ -234,22 +234,40 @@ pub fn landing_point(
         margin: f64::NEG_INFINITY,
         stance: *stance,
     };
+    // The largest margin; among equal ones (within 1 mm) the nearest to the wanted point.
     let mut best_distance = f64::INFINITY;
-    for k in 0..REACH_SAMPLES {
-        let t = std::f64::consts::TAU * k as f64 / REACH_SAMPLES as f64;
+    let mut best_t = 0.0;
+    let step = std::f64::consts::TAU / REACH_SAMPLES as f64;
+    let mut consider = |t: f64, best: &mut Landing, best_distance: &mut f64, best_t: &mut f64| {
         let point = world(&reach_point(limits, side, t));
         let margin = soles.capture_margin(&point, xi_touchdown);
         let distance = (point - wanted).norm();
-        // The largest margin; among equal ones (within 1 mm) the nearest to the wanted point.
-        if margin > best.margin + 1e-3 || (margin > best.margin - 1e-3 && distance < best_distance)
+        if margin > best.margin + 1e-3 || (margin > best.margin - 1e-3 && distance < *best_distance)
         {
             best.point = point;
             best.margin = best.margin.max(margin);
-            best_distance = distance;
+            *best_distance = distance;
+            *best_t = t;
+        }
+    };
+    for k in 0..REACH_SAMPLES {
+        consider(step * k as f64, &mut best, &mut best_distance, &mut best_t);
+    }
+    // The samples' neighbourhood of the best one, [`REACH_REFINE`] times finer: the landing
+    // moves along the boundary in steps of a few millimetres as the capture point moves, not
+    // from sample to sample (2–4 cm apart on a humanoid's reach).
+    let t0 = best_t;
+    for k in 1..REACH_REFINE {
+        let dt = step * k as f64 / REACH_REFINE as f64;
+        for t in [t0 - dt, t0 + dt] {
+            consider(t, &mut best, &mut best_distance, &mut best_t);
         }
     }
     best
 }
+
+/// How much finer [`landing_point`] samples the reach boundary about its best coarse sample.
+pub const REACH_REFINE: usize = 8;
 
 #[cfg(test)]
 mod tests {
@@ -355,6 +373,40 @@ mod tests {
     }
 
     #[test]
+    fn out_of_reach_the_landing_moves_in_small_steps_as_the_capture_point_moves() {
+        // A capture point running back and out past the reach (the biped's 135° push, in the
+        // stance frame of its right foot), 1 mm a tick: the landing follows it along the
+        // boundary in steps of at most half the coarse samples' spacing (measured: 1.9 cm, where
+        // the coarse search alone jumps 3.8 cm, a whole sample), so that a plan re-made every
+        // tick of the swing does not jerk the foot from sample to sample.
+        let l = limits();
+        let (stance, shape, corners) = right_stance();
+        let mut scratch = HullScratch::default();
+        let mut soles = Soles {
+            stance: &corners,
+            swing: &shape,
+            scratch: &mut scratch,
+        };
+        let coarse = std::f64::consts::TAU / REACH_SAMPLES as f64 * l.max_step_length;
+        let mut last: Option<Vector2<f64>> = None;
+        let mut largest: f64 = 0.0;
+        for k in 0..120 {
+            let s = k as f64 * 1e-3;
+            let xi = Vector2::new(-0.10 - s, 0.30 + 0.5 * s);
+            let x = landing_point(&l, &stance, 1.0, &xi, 0.09, &mut soles);
+            assert!(x.clipped, "{x:?}");
+            if let Some(p) = last {
+                largest = largest.max((x.point - p).norm());
+            }
+            last = Some(x.point);
+        }
+        assert!(
+            largest < 0.6 * coarse,
+            "{largest} against samples {coarse} apart"
+        );
+    }
+
+    #[test]
     fn the_swing_foot_never_crosses_the_stance_foot() {
         let l = limits();
         let (stance, shape, corners) = right_stance();
@@ -368,11 +420,12 @@ mod tests {
         // keeps its standing width.
         let x = landing_point(&l, &stance, 1.0, &Vector2::new(0.0, -0.5), 0.0, &mut soles);
         assert!(stance.local(&x.point).y >= l.min_step_width - 1e-12);
-        // Backward and a little inward: the whole length goes back, the width stays.
+        // Backward and a little inward: the whole length goes back (to the refined search's
+        // resolution), the width no narrower than the minimum.
         let back = landing_point(&l, &stance, 1.0, &Vector2::new(-1.0, 0.05), 0.0, &mut soles);
-        assert!(
-            (back.point - Vector2::new(-l.max_step_length, 0.1)).norm() < 1e-9,
-            "{back:?}"
-        );
+        let local = stance.local(&back.point);
+        assert!((local.x + l.max_step_length).abs() < 1e-3, "{back:?}");
+        assert!(local.y >= l.min_step_width - 1e-12, "{back:?}");
+        assert!(local.y <= l.geometry.standing_width + 1e-12, "{back:?}");
     }
 }

@@ -311,19 +311,24 @@ impl ActiveSet {
         }
     }
 
-    /// `τ = (M q̈ + h − J_cᵀ F)_a`.
+    /// `τ = (M q̈ + h − J_cᵀ F)_a`: each joint's `h_k + M_k q̈`, then each point's
+    /// `J_p,kᵀ f_p` subtracted in the points' order (its Jacobian's column k, three contiguous
+    /// entries).
     pub(super) fn compute_tau(&mut self, d: DecisionLayout, stack: &StackedProblem) {
-        let nv = d.nv;
+        let (nv, na, offset) = (d.nv, d.na, d.actuated_offset);
         let y = &self.y;
-        for i in 0..d.na {
-            let k = d.actuated_offset + i;
+        let tau = &mut self.tau[..na];
+        for (i, t) in tau.iter_mut().enumerate() {
+            let k = offset + i;
             // Row k of M is its column k (M is symmetric), contiguous.
-            let mut t = stack.nle[k] + dot(stack.mass_matrix.column(k).as_slice(), &y[..nv]);
-            for (p, jp) in stack.point_jacobians.iter().enumerate() {
-                let f = &y[nv + 3 * p..nv + 3 * p + 3];
-                t -= jp[(0, k)] * f[0] + jp[(1, k)] * f[1] + jp[(2, k)] * f[2];
+            *t = stack.nle[k] + dot(stack.mass_matrix.column(k).as_slice(), &y[..nv]);
+        }
+        for (p, jp) in stack.point_jacobians.iter().enumerate() {
+            let f = &y[nv + 3 * p..nv + 3 * p + 3];
+            let (columns, _) = jp.as_slice()[3 * offset..3 * nv].as_chunks::<3>();
+            for (t, j) in tau.iter_mut().zip(columns) {
+                *t -= j[0] * f[0] + j[1] * f[1] + j[2] * f[2];
             }
-            self.tau[i] = t;
         }
     }
 }

@@ -203,6 +203,14 @@ impl ConicSolver {
         self.cache.len() - 1
     }
 
+    /// Builds the program of this problem's shape and its clarabel solver unless they are cached
+    /// (setup: a later solve of the shape then allocates only clarabel's own per-solve
+    /// allocation). An error is clarabel's setup's, which the first solve would meet again.
+    pub fn prepare(&mut self, model: &Model, st: &StackedProblem) -> Result<(), SolveError> {
+        let i = self.program(model, st);
+        self.cache[i].1.prepare(model, st, &self.deadline)
+    }
+
     /// Number of programs built and kept.
     pub fn cached_programs(&self) -> usize {
         self.cache.len()

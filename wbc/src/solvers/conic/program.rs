@@ -164,14 +164,15 @@ impl ConicProgram {
         }
     }
 
-    /// Writes this tick's values and solves; the first call builds the solver (symbolic
-    /// analysis), later calls only update values.
-    pub fn solve(
+    /// Writes this problem's values, and builds the solver (clarabel's symbolic analysis and
+    /// workspaces) if it is not built yet: the setup a later [`ConicProgram::solve`] of the same
+    /// shape then does not repeat.
+    pub fn prepare(
         &mut self,
         model: &Model,
         st: &StackedProblem,
         deadline: &Deadline,
-    ) -> Result<ConicInfo, SolveError> {
+    ) -> Result<(), SolveError> {
         let mut values = ValueSink {
             a: &mut self.a,
             b: &mut self.b,
@@ -211,6 +212,18 @@ impl ConicProgram {
                 self.solver = Some(s);
             }
         }
+        Ok(())
+    }
+
+    /// Writes this tick's values and solves; the first call (unless [`ConicProgram::prepare`]
+    /// came first) builds the solver (symbolic analysis), later calls only update values.
+    pub fn solve(
+        &mut self,
+        model: &Model,
+        st: &StackedProblem,
+        deadline: &Deadline,
+    ) -> Result<ConicInfo, SolveError> {
+        self.prepare(model, st, deadline)?;
         let s = self.solver.as_mut().expect("built above");
         s.solve();
         let sol = &s.solution;
