@@ -820,7 +820,7 @@ impl Stepper {
             touchdown_s: None,
             planned_xy: [c_swing.x, c_swing.y],
             stance_xy: [stance.centre.x, stance.centre.y],
-            stance_heading_rad: stance.forward.y.atan2(stance.forward.x),
+            stance_heading_rad: stance.heading(),
             landed_xy: None,
             impact_speed_mps: None,
         });
@@ -879,7 +879,7 @@ impl Stepper {
                 s.goal = goal;
                 r.planned_xy = [landing.point.x, landing.point.y];
                 r.stance_xy = [landing.stance.centre.x, landing.stance.centre.y];
-                r.stance_heading_rad = landing.stance.forward.y.atan2(landing.stance.forward.x);
+                r.stance_heading_rad = landing.stance.heading();
             }
             self.landing = Some(landing);
         }

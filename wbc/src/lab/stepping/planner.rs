@@ -83,6 +83,11 @@ impl StanceFrame {
     pub fn world(&self, l: &Vector2<f64>) -> Vector2<f64> {
         self.centre + self.forward * l.x + self.left() * l.y
     }
+
+    /// The forward axis's heading (rad, from the world's +x about +z).
+    pub fn heading(&self) -> f64 {
+        self.forward.y.atan2(self.forward.x)
+    }
 }
 
 /// A planned landing point of the swing sole's centre.
@@ -227,6 +232,7 @@ pub fn landing_point(
             stance: *stance,
         };
     }
+    // The largest margin; among equal ones (within 1 mm) the nearest to the wanted point.
     let mut best = Landing {
         wanted,
         point: world(&Vector2::zeros()),
@@ -234,34 +240,33 @@ pub fn landing_point(
         margin: f64::NEG_INFINITY,
         stance: *stance,
     };
-    // The largest margin; among equal ones (within 1 mm) the nearest to the wanted point.
-    let mut best_distance = f64::INFINITY;
-    let mut best_t = 0.0;
-    let step = std::f64::consts::TAU / REACH_SAMPLES as f64;
-    let mut consider = |t: f64, best: &mut Landing, best_distance: &mut f64, best_t: &mut f64| {
+    let (mut best_distance, mut best_t) = (f64::INFINITY, 0.0);
+    // Considers the boundary point at parameter t; returns the best parameter so far.
+    let mut consider = |t: f64| {
         let point = world(&reach_point(limits, side, t));
         let margin = soles.capture_margin(&point, xi_touchdown);
         let distance = (point - wanted).norm();
-        if margin > best.margin + 1e-3 || (margin > best.margin - 1e-3 && distance < *best_distance)
+        if margin > best.margin + 1e-3 || (margin > best.margin - 1e-3 && distance < best_distance)
         {
             best.point = point;
             best.margin = best.margin.max(margin);
-            *best_distance = distance;
-            *best_t = t;
+            best_distance = distance;
+            best_t = t;
         }
+        best_t
     };
+    let step = std::f64::consts::TAU / REACH_SAMPLES as f64;
+    let mut t0 = 0.0;
     for k in 0..REACH_SAMPLES {
-        consider(step * k as f64, &mut best, &mut best_distance, &mut best_t);
+        t0 = consider(step * k as f64);
     }
     // The samples' neighbourhood of the best one, [`REACH_REFINE`] times finer: the landing
     // moves along the boundary in steps of a few millimetres as the capture point moves, not
     // from sample to sample (2–4 cm apart on a humanoid's reach).
-    let t0 = best_t;
     for k in 1..REACH_REFINE {
         let dt = step * k as f64 / REACH_REFINE as f64;
-        for t in [t0 - dt, t0 + dt] {
-            consider(t, &mut best, &mut best_distance, &mut best_t);
-        }
+        consider(t0 - dt);
+        consider(t0 + dt);
     }
     best
 }
@@ -280,12 +285,38 @@ mod tests {
             .to_vec()
     }
 
-    /// The right foot standing at (0, −0.1), the left one swinging: the stance frame, the swing
-    /// sole's shape and the stance sole's corners.
-    fn right_stance() -> (StanceFrame, Vec<Vector2<f64>>, Vec<Vector2<f64>>) {
-        let stance = StanceFrame::new(Vector3::new(0.0, -0.1, 0.0), Vector3::x());
-        let corners = sole().iter().map(|p| p + stance.centre).collect();
-        (stance, sole(), corners)
+    /// The right foot standing at (0, −0.1), the left one swinging, with [`limits`]: the stance
+    /// frame, the swing sole's shape, the stance sole's corners and the hulls' scratch.
+    struct RightStance {
+        limits: StepLimits,
+        stance: StanceFrame,
+        shape: Vec<Vector2<f64>>,
+        corners: Vec<Vector2<f64>>,
+        scratch: HullScratch,
+    }
+
+    impl RightStance {
+        fn new() -> Self {
+            let stance = StanceFrame::new(Vector3::new(0.0, -0.1, 0.0), Vector3::x());
+            let corners = sole().iter().map(|p| p + stance.centre).collect();
+            RightStance {
+                limits: limits(),
+                stance,
+                shape: sole(),
+                corners,
+                scratch: HullScratch::default(),
+            }
+        }
+
+        /// The limits, the stance frame and the soles [`landing_point`] takes.
+        fn split(&mut self) -> (&StepLimits, &StanceFrame, Soles<'_>) {
+            let soles = Soles {
+                stance: &self.corners,
+                swing: &self.shape,
+                scratch: &mut self.scratch,
+            };
+            (&self.limits, &self.stance, soles)
+        }
     }
 
     fn limits() -> StepLimits {
@@ -313,23 +344,17 @@ mod tests {
 
     #[test]
     fn a_reachable_landing_is_kept_and_a_far_one_goes_to_the_reach_boundary() {
-        let l = limits();
-        let (stance, shape, corners) = right_stance();
-        let mut scratch = HullScratch::default();
-        let mut soles = Soles {
-            stance: &corners,
-            swing: &shape,
-            scratch: &mut scratch,
-        };
-        let near = landing_point(&l, &stance, 1.0, &Vector2::new(0.1, 0.1), 0.0, &mut soles);
+        let mut fixture = RightStance::new();
+        let (l, stance, mut soles) = fixture.split();
+        let near = landing_point(l, stance, 1.0, &Vector2::new(0.1, 0.1), 0.0, &mut soles);
         assert!(!near.clipped && (near.point - Vector2::new(0.1, 0.1)).norm() < 1e-12);
         assert!(near.margin > 0.0);
         // Far forward: the full step length ahead of home (the boundary sample on the axis).
-        let far = landing_point(&l, &stance, 1.0, &Vector2::new(2.0, 0.1), 0.0, &mut soles);
+        let far = landing_point(l, stance, 1.0, &Vector2::new(2.0, 0.1), 0.0, &mut soles);
         assert!(far.clipped && far.margin < 0.0);
         assert!((far.point - Vector2::new(l.max_step_length, 0.1)).norm() < 1e-12);
         // Every landing is reachable: on or inside the ellipse.
-        let diag = landing_point(&l, &stance, 1.0, &Vector2::new(0.6, 0.7), 0.0, &mut soles);
+        let diag = landing_point(l, stance, 1.0, &Vector2::new(0.6, 0.7), 0.0, &mut soles);
         let d = diag.point - Vector2::new(0.0, 0.1);
         let room = l.max_step_width - l.geometry.standing_width;
         assert!((d.x / l.max_step_length).powi(2) + (d.y / room).powi(2) <= 1.0 + 1e-9);
@@ -339,16 +364,10 @@ mod tests {
     fn out_of_reach_the_landing_captures_with_the_largest_margin() {
         // Diagonal: radial scaling toward the wanted point would leave the capture point
         // outside; the chosen boundary point holds it with a margin no sample beats.
-        let l = limits();
-        let (stance, shape, corners) = right_stance();
-        let mut scratch = HullScratch::default();
-        let mut soles = Soles {
-            stance: &corners,
-            swing: &shape,
-            scratch: &mut scratch,
-        };
+        let mut fixture = RightStance::new();
+        let (l, stance, mut soles) = fixture.split();
         let xi = Vector2::new(0.3, 0.3);
-        let x = landing_point(&l, &stance, 1.0, &xi, 0.03, &mut soles);
+        let x = landing_point(l, stance, 1.0, &xi, 0.03, &mut soles);
         assert!(x.clipped && x.margin > 0.0, "{x:?}");
         let room = l.max_step_width - l.geometry.standing_width;
         // Radial scaling of the wanted step onto the ellipse does worse.
@@ -379,21 +398,15 @@ mod tests {
         // boundary in steps of at most half the coarse samples' spacing (measured: 1.9 cm, where
         // the coarse search alone jumps 3.8 cm, a whole sample), so that a plan re-made every
         // tick of the swing does not jerk the foot from sample to sample.
-        let l = limits();
-        let (stance, shape, corners) = right_stance();
-        let mut scratch = HullScratch::default();
-        let mut soles = Soles {
-            stance: &corners,
-            swing: &shape,
-            scratch: &mut scratch,
-        };
+        let mut fixture = RightStance::new();
+        let (l, stance, mut soles) = fixture.split();
         let coarse = std::f64::consts::TAU / REACH_SAMPLES as f64 * l.max_step_length;
         let mut last: Option<Vector2<f64>> = None;
         let mut largest: f64 = 0.0;
         for k in 0..120 {
             let s = k as f64 * 1e-3;
             let xi = Vector2::new(-0.10 - s, 0.30 + 0.5 * s);
-            let x = landing_point(&l, &stance, 1.0, &xi, 0.09, &mut soles);
+            let x = landing_point(l, stance, 1.0, &xi, 0.09, &mut soles);
             assert!(x.clipped, "{x:?}");
             if let Some(p) = last {
                 largest = largest.max((x.point - p).norm());
@@ -408,21 +421,15 @@ mod tests {
 
     #[test]
     fn the_swing_foot_never_crosses_the_stance_foot() {
-        let l = limits();
-        let (stance, shape, corners) = right_stance();
-        let mut scratch = HullScratch::default();
-        let mut soles = Soles {
-            stance: &corners,
-            swing: &shape,
-            scratch: &mut scratch,
-        };
+        let mut fixture = RightStance::new();
+        let (l, stance, mut soles) = fixture.split();
         // The capture point to the right of the right (stance) foot, the left foot swinging: it
         // keeps its standing width.
-        let x = landing_point(&l, &stance, 1.0, &Vector2::new(0.0, -0.5), 0.0, &mut soles);
+        let x = landing_point(l, stance, 1.0, &Vector2::new(0.0, -0.5), 0.0, &mut soles);
         assert!(stance.local(&x.point).y >= l.min_step_width - 1e-12);
         // Backward and a little inward: the whole length goes back (to the refined search's
         // resolution), the width no narrower than the minimum.
-        let back = landing_point(&l, &stance, 1.0, &Vector2::new(-1.0, 0.05), 0.0, &mut soles);
+        let back = landing_point(l, stance, 1.0, &Vector2::new(-1.0, 0.05), 0.0, &mut soles);
         let local = stance.local(&back.point);
         assert!((local.x + l.max_step_length).abs() < 1e-3, "{back:?}");
         assert!(local.y >= l.min_step_width - 1e-12, "{back:?}");
