@@ -691,3 +691,67 @@ fn a_fixed_base_arm_s_hierarchies_by_the_active_set_equal_clarabel_s() {
         tally.check(&format!("panda, {levels} levels"), 0.65);
     }
 }
+
+/// Each priority level's share of the tick (`Stats::level_us`) is timed where the tick spends
+/// it: along a push recovery with three strict levels on the biped, every level reached has a
+/// positive time, the unused fourth entry stays zero, and the levels together are inside the
+/// tick (`assemble_us + solve_us`, the whole `Controller::step`). With the default single level,
+/// only the first entry is set.
+#[test]
+fn each_level_s_time_is_part_of_its_tick() {
+    let robot = Robot::builtin("biped").unwrap();
+    let states = wbc::lab::states::push_trial_states(&robot, 120.0, 400).unwrap();
+    for levels in [3, 1] {
+        let mut c = fast(&robot);
+        wbc::lab::tick_bench::split_into_levels(&mut c, levels).unwrap();
+        for (q, v) in &states {
+            let s = c.step(q.as_slice(), v.as_slice()).unwrap().stats;
+            let (reached, rest) = s.level_us.split_at(levels);
+            assert!(reached.iter().all(|&t| t > 0.0), "{levels} levels: {s:?}");
+            assert!(rest.iter().all(|&t| t == 0.0), "{levels} levels: {s:?}");
+            let total = s.assemble_us + s.solve_us;
+            let levels_us: f64 = s.level_us.iter().sum();
+            assert!(levels_us <= total, "{levels_us} µs of a {total} µs tick");
+        }
+    }
+}
+
+/// A recording of a controller with strict levels carries each level's time
+/// (`plots/qp/level_time_us`, one row per logged tick); a single-level one only its series
+/// names.
+#[test]
+fn a_recording_of_a_hierarchy_plots_each_level_s_time() {
+    let robot = Robot::builtin("biped").unwrap();
+    let states = wbc::lab::states::push_trial_states(&robot, 120.0, 30).unwrap();
+    let dir = std::env::temp_dir().join(format!("wbc-levels-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for levels in [3, 1] {
+        let path = dir.join(format!("levels{levels}.rrd"));
+        let path = path.to_string_lossy();
+        let mut rec = wbc::record::Recorder::create(&path, &robot.model, &robot.urdf_text).unwrap();
+        let mut c = fast(&robot);
+        wbc::lab::tick_bench::split_into_levels(&mut c, levels).unwrap();
+        for (k, (q, v)) in states.iter().enumerate() {
+            c.step(q.as_slice(), v.as_slice()).unwrap();
+            rec.log_tick(&wbc::record::TickFrame::of_controller(
+                k,
+                k as f64 * 1e-3,
+                &c,
+            ));
+        }
+        rec.flush().unwrap();
+        drop(rec);
+        let rows = wbc::record::readback::entity_rows(&path).unwrap();
+        let n = |e: &str| rows.get(e).copied().unwrap_or(0);
+        // One row of series names at the start, then one per tick with values (as the tick's
+        // solve and assembly times have).
+        assert_eq!(n("/plots/qp/time_us"), states.len() + 1, "{rows:?}");
+        let expected = if levels > 1 { states.len() + 1 } else { 1 };
+        assert_eq!(
+            n("/plots/qp/level_time_us"),
+            expected,
+            "{levels} levels: {rows:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

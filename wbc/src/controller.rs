@@ -129,7 +129,15 @@ pub struct Stats {
     pub joint_bound_conflicts: u32,
     /// The slacks of a relaxed solve (zero unless [`Status::Relaxed`]).
     pub relaxed: Relaxed,
+    /// Each priority level's share of the tick (µs): its problem prepared from the computed
+    /// tasks (`InverseDynamics::prepare_level`: H, g and its rows) and solved, by its active set
+    /// and, when that did not settle, by clarabel. Entry k is level k; the levels from
+    /// [`TIMED_LEVELS`] − 1 on add into the last entry. Zero for a level the tick did not reach.
+    pub level_us: [f64; TIMED_LEVELS],
 }
+
+/// Levels timed one by one in [`Stats::level_us`].
+pub const TIMED_LEVELS: usize = 4;
 
 impl Stats {
     fn record(&mut self, r: &SolveReport) {
@@ -575,7 +583,6 @@ impl Controller {
     /// level's solution is copied into the command's buffers, so when level k ≥ 1 fails they hold
     /// levels 0..k's solution.
     fn solve(&mut self, stats: &mut Stats) -> Outcome {
-        let eps = self.settings.qdd_regularization;
         let levels = self.formulation.n_levels();
         if self.active_sets.len() < levels {
             // Setup: a new priority level (not a real-time tick's work).
@@ -593,24 +600,17 @@ impl Controller {
         // every row waits until its solution becomes the command (`ActiveSet::solve`).
         let mut unchecked = false;
         for level in 0..levels {
-            self.formulation.prepare_level(level, eps);
-            if self.conic_prepared <= level {
-                // Setup (a level's first tick): its program of this shape. A setup error is
-                // met again, and reported, by the solve that needs the program.
-                let _ = self.conic.prepare(&self.model, self.formulation.problem());
-                self.conic_prepared = level + 1;
-            }
-            if by_active_set && self.solve_level_by_active_set(level, stats) {
-                unchecked = true;
-                continue;
-            }
-            by_active_set = false;
-            match self.solve_level_by_clarabel(level, stats) {
-                Ok(level_exact) => {
+            let started = Instant::now();
+            let solved = self.solve_one_level(level, by_active_set, stats);
+            stats.level_us[level.min(TIMED_LEVELS - 1)] += started.elapsed().as_secs_f64() * 1e6;
+            match solved {
+                LevelOutcome::ActiveSet => unchecked = true,
+                LevelOutcome::Clarabel(level_exact) => {
+                    by_active_set = false;
                     exact &= level_exact;
                     unchecked = false;
                 }
-                Err(e) => {
+                LevelOutcome::Failed(e) => {
                     // The command holds level − 1's solution; this level's rows include all of
                     // that level's (its own task rows at their value).
                     let kept_violates = unchecked
@@ -628,6 +628,31 @@ impl Controller {
             }
         }
         Outcome::Solved { exact }
+    }
+
+    /// Level `level` prepared and solved: by its active set when `by_active_set` and it
+    /// settles, else by clarabel.
+    fn solve_one_level(
+        &mut self,
+        level: usize,
+        by_active_set: bool,
+        stats: &mut Stats,
+    ) -> LevelOutcome {
+        let eps = self.settings.qdd_regularization;
+        self.formulation.prepare_level(level, eps);
+        if self.conic_prepared <= level {
+            // Setup (a level's first tick): its program of this shape. A setup error is
+            // met again, and reported, by the solve that needs the program.
+            let _ = self.conic.prepare(&self.model, self.formulation.problem());
+            self.conic_prepared = level + 1;
+        }
+        if by_active_set && self.solve_level_by_active_set(level, stats) {
+            return LevelOutcome::ActiveSet;
+        }
+        match self.solve_level_by_clarabel(level, stats) {
+            Ok(level_exact) => LevelOutcome::Clarabel(level_exact),
+            Err(e) => LevelOutcome::Failed(e),
+        }
     }
 
     /// The prepared level by its active set; whether it settled (its solution then kept). A
@@ -849,6 +874,16 @@ enum Outcome {
     LevelFailed { level: usize },
     /// Level 0 failed (`over_budget`: stopped by the tick's deadline).
     Failed { over_budget: bool },
+}
+
+/// How one level of a tick was solved.
+enum LevelOutcome {
+    /// By its active set.
+    ActiveSet,
+    /// By clarabel (`true`: exactly, not `AlmostSolved`).
+    Clarabel(bool),
+    /// Not at all.
+    Failed(SolveError),
 }
 
 /// Which solver's solution to take.

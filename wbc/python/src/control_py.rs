@@ -185,6 +185,7 @@ impl PyCommand {
         d.set_item("path", path)?;
         d.set_item("assemble_us", s.assemble_us)?;
         d.set_item("solve_us", s.solve_us)?;
+        d.set_item("level_us", s.level_us.to_vec())?;
         d.set_item("active_set_rounds", s.active_set_rounds)?;
         d.set_item("active_rows", s.active_rows)?;
         d.set_item("iterations", s.iterations)?;

@@ -89,6 +89,10 @@ def test_tasks_and_contacts_from_python(biped):
     q, v = biped.q0, np.zeros(model.nv)
     cmd = ctrl.step(q, v)
     assert cmd.solved
+    # One priority level: the first entry of the per-level times is set, inside the tick.
+    level_us = cmd.stats["level_us"]
+    assert len(level_us) == 4 and level_us[0] > 0 and level_us[1:] == [0.0] * 3
+    assert sum(level_us) <= cmd.stats["assemble_us"] + cmd.stats["solve_us"]
     # Newton for the whole robot at rest: Σ f_z = m (g + c̈_z), c̈ = J_com q̈ the QP's prediction.
     data = model.data()
     jcom = wbc.dynamics.jacobian_center_of_mass(model, data, q)

@@ -127,6 +127,14 @@ pub fn bench_tick(
                 "; {n} contact-switch ticks, the slowest {max:.1} µs"
             ))
         );
+        if let Some(levels) = r.level_median_us.as_ref().filter(|l| l.len() > 1) {
+            let each: Vec<String> = levels
+                .iter()
+                .enumerate()
+                .map(|(k, t)| format!("level {k} {t:.1} µs"))
+                .collect();
+            println!("median per level: {}", each.join(", "));
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -67,6 +67,11 @@ pub struct TickBench {
     /// The ticks whose contact set changed (the stepping set's touchdowns and lift-offs): their
     /// number and their slowest time (µs); `None` for the other sets.
     pub contact_switches: Option<(usize, f64)>,
+    /// The median time of each priority level within the tick (µs; prepared and solved,
+    /// [`crate::Stats::level_us`]), one entry per level up to [`crate::controller::TIMED_LEVELS`];
+    /// `None` for the stepping set (timed by its trial, as whole ticks). What the levels leave of
+    /// the median tick is the dynamics and the tasks' computation.
+    pub level_median_us: Option<Vec<f64>>,
     /// Ticks timed.
     pub ticks: usize,
 }
@@ -113,12 +118,17 @@ pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, L
     };
     ctrl.step(states[0].0.as_slice(), states[0].1.as_slice())?;
     let mut times = Vec::with_capacity(ticks);
+    let timed_levels = ctrl.n_levels().min(crate::controller::TIMED_LEVELS);
+    let mut level_times = vec![Vec::with_capacity(ticks); timed_levels];
     let (mut settled, mut failed, mut rounds) = (0, 0, 0u64);
     for k in 0..ticks {
         let (q, v) = &states[k % states.len()];
         let t = Instant::now();
         let cmd = ctrl.step(q.as_slice(), v.as_slice())?;
         times.push(t.elapsed().as_secs_f64() * 1e6);
+        for (l, lt) in level_times.iter_mut().enumerate() {
+            lt.push(cmd.stats.level_us[l]);
+        }
         settled += (cmd.stats.path == SolvePath::ActiveSet) as usize;
         failed += (!cmd.status.is_solved()) as usize;
         rounds += u64::from(cmd.stats.active_set_rounds);
@@ -134,6 +144,15 @@ pub fn bench_tick(robot: &Robot, opts: &TickBenchOptions) -> Result<TickBench, L
         rounds_mean: rounds as f64 / ticks as f64,
         failed_ticks: failed,
         contact_switches: None,
+        level_median_us: Some(
+            level_times
+                .iter_mut()
+                .map(|lt| {
+                    lt.sort_by(f64::total_cmp);
+                    percentile(lt, 0.5)
+                })
+                .collect(),
+        ),
         ticks,
     })
 }
@@ -185,6 +204,7 @@ fn stepping_bench(
         rounds_mean: s.active_set_rounds_mean,
         failed_ticks: s.qp_failures,
         contact_switches: Some((s.contact_switches, s.contact_switch_tick_us.max)),
+        level_median_us: None,
         ticks: s.ticks,
     })
 }

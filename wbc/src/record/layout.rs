@@ -207,6 +207,15 @@ pub fn series_names(model: &Model) -> Vec<(&'static str, Vec<String>)> {
             vec!["solve (µs)".into(), "assembly (µs)".into()],
         ),
         (
+            "plots/qp/level_time_us",
+            (0..crate::controller::TIMED_LEVELS)
+                .map(|k| match k {
+                    k if k + 1 == crate::controller::TIMED_LEVELS => format!("levels {k}+ (µs)"),
+                    k => format!("level {k} (µs)"),
+                })
+                .collect(),
+        ),
+        (
             "plots/qp/iterations",
             vec![
                 "clarabel iterations".into(),

@@ -203,7 +203,8 @@ impl Recorder {
         }
     }
 
-    /// Solve time, iterations and rounds, objective, path.
+    /// Solve time (and each priority level's, with more than one), iterations and rounds,
+    /// objective, path.
     fn log_qp(&self, frame: &TickFrame) {
         let rec = &self.rec;
         let cmd = frame.controller.command();
@@ -212,6 +213,16 @@ impl Recorder {
             "plots/qp/time_us",
             &rerun::Scalars::new([s.solve_us, s.assemble_us]),
         );
+        let levels = frame
+            .controller
+            .n_levels()
+            .min(crate::controller::TIMED_LEVELS);
+        if levels > 1 {
+            let _ = rec.log(
+                "plots/qp/level_time_us",
+                &rerun::Scalars::new(s.level_us[..levels].iter().copied()),
+            );
+        }
         let _ = rec.log(
             "plots/qp/iterations",
             &rerun::Scalars::new([
