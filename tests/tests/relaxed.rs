@@ -172,6 +172,14 @@ fn a_joint_bound_that_contradicts_the_contacts_is_relaxed_and_named() {
         "{:?}",
         cmd.stats.relaxed
     );
+    // One level, so its time holds both of the tick's solves, the hard one and the relaxed one
+    // (`Stats::level_us`), and lies inside the tick.
+    let s = &cmd.stats;
+    assert!(s.level_us[1..].iter().all(|&t| t == 0.0), "{s:?}");
+    assert!(
+        s.solve_us <= s.level_us[0] && s.level_us[0] <= s.assemble_us + s.solve_us,
+        "{s:?}"
+    );
     assert_ne!(
         cmd.status.name(),
         "relaxed",

@@ -131,7 +131,8 @@ pub struct Stats {
     pub relaxed: Relaxed,
     /// Each priority level's share of the tick (µs): its problem prepared from the computed
     /// tasks (`InverseDynamics::prepare_level`: H, g and its rows) and solved, by its active set
-    /// and, when that did not settle, by clarabel. Entry k is level k; the levels from
+    /// and, when that did not settle, by clarabel (level 0's includes the relaxed problem's
+    /// solve when the hard one was infeasible). Entry k is level k; the levels from
     /// [`TIMED_LEVELS`] − 1 on add into the last entry. Zero for a level the tick did not reach.
     pub level_us: [f64; TIMED_LEVELS],
 }
@@ -560,7 +561,10 @@ impl Controller {
             Outcome::Solved { exact: false } => self.accept(Status::AlmostSolved),
             Outcome::LevelFailed { level } => self.accept(Status::LevelFailed { level }),
             Outcome::Failed { over_budget: false } if self.settings.relax_infeasible => {
-                match self.solve_relaxed(&mut stats) {
+                let started = Instant::now();
+                let relaxed = self.solve_relaxed(&mut stats);
+                stats.level_us[0] += started.elapsed().as_secs_f64() * 1e6;
+                match relaxed {
                     Ok(relaxed) => self.accept(Status::Relaxed {
                         contact_motion: relaxed.contact_motion_relaxed(),
                         joint_limits: relaxed.joint_limits_relaxed(),
