@@ -57,10 +57,18 @@ fn a_short_sweep_writes_json_csv_and_png() {
     let opts = wbc::lab::sweep::SweepOptions {
         directions: 4,
         steps: 2,
+        verify: 1,
         ..Default::default()
     };
     let result = wbc::lab::sweep::run_sweep(&robot, &opts, &()).unwrap();
     assert_eq!(result.directions.len(), 4);
+    for d in &result.directions {
+        // The floor is checked below the edge: never above it, and the edge itself when the push
+        // checked below it recovered.
+        let (floor, failures) = (d.floor_ns.unwrap(), d.below_failures.unwrap());
+        assert!(floor <= d.survived_ns, "{d:?}");
+        assert_eq!(failures == 0, floor == d.survived_ns, "{d:?}");
+    }
     let dir = std::env::temp_dir().join(format!("wbc-sweep-{}", std::process::id()));
     wbc::lab::sweep::write_outputs(&result, None, &dir).unwrap();
     // The written JSON reads back, and a map with another sweep's curve beside it draws.
@@ -83,6 +91,8 @@ fn a_short_sweep_writes_json_csv_and_png() {
             "bound_torque_limited_ns",
             "ratio_torque_limited",
             "steps",
+            "floor_ns",
+            "below_failures",
         ] {
             assert!(d[key].is_number(), "{key}");
         }
@@ -122,7 +132,7 @@ fn a_short_sweep_writes_json_csv_and_png() {
         lines[0],
         "angle_deg,survived_ns,fell_ns,bound_ns,ratio,bound_impulsive_ns,ratio_impulsive,\
          bound_torque_limited_ns,ratio_torque_limited,bound_one_step_ns,ratio_one_step,\
-         bound_one_step_planar_ns,ratio_one_step_planar,steps"
+         bound_one_step_planar_ns,ratio_one_step_planar,steps,floor_ns,below_failures"
     );
     assert_eq!(lines.len(), 5);
     for l in &lines[1..] {

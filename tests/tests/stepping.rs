@@ -385,3 +385,45 @@ fn the_bipeds_stepping_sweep_keeps_its_figures_in_eight_directions() {
         }
     }
 }
+
+#[test]
+fn a_sweep_s_floor_is_a_push_that_recovers_below_every_one_that_does_not() {
+    // A bisection takes every push below a recovered one to recover; with stepping that does not
+    // always hold (measured, `wbc push-sweep --strategy step --verify 4`: at 157.5° two of the
+    // four pushes just below the 44.70 N·s edge fall, and the floor is 42.57 N·s). The floor is
+    // the largest push tried below every push tried that did not recover: it recovers itself,
+    // and every push the check found not recovering lies above it.
+    let biped = Robot::builtin("biped").unwrap();
+    let opts = wbc::lab::sweep::SweepOptions {
+        strategy: Strategy::Step,
+        verify: 4,
+        ..Default::default()
+    };
+    let (d, stats) =
+        wbc::lab::sweep::bisect(&biped, 157.5, &opts, &()).expect("the direction's trials run");
+    assert_eq!(stats.trials, opts.steps + 1 + opts.verify, "{stats:?}");
+    let (floor, failures) = (d.floor_ns.unwrap(), d.below_failures.unwrap());
+    assert!(floor > 0.0 && floor <= d.survived_ns, "{d:?}");
+    assert_eq!(failures == 0, floor == d.survived_ns, "{d:?}");
+    let trial = |impulse: f64| {
+        run_trial(
+            &biped,
+            &wbc::lab::sweep::direction_trial(157.5, impulse, &opts),
+            None,
+        )
+        .unwrap()
+    };
+    assert_eq!(trial(floor).recovered, Some(true), "the floor {floor} N·s");
+    let resolution = d.fell_ns - d.survived_ns;
+    for i in 1..=opts.verify {
+        let impulse = d.survived_ns - i as f64 * resolution;
+        if impulse > floor {
+            continue;
+        }
+        assert_eq!(
+            trial(impulse).recovered,
+            Some(true),
+            "{impulse} N·s, at or below the floor {floor} N·s"
+        );
+    }
+}

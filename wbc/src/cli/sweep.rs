@@ -27,6 +27,12 @@ pub struct SweepArgs {
     /// Bisection steps per direction.
     #[arg(long, default_value_t = 8)]
     steps: usize,
+    /// Pushes checked below each direction's bisected edge, at the bisection's resolution: the
+    /// floor column is the largest checked push below every one that did not recover (a
+    /// bisection assumes the recovered pushes are an interval; with stepping they are not
+    /// always).
+    #[arg(long, default_value_t = 0)]
+    verify: usize,
     /// Worker threads (default: all cores).
     #[arg(long)]
     jobs: Option<usize>,
@@ -199,6 +205,7 @@ pub fn run(a: SweepArgs) -> Result<ExitCode, CliError> {
         directions: a.directions.max(1),
         push_duration: a.push_duration,
         steps: a.steps,
+        verify: a.verify,
         shard,
         trial_duration: a.trial_duration,
         plant: super::plant_config(&robot, a.plant.as_deref(), false, 0)?,
@@ -260,7 +267,7 @@ fn record_worst(
 fn print_table(result: &SweepResult) {
     println!("strategy: {}", result.strategy);
     println!(
-        "{:>9} {:>13} {:>17} {:>7} {:>15} {:>7} {:>14} {:>7} {:>14} {:>7} {:>14} {:>7} {:>5}",
+        "{:>9} {:>13} {:>17} {:>7} {:>15} {:>7} {:>14} {:>7} {:>14} {:>7} {:>14} {:>7} {:>5} {:>13}",
         "angle",
         "recovered",
         "finite-push bound",
@@ -273,12 +280,13 @@ fn print_table(result: &SweepResult) {
         "ratio",
         "planar 1-step",
         "ratio",
-        "steps"
+        "steps",
+        "floor"
     );
     let opt = |x: Option<f64>, unit: &str| x.map_or("—".to_string(), |v| format!("{v:.2}{unit}"));
     for d in &result.directions {
         println!(
-            "{:>8.1}° {:>9.2} N·s {:>13.2} N·s {:>7.2} {:>11.2} N·s {:>7.2} {:>10.2} N·s {:>7.2} {:>14} {:>7} {:>14} {:>7} {:>5}",
+            "{:>8.1}° {:>9.2} N·s {:>13.2} N·s {:>7.2} {:>11.2} N·s {:>7.2} {:>10.2} N·s {:>7.2} {:>14} {:>7} {:>14} {:>7} {:>5} {:>13}",
             d.angle_deg,
             d.survived_ns,
             d.bound_ns,
@@ -291,7 +299,8 @@ fn print_table(result: &SweepResult) {
             opt(d.ratio_one_step, ""),
             opt(d.bound_one_step_planar_ns, " N·s"),
             opt(d.ratio_one_step_planar, ""),
-            d.steps
+            d.steps,
+            opt(d.floor_ns, " N·s")
         );
     }
     let worst = result

@@ -1,8 +1,10 @@
 //! Push sweeps: per push direction, the largest impulse the robot **recovers** from (at rest by
 //! the end of the settle window, see [`super::recovery`]), found by bisection over the push
 //! magnitude at a fixed duration; directions run in parallel (rayon); a sweep can be split into
-//! shards for a cluster's job array; the result is written as JSON, CSV and a polar recovery map
-//! beside both 0-step bounds (the ratio is against the finite-push bound).
+//! shards for a cluster's job array; the pushes just below each edge can be checked, since the
+//! recovered set is not always an interval (the floor, [`DirectionResult::floor_ns`]); the
+//! result is written as JSON, CSV and a polar recovery map beside both 0-step bounds (the ratio
+//! is against the finite-push bound).
 
 use super::bounds::standing_bounds_of;
 use super::plant::PlantConfig;
@@ -24,6 +26,10 @@ pub struct SweepOptions {
     pub push_duration: f64,
     /// Bisection steps per direction.
     pub steps: usize,
+    /// Pushes checked below each direction's bisected edge, at the bisection's final
+    /// resolution (0: none): a bisection assumes that every push below a recovered one recovers,
+    /// and with stepping that does not always hold (see [`DirectionResult::floor_ns`]).
+    pub verify: usize,
     /// Shard `(i, n)`: this process runs directions k with k mod n = i.
     pub shard: (usize, usize),
     /// Trial length (s); the push starts at 0.5 s, and the length must leave the recovery's
@@ -53,6 +59,7 @@ impl Default for SweepOptions {
             directions: 16,
             push_duration: 0.1,
             steps: 8,
+            verify: 0,
             shard: (0, 1),
             trial_duration: 3.6,
             plant: PlantConfig::ideal(),
@@ -111,6 +118,16 @@ pub struct DirectionResult {
     pub ratio_one_step_planar: Option<f64>,
     /// Steps taken at the largest recovered push (0 with the ankle strategy).
     pub steps: usize,
+    /// With [`SweepOptions::verify`]: the largest checked push below every checked push that did
+    /// not recover (N·s), the bisection's and the check's alike. It is `survived_ns` when every
+    /// push checked below the edge recovered; below it, the recovered set is not an interval,
+    /// and this is the impulse up to which every push tried recovered. `None` when not checked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor_ns: Option<f64>,
+    /// With [`SweepOptions::verify`]: how many of the pushes checked below `survived_ns` did not
+    /// recover.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub below_failures: Option<usize>,
 }
 
 impl DirectionResult {
@@ -118,14 +135,15 @@ impl DirectionResult {
     /// the cell before them and the trials' figures after).
     pub const CSV_HEADER: &'static str = "angle_deg,survived_ns,fell_ns,bound_ns,ratio,\
 bound_impulsive_ns,ratio_impulsive,bound_torque_limited_ns,ratio_torque_limited,\
-bound_one_step_ns,ratio_one_step,bound_one_step_planar_ns,ratio_one_step_planar,steps";
+bound_one_step_ns,ratio_one_step,bound_one_step_planar_ns,ratio_one_step_planar,steps,floor_ns,\
+below_failures";
 
     /// The result as comma-separated fields, in [`DirectionResult::CSV_HEADER`]'s order (an
-    /// absent 1-step bound is an empty field).
+    /// absent 1-step bound, floor or failure count is an empty field).
     pub fn csv_fields(&self) -> String {
         let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
         format!(
-            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{}",
+            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{},{},{}",
             self.angle_deg,
             self.survived_ns,
             self.fell_ns,
@@ -139,7 +157,9 @@ bound_one_step_ns,ratio_one_step,bound_one_step_planar_ns,ratio_one_step_planar,
             opt(self.ratio_one_step),
             opt(self.bound_one_step_planar_ns),
             opt(self.ratio_one_step_planar),
-            self.steps
+            self.steps,
+            opt(self.floor_ns),
+            self.below_failures.map_or(String::new(), |n| n.to_string())
         )
     }
 }
@@ -233,7 +253,9 @@ fn recovers(
 /// The bisection of one direction: bracket `[recovered, not recovered]`, starting at 1.5 × the
 /// finite-push bound (beyond what a robot recovers from without stepping) and growing by 1.5
 /// while it recovers, then halving, `opts.steps` trials in all (the bracket's first failed trial
-/// is not counted). Also returns what its trials did ([`BisectionStats`]).
+/// is not counted); then `opts.verify` pushes below the edge, spaced by the final bracket's width,
+/// for the floor ([`DirectionResult::floor_ns`]). Also returns what its trials did
+/// ([`BisectionStats`]).
 pub fn bisect(
     robot: &Robot,
     angle_deg: f64,
@@ -249,8 +271,12 @@ pub fn bisect(
     let (mut lo, mut hi) = (0.0, 1.5 * bound.max(1.0));
     let (mut steps, mut taken) = (0, 0);
     let mut stats = (BisectionStats::default(), Vec::new());
+    // Every push tried and whether it recovered (for the floor).
+    let mut checked = Vec::with_capacity(opts.steps + opts.verify + 1);
     while steps < opts.steps {
-        let Some(n) = recovers(robot, angle_deg, hi, opts, &mut stats)? else {
+        let outcome = recovers(robot, angle_deg, hi, opts, &mut stats)?;
+        checked.push((hi, outcome.is_some()));
+        let Some(n) = outcome else {
             break;
         };
         (lo, taken) = (hi, n);
@@ -260,13 +286,29 @@ pub fn bisect(
     }
     while steps < opts.steps {
         let mid = 0.5 * (lo + hi);
-        match recovers(robot, angle_deg, mid, opts, &mut stats)? {
+        let outcome = recovers(robot, angle_deg, mid, opts, &mut stats)?;
+        checked.push((mid, outcome.is_some()));
+        match outcome {
             Some(n) => (lo, taken) = (mid, n),
             None => hi = mid,
         }
         steps += 1;
         progress.advance();
     }
+    // The pushes just below the edge, at the bisection's resolution.
+    let resolution = hi - lo;
+    let mut below_failures = 0;
+    for i in 1..=opts.verify {
+        let impulse = lo - i as f64 * resolution;
+        if impulse <= 0.0 {
+            break;
+        }
+        let recovered = recovers(robot, angle_deg, impulse, opts, &mut stats)?.is_some();
+        checked.push((impulse, recovered));
+        below_failures += usize::from(!recovered);
+        progress.advance();
+    }
+    let verified = opts.verify > 0;
     let ratio = |b: f64| if b > 0.0 { lo / b } else { f64::INFINITY };
     let (mut st, mut medians) = stats;
     st.active_set_share /= st.trials.max(1) as f64;
@@ -287,8 +329,25 @@ pub fn bisect(
         bound_one_step_planar_ns: bounds.one_step_planar,
         ratio_one_step_planar: bounds.one_step_planar.map(ratio),
         steps: taken,
+        floor_ns: verified.then(|| floor(&checked)),
+        below_failures: verified.then_some(below_failures),
     };
     Ok((result, st))
+}
+
+/// The largest recovered push of `checked` (impulse, recovered) below every one that did not
+/// recover (0 when none is).
+pub fn floor(checked: &[(f64, bool)]) -> f64 {
+    let lowest_failure = checked
+        .iter()
+        .filter(|(_, recovered)| !recovered)
+        .map(|(impulse, _)| *impulse)
+        .fold(f64::INFINITY, f64::min);
+    checked
+        .iter()
+        .filter(|(impulse, recovered)| *recovered && *impulse < lowest_failure)
+        .map(|(impulse, _)| *impulse)
+        .fold(0.0, f64::max)
 }
 
 /// Runs the sweep (this shard's directions); a trial that cannot run is an error of the sweep.
@@ -308,7 +367,7 @@ pub fn run_sweep_with_stats(
 ) -> Result<(SweepResult, Vec<BisectionStats>), LabError> {
     let (i, n) = opts.shard;
     let ks: Vec<usize> = (0..opts.directions).filter(|k| k % n.max(1) == i).collect();
-    progress.start((ks.len() * opts.steps) as u64);
+    progress.start((ks.len() * (opts.steps + opts.verify)) as u64);
     let mut results = ks
         .par_iter()
         .map(|&k| {
@@ -360,4 +419,27 @@ pub fn write_outputs(
     let path = dir.join("sweep.csv");
     std::fs::write(&path, csv).map_err(|e| LabError::io(&path, e))?;
     super::plot::recovery_map(result, compare, &dir.join("recovery_map.png"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::floor;
+
+    #[test]
+    fn the_floor_is_the_largest_recovered_push_below_every_failure() {
+        // A bisection's pushes: 1.5 recovered, 2.25 not, then 1.875 recovered, 2.06 not.
+        let bisection = [(1.5, true), (2.25, false), (1.875, true), (2.0625, false)];
+        assert_eq!(floor(&bisection), 1.875);
+        // Checked below the edge at its resolution: all recovered, the floor is the edge.
+        let mut monotone = bisection.to_vec();
+        monotone.extend([(1.6875, true), (1.5, true)]);
+        assert_eq!(floor(&monotone), 1.875);
+        // One below the edge did not recover: the floor is the largest recovered push under it.
+        let mut gap = bisection.to_vec();
+        gap.extend([(1.6875, false), (1.5, true)]);
+        assert_eq!(floor(&gap), 1.5);
+        // Nothing recovered below the lowest failure.
+        assert_eq!(floor(&[(1.5, false), (0.75, false)]), 0.0);
+        assert_eq!(floor(&[]), 0.0);
+    }
 }
