@@ -295,19 +295,15 @@ pub fn bisect(
         steps += 1;
         progress.advance();
     }
-    // The pushes just below the edge, at the bisection's resolution.
-    let resolution = hi - lo;
-    let mut below_failures = 0;
-    for i in 1..=opts.verify {
-        let impulse = lo - i as f64 * resolution;
-        if impulse <= 0.0 {
-            break;
-        }
-        let recovered = recovers(robot, angle_deg, impulse, opts, &mut stats)?.is_some();
-        checked.push((impulse, recovered));
-        below_failures += usize::from(!recovered);
-        progress.advance();
-    }
+    let below_failures = check_below_edge(
+        robot,
+        angle_deg,
+        (lo, hi),
+        opts,
+        progress,
+        &mut stats,
+        &mut checked,
+    )?;
     let verified = opts.verify > 0;
     let ratio = |b: f64| if b > 0.0 { lo / b } else { f64::INFINITY };
     let (mut st, mut medians) = stats;
@@ -333,6 +329,32 @@ pub fn bisect(
         below_failures: verified.then_some(below_failures),
     };
     Ok((result, st))
+}
+
+/// The check below a bisected bracket `(lo, hi)`: `opts.verify` pushes at `lo − i (hi − lo)`
+/// (while positive), each appended to `checked` with whether it recovered; returns how many did
+/// not.
+fn check_below_edge(
+    robot: &Robot,
+    angle_deg: f64,
+    (lo, hi): (f64, f64),
+    opts: &SweepOptions,
+    progress: &dyn Progress,
+    stats: &mut (BisectionStats, Vec<f64>),
+    checked: &mut Vec<(f64, bool)>,
+) -> Result<usize, LabError> {
+    let mut failures = 0;
+    for i in 1..=opts.verify {
+        let impulse = lo - i as f64 * (hi - lo);
+        if impulse <= 0.0 {
+            break;
+        }
+        let recovered = recovers(robot, angle_deg, impulse, opts, stats)?.is_some();
+        checked.push((impulse, recovered));
+        failures += usize::from(!recovered);
+        progress.advance();
+    }
+    Ok(failures)
 }
 
 /// The largest recovered push of `checked` (impulse, recovered) below every one that did not
