@@ -1,6 +1,6 @@
 //! `wbc study`: a study run whole and as three merged shards gives the same rows; a shard killed
 //! mid-run and re-run completes with no duplicate and no missing cell; a bad study file fails
-//! before any trial, naming the key; push-sweep shards merge like a study's.
+//! before any trial, naming the key; push-sweep shards (with their floors) merge like a study's.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -228,7 +228,15 @@ fn push_sweep_shards_merge_like_a_study() {
     let dirs: Vec<PathBuf> = (0..2).map(|i| base.join(format!("s{i}"))).collect();
     for (i, d) in dirs.iter().enumerate() {
         ok(wbc()
-            .args(["push-sweep", "--directions", "4", "--steps", "1"])
+            .args([
+                "push-sweep",
+                "--directions",
+                "4",
+                "--steps",
+                "1",
+                "--verify",
+                "1",
+            ])
             .arg("--shard")
             .arg(format!("{i}/2"))
             .arg("--out")
@@ -256,4 +264,14 @@ fn push_sweep_shards_merge_like_a_study() {
     });
     let merged_rows: Vec<Value> = rows(&merged).iter().map(|r| r["result"].clone()).collect();
     assert_eq!(merged_rows, from_sweeps);
+    // The shards' study carries --verify, and every merged row its floor.
+    let study = std::fs::read_to_string(dirs[0].join("study.toml")).unwrap();
+    assert!(study.contains("verify = 1"), "{study}");
+    for r in &merged_rows {
+        let (floor, edge) = (
+            r["floor_ns"].as_f64().unwrap(),
+            r["survived_ns"].as_f64().unwrap(),
+        );
+        assert!(floor <= edge, "{r}");
+    }
 }

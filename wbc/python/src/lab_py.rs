@@ -121,9 +121,11 @@ fn balance<'py>(
 
 /// The push-recovery sweep of `wbc push-sweep`: per direction, the largest impulse recovered
 /// (a bisection of `steps` trials starting at 1.5 × the finite-push 0-step bound), beside the
-/// bounds. Returns the dict of `sweep.json`. Trials run in parallel on all cores.
+/// bounds. `verify` more pushes below each edge, spaced by the bisection's final resolution, give
+/// each direction's floor (`floor_ns`, `below_failures`: `wbc push-sweep --verify`; absent when
+/// 0). Returns the dict of `sweep.json`. Trials run in parallel on all cores.
 #[pyfunction]
-#[pyo3(signature = (robot, directions = 8, steps = 8, push_duration = 0.1, trial_duration = 3.6, friction = None, strategy = None, observer = true))]
+#[pyo3(signature = (robot, directions = 8, steps = 8, push_duration = 0.1, trial_duration = 3.6, friction = None, strategy = None, observer = true, verify = 0))]
 #[allow(clippy::too_many_arguments)]
 fn push_sweep<'py>(
     py: Python<'py>,
@@ -135,6 +137,7 @@ fn push_sweep<'py>(
     friction: Option<f64>,
     strategy: Option<&str>,
     observer: bool,
+    verify: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
     let r = &robot.inner;
     if directions == 0 || steps == 0 {
@@ -143,6 +146,7 @@ fn push_sweep<'py>(
     let opts = wbc::lab::sweep::SweepOptions {
         directions,
         steps,
+        verify,
         push_duration,
         trial_duration,
         friction,

@@ -130,3 +130,16 @@ def test_lab_functions_return_plain_dicts(biped, tmp_path):
     assert s["recovered"] is True and s["robot"] == "biped"
     assert s["bounds_ns"]["finite_push"] == pytest.approx(b["finite_push"], rel=1e-9)
     assert (tmp_path / "b.rrd").stat().st_size > 10_000
+
+
+def test_push_sweep_checks_below_the_edge_with_verify(biped):
+    """`verify` pushes below each bisected edge give the floor: never above the edge, equal to
+    it exactly when none of the checked pushes fell; without `verify` the keys are absent."""
+    plain = wbc.lab.push_sweep(biped, directions=2, steps=2, strategy="ankle")
+    assert all("floor_ns" not in d and "below_failures" not in d for d in plain["directions"])
+    checked = wbc.lab.push_sweep(biped, directions=2, steps=2, strategy="ankle", verify=1)
+    for p, d in zip(plain["directions"], checked["directions"]):
+        assert d["survived_ns"] == p["survived_ns"], "the check does not move the edge"
+        assert d["below_failures"] in (0, 1)
+        assert d["floor_ns"] <= d["survived_ns"]
+        assert (d["floor_ns"] == d["survived_ns"]) == (d["below_failures"] == 0)

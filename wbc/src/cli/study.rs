@@ -146,9 +146,9 @@ pub fn run(cmd: StudyCommand) -> Result<ExitCode, CliError> {
             } else {
                 Some(study::calibrate(&s)?)
             };
-            let steps = s.file.bisection_steps;
+            let steps = s.trials_per_cell();
             println!(
-                "study '{}': {} cells × {} bisection trials (+ up to 1 each for the bracket)",
+                "study '{}': {} cells × {} trials (+ up to 1 each for the bracket)",
                 s.file.name,
                 s.cells().len(),
                 steps

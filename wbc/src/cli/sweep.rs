@@ -137,11 +137,12 @@ fn as_study(a: &SweepArgs, opts: &SweepOptions) -> Result<String, CliError> {
     let mut text = format!(
         "# `wbc push-sweep` as a one-line study (written by push-sweep; merge shards with \
          `wbc study merge`).\nname = \"push-sweep\"\nrobots = [{robot}]\nstrategy = [\"{}\"]\n\
-         directions = {}\nbisection_steps = {}\nduration_s = {}\nseed = {}\npush_point = \"{}\"\n\
+         directions = {}\nbisection_steps = {}\nverify = {}\nduration_s = {}\nseed = {}\npush_point = \"{}\"\n\
          observer = {}\n\n[grid]\npush_duration_s = [{}]\n",
         opts.strategy.name(),
         opts.directions,
         opts.steps,
+        opts.verify,
         opts.trial_duration,
         opts.seed,
         match opts.push_point {

@@ -15,6 +15,7 @@
 //! strategy = ["ankle", "step"]
 //! directions = 8
 //! bisection_steps = 6
+//! verify = 4                                       # pushes checked below each edge (the floor)
 //! duration_s = 3.6                                 # trial length (the push starts at 0.5 s)
 //! seed = 0
 //!
@@ -56,6 +57,10 @@ pub struct StudyFile {
     pub directions: usize,
     /// Bisection trials per cell.
     pub bisection_steps: usize,
+    /// Pushes checked below each cell's bisected edge, for its floor (`push-sweep --verify`,
+    /// [`SweepOptions::verify`], [`DirectionResult::floor_ns`]; default 0: no check).
+    #[serde(default)]
+    pub verify: usize,
     /// Trial length (s): the push starts at 0.5 s and recovery is judged 3 s after it ends.
     #[serde(default = "trial_duration")]
     pub duration_s: f64,
@@ -332,6 +337,12 @@ impl Study {
         out
     }
 
+    /// Trials per cell, the bracket's extra one aside: the bisection's and the check below
+    /// its edge.
+    pub fn trials_per_cell(&self) -> usize {
+        self.file.bisection_steps + self.file.verify
+    }
+
     /// The cells of shard `i` of `n`.
     pub fn shard_cells(&self, (i, n): (usize, usize)) -> Vec<Cell> {
         self.cells()
@@ -362,6 +373,7 @@ impl Study {
             directions: self.file.directions,
             push_duration: cell.push_duration_s,
             steps: self.file.bisection_steps,
+            verify: self.file.verify,
             trial_duration: self.file.duration_s,
             plant,
             friction: cell.friction,
@@ -454,5 +466,25 @@ fn load_robot(spec: &str, dir: &Path) -> Result<Robot, LabError> {
         Robot::from_files(&path, None).map_err(|e| bad("robots", e.to_string()))
     } else {
         Robot::builtin(spec).map_err(|e| bad("robots", e.to_string()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Study;
+    use std::path::Path;
+
+    const STUDY: &str = "name = \"t\"\nrobots = [\"biped\"]\ndirections = 2\nbisection_steps = 5\n";
+
+    #[test]
+    fn verify_reaches_every_cell_s_sweep_options_and_defaults_to_no_check() {
+        let plain = Study::parse(STUDY, Path::new(".")).unwrap();
+        let cell = &plain.cells()[1];
+        assert_eq!(plain.cell_options(cell).unwrap().1.verify, 0);
+        assert_eq!(plain.trials_per_cell(), 5);
+        let checked = Study::parse(&format!("{STUDY}verify = 3\n"), Path::new(".")).unwrap();
+        let (_, opts) = checked.cell_options(&checked.cells()[1]).unwrap();
+        assert_eq!((opts.verify, opts.steps), (3, 5));
+        assert_eq!(checked.trials_per_cell(), 8);
     }
 }

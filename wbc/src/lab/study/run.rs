@@ -88,7 +88,7 @@ pub fn run(
         .iter()
         .filter(|c| !done.iter().any(|r| r.cell == **c))
         .collect();
-    progress.start((todo.len() * study.file.bisection_steps) as u64);
+    progress.start((todo.len() * study.trials_per_cell()) as u64);
     let file = std::fs::OpenOptions::new()
         .append(true)
         .open(&path)
