@@ -6,7 +6,7 @@
 //! which a light foot that unloads in the plant cannot give (G1's unloaded foot slid 4 cm under a
 //! sideways push of 0.45 of the bound with the cone at zero, 1.4 cm with it at `f_min`).
 
-use crate::support::{lift_height, update_lifted, Support, LIFT_LOOKAHEAD};
+use crate::support::{lift_height, update_lifted, Support};
 use dynamics::{frame_drift, frame_jacobian, Data, Model, ReferenceFrame};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
@@ -277,7 +277,7 @@ impl Contact {
         let heights = points.iter().map(|p| {
             let arm = m.rotation * p;
             let rise = n0.dot(&(m.translation + arm - p0 - r0 * p));
-            rise + LIFT_LOOKAHEAD * n0.dot(&(vel.linear + vel.angular.cross(&arm))).abs()
+            (rise, n0.dot(&(vel.linear + vel.angular.cross(&arm))))
         });
         self.lifted = update_lifted(self.lifted, heights, self.lift_height);
         self.support = Support::of(points, self.lifted);

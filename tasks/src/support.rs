@@ -94,6 +94,24 @@ pub const LIFT_LOOKAHEAD: f64 = 0.003;
 /// (one failed tick at 45° and 315°, 0.8–0.9 of the bound; none at 0.25).
 pub const LANDING_SHARE: f64 = 0.25;
 
+/// The share of the lift height below which a lifted point *at rest* bears again
+/// ([`update_lifted`]): a corner that has come down onto the ground and carries nothing sits
+/// higher than where it was when the contact was made loaded, by the plant's settle under load,
+/// and on a narrow sole that is above [`LANDING_SHARE`] of the lift height (G1: 0.16 mm, over
+/// 0.13 mm). Measured on the zoo's G1 (README, Stepping): one step at 1.5 × its 0-step bound
+/// forward landed, but the rear sole, rolled onto its inner heel corner during the swing, kept
+/// its three other corners lifted for good (one resting at 0.16 mm, two tilted 0.4–1.3 mm up),
+/// so the CoP stayed pinned at that corner and at the front sole's inner toe, and a second
+/// later the CoM ran off the support across the feet's diagonal (e-folding in 0.25 s, every
+/// tick solved) and it fell. Raising [`LANDING_SHARE`] itself to 0.4 or 0.5 also lands a
+/// coming-down corner early (Romeo: 1–3 failed ticks at 45°, 0.8–0.9 of the bound).
+pub const REST_LANDING_SHARE: f64 = 0.5;
+
+/// The look-ahead of a lifted point's rise for [`REST_LANDING_SHARE`] (s): at rest means that
+/// `h + T_r |ḣ|` stays in the band, so a corner still coming down at 0.1 m/s (5 mm over
+/// `T_r`) does not count, and one settling at a millimetre a second (0.05 mm) does.
+pub const REST_LOOKAHEAD: f64 = 0.05;
+
 /// Bearing points closer than this (m) count as one point: a corner.
 pub const CORNER_SPAN: f64 = 1e-3;
 
@@ -168,19 +186,27 @@ impl Support {
     }
 }
 
-/// Updates the lifted mask of a surface's points from their rise `heights[k]` (m) above their
-/// place at contact (looked ahead, `h + T |ḣ|`): a bearing point lifts above `lift_height`, a
-/// lifted one bears again below [`LANDING_SHARE`] of it.
-pub fn update_lifted(lifted: u64, heights: impl Iterator<Item = f64>, lift_height: f64) -> u64 {
+/// Updates the lifted mask of a surface's points from their rise `h` (m) above their place at
+/// contact and its rate `ḣ` (m/s, along the contact normal): a bearing point lifts when
+/// `h + T |ḣ|` ([`LIFT_LOOKAHEAD`]) passes `lift_height`; a lifted one bears again when that
+/// falls below [`LANDING_SHARE`] of it, or when it is at rest within [`REST_LANDING_SHARE`] of
+/// it (`h + T_r |ḣ|` below that, [`REST_LOOKAHEAD`]).
+pub fn update_lifted(
+    lifted: u64,
+    points: impl Iterator<Item = (f64, f64)>,
+    lift_height: f64,
+) -> u64 {
     let mut out = 0;
-    for (k, h) in heights.enumerate().take(MAX_TRACKED_POINTS) {
+    for (k, (h, rate)) in points.enumerate().take(MAX_TRACKED_POINTS) {
         let was = lifted & (1 << k) != 0;
-        let threshold = if was {
-            LANDING_SHARE * lift_height
+        let ahead = h + LIFT_LOOKAHEAD * rate.abs();
+        let up = if was {
+            ahead > LANDING_SHARE * lift_height
+                && h + REST_LOOKAHEAD * rate.abs() > REST_LANDING_SHARE * lift_height
         } else {
-            lift_height
+            ahead > lift_height
         };
-        if h > threshold {
+        if up {
             out |= 1 << k;
         }
     }

@@ -561,18 +561,23 @@ fn a_soles_support_follows_its_bearing_corners() {
     };
     assert!(pivot.norm() < 1e-15 && axis.cross(&(c[0] - c[3])).norm() < 1e-15);
     assert_eq!(Support::of(&c, 0b1110), Support::Corner { pivot: c[0] });
-    // Hysteresis: a point lifts above h_l and bears again below h_l / 4.
+    // Hysteresis: a point lifts above h_l and bears again below h_l / 4 (LANDING_SHARE),
+    // its rise looked ahead by its rate over LIFT_LOOKAHEAD (3 ms).
     let h = 1e-3;
-    let up = tasks::support::update_lifted(0, [1.1 * h, 0.9 * h].into_iter(), h);
+    let still = |x: f64| (x, 0.0);
+    let lifted =
+        |prev, pts: [(f64, f64); 2]| tasks::support::update_lifted(prev, pts.into_iter(), h);
+    let up = lifted(0, [still(1.1 * h), still(0.9 * h)]);
     assert_eq!(up, 0b01);
-    assert_eq!(
-        tasks::support::update_lifted(up, [0.3 * h, 0.3 * h].into_iter(), h),
-        0b01
-    );
-    assert_eq!(
-        tasks::support::update_lifted(up, [0.2 * h, 0.3 * h].into_iter(), h),
-        0b00
-    );
+    // Rising at 0.1 m/s, 0.9 h_l counts as 1.2 h_l: lifted.
+    assert_eq!(lifted(0, [still(0.0), (0.9 * h, 0.1)]), 0b10);
+    assert_eq!(lifted(up, [(0.2 * h, 0.0), still(0.3 * h)]), 0b00);
+    // A lifted point at rest bears again below h_l / 2 (REST_LANDING_SHARE): 0.45 h_l still
+    // lands, 0.55 h_l does not; coming down at 0.02 m/s, 0.3 h_l is not at rest (0.3 + 1.0
+    // over the 50 ms REST_LOOKAHEAD) and stays lifted (0.3 + 0.06 over LIFT_LOOKAHEAD).
+    assert_eq!(lifted(up, [still(0.45 * h), still(0.0)]), 0b00);
+    assert_eq!(lifted(up, [still(0.55 * h), still(0.0)]), 0b01);
+    assert_eq!(lifted(up, [(0.3 * h, -0.02), still(0.0)]), 0b01);
 }
 
 #[test]

@@ -116,8 +116,23 @@ fn assert_landing_within_limits(robot: &Robot, s: &TrialSummary) {
         .contacts
         .iter()
         .find(|c| c.name == *st.foot)
-        .and_then(|c| c.size)
-        .expect("a surface sole");
+        .map(|c| {
+            // A rectangle's size, or the extent of the sole's points (a sole from its collision
+            // geometry) in the contact frame.
+            c.size.unwrap_or_else(|| {
+                let pts = c.points();
+                let extent = |k: usize| {
+                    let (lo, hi) = pts
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                            (lo.min(p[k]), hi.max(p[k]))
+                        });
+                    hi - lo
+                };
+                [extent(0), extent(1)]
+            })
+        })
+        .expect("a stepping sole");
     let (c, h) = (Vector2::from(st.stance_xy), st.stance_heading_rad);
     let (forward, left) = (
         Vector2::new(h.cos(), h.sin()),
@@ -228,6 +243,34 @@ fn talos_recovers_one_and_a_half_bounds_forward_and_backward_by_stepping() {
         assert_one_step_recovery(&talos, &step, failures);
         assert_landing_within_limits(&talos, &step);
     }
+}
+
+/// A robot nobody here tuned: the zoo's G1 (`tests/data/zoo/g1.toml`, its vendor URDF and a
+/// 10-line config without a `[stepping]` table: step limits derived from its legs). Its rear
+/// sole rolls onto a corner during the swing; at rest after the step its three other corners
+/// must bear again (`tasks::support::REST_LANDING_SHARE`), or the CoP stays pinned at that
+/// corner and the CoM runs off the support a second later (it fell at 3.86 s).
+#[test]
+fn the_zoos_g1_steps_out_of_one_and_a_half_bounds_forward() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/zoo");
+    let g1 = Robot::from_files(&dir.join("g1.toml"), None).unwrap();
+    assert!(g1.config.stepping.is_none(), "derived step limits");
+    let ankle = push(&g1, 0.0, 1.5, Strategy::Ankle);
+    assert_ne!(ankle.recovered, Some(true), "the ankle holds 1.5 bounds?");
+    // Judged 5.4 s after the push: the pinned CoP's drift takes a second to show, and the
+    // default 3 s judged the trial recovered (its CoM then 2 cm off the support's middle and
+    // accelerating).
+    let bound = wbc::lab::bounds::standing_bounds(&g1, &Vector2::x(), 0.1).finite_push;
+    let opts = TrialOptions {
+        push_force: Vector3::new(1.5 * bound / 0.1, 0.0, 0.0),
+        push_start: 0.5,
+        duration: 6.0,
+        strategy: Strategy::Step,
+        ..TrialOptions::default()
+    };
+    let step = run_trial(&g1, &opts, None).unwrap();
+    assert_one_step_recovery(&g1, &step, 0);
+    assert_landing_within_limits(&g1, &step);
 }
 
 #[test]
