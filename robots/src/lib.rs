@@ -243,6 +243,20 @@ pub struct Robot {
     pub urdf_dir: Option<PathBuf>,
 }
 
+/// The extents of `points` along x and y (`max − min` of each coordinate, m): a sole's length
+/// and width in the frame its points are given in.
+pub fn xy_extent(points: &[Vector3<f64>]) -> [f64; 2] {
+    let extent = |k: usize| {
+        let (lo, hi) = points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p[k]), hi.max(p[k]))
+            });
+        hi - lo
+    };
+    [extent(0), extent(1)]
+}
+
 /// The folder of the robot data (`robots/` in the source tree): one folder per robot with its
 /// URDF, its robot config and, for the robots Pinocchio was run on, the conformance reference
 /// beside the URDF (`robots/CONFORMANCE.md` describes the format).
@@ -426,15 +440,8 @@ impl Robot {
             let m = dynamics::kinematics::frame_placement_of(&self.model, &data, f);
             let pts: Vec<Vector3<f64>> = c.points().iter().map(|p| m.act_point(p)).collect();
             let centre = pts.iter().sum::<Vector3<f64>>() / pts.len().max(1) as f64;
-            let extent = |k: usize| {
-                let (lo, hi) = pts
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                        (lo.min(p[k]), hi.max(p[k]))
-                    });
-                hi - lo
-            };
-            sole_width = sole_width.min(extent(0).min(extent(1)));
+            let [x, y] = xy_extent(&pts);
+            sole_width = sole_width.min(x.min(y));
             centres.push(centre);
         }
         let d = centres[0] - centres[1];

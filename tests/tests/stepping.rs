@@ -119,18 +119,7 @@ fn assert_landing_within_limits(robot: &Robot, s: &TrialSummary) {
         .map(|c| {
             // A rectangle's size, or the extent of the sole's points (a sole from its collision
             // geometry) in the contact frame.
-            c.size.unwrap_or_else(|| {
-                let pts = c.points();
-                let extent = |k: usize| {
-                    let (lo, hi) = pts
-                        .iter()
-                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                            (lo.min(p[k]), hi.max(p[k]))
-                        });
-                    hi - lo
-                };
-                [extent(0), extent(1)]
-            })
+            c.size.unwrap_or_else(|| robots::xy_extent(&c.points()))
         })
         .expect("a stepping sole");
     let (c, h) = (Vector2::from(st.stance_xy), st.stance_heading_rad);
